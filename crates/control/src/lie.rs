@@ -1,0 +1,218 @@
+//! The Lie-derivative engine, eqs. (11)–(12), by forward-mode AD, for any control-affine
+//! system `ẋ = f(x) + g(x) u` with output `y = h(x)`.
+//!
+//! `L_f h(x) = Dh(x)·f(x)` is one inner dual pass, written generic over the scalar so it can be
+//! differentiated again. One outer pass of a vector dual seeded with the directions
+//! `[f(x), g₁(x), …, g_NU(x)]` around it gives `L_f h` (real part), `L_f²h` (direction 0) and
+//! the columns of `D = L_g L_f h` (directions 1…NU) at once. This is the correct route past the
+//! "L_f²h seeding trap": seeding a second-order dual along the line `x + t f` would give only
+//! `D²h[f, f]` and miss `Dh·(Df·f)`.
+
+use nalgebra::{Const, SMatrix, SVector};
+use num_dual::Dual;
+use pfaff_model::{ControlAffine, Output, Scalar};
+
+use crate::ControlError;
+use crate::seeds::{Directions, InputCount, column, reals};
+
+/// `h`, `L_f h`, `L_f²h` and `D` at one state (eqs. 11–12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LieDerivatives<const NY: usize, const NU: usize> {
+    /// `y = h(x)` (eq. 9).
+    pub h: SVector<f64, NY>,
+    /// `ẏ = L_f h` (eq. 11).
+    pub lie_f_h: SVector<f64, NY>,
+    /// `L_f²h` (eq. 11).
+    pub lie_f2_h: SVector<f64, NY>,
+    /// Decoupling matrix `D = L_g L_f h`, `D_jk = L_{g_k} L_f h_j` (eq. 12).
+    pub decoupling: SMatrix<f64, NY, NU>,
+}
+
+/// `(h(x), L_f h(x))` for any scalar: one dual pass seeding `x + ε f(x)` (eq. 11).
+#[inline(always)]
+pub fn lie_f_h_generic<T, S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<T, NX>,
+) -> (SVector<T, NY>, SVector<T, NY>)
+where
+    T: Scalar,
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+{
+    let f = sys.drift(x);
+    let xd = SVector::<Dual<T>, NX>::from_fn(|i, _| Dual::new(x[i], f[i]));
+    let hd = out.output(&xd);
+    (hd.map(|d| d.re), hd.map(|d| d.eps))
+}
+
+/// Checks a user-given state: all entries finite.
+pub fn check_finite<const R: usize>(what: &'static str, x: &SVector<f64, R>) -> Result<(), ControlError> {
+    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, &value)) => Err(ControlError::NonFiniteInput { what, index, value }),
+        None => Ok(()),
+    }
+}
+
+/// `h`, `L_f h`, `L_f²h` and `D` at `x`, in one outer AD pass (eqs. 11–12).
+///
+/// Allocation-free. Errors: a non-finite state, or a non-finite result (e.g. the model's
+/// `M₂` is singular at `x`). `D` is not checked for singularity here: see
+/// [`decoupling_diagnostic`] and [`crate::invert_decoupling`].
+#[inline]
+pub fn lie_derivatives<S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<f64, NX>,
+) -> Result<LieDerivatives<NY, NU>, ControlError>
+where
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+    Const<NU>: InputCount,
+{
+    check_finite("state x", x)?;
+    let lie = lie_derivatives_unchecked(sys, out, x);
+    if lie.lie_f2_h.iter().chain(lie.decoupling.iter()).chain(lie.lie_f_h.iter()).any(|v| !v.is_finite())
+    {
+        return Err(ControlError::NonFinite { what: "Lie derivatives (L_f h, L_f^2 h, D)" });
+    }
+    Ok(lie)
+}
+
+/// [`lie_derivatives`] without the input and output finiteness checks (the hot path of a
+/// caller that has checked already).
+#[inline(always)]
+pub fn lie_derivatives_unchecked<S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<f64, NX>,
+) -> LieDerivatives<NY, NU>
+where
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+    Const<NU>: InputCount,
+{
+    type Outer<const NU: usize> = <Const<NU> as InputCount>::OnePass;
+    let f = sys.drift(x);
+    let g = sys.input_fields(x);
+    // x + ε₀ f + Σ_k ε_k g_k
+    let xs = SVector::<Outer<NU>, NX>::from_fn(|i, _| {
+        <Outer<NU> as Directions>::seeded(x[i], |k| if k == 0 { f[i] } else { g[(i, k - 1)] })
+    });
+    let (h, lf_h) = lie_f_h_generic::<_, S, O, NX, NU, NY>(sys, out, &xs);
+    let mut decoupling = SMatrix::<f64, NY, NU>::zeros();
+    for k in 0..NU {
+        decoupling.set_column(k, &column(&lf_h, k + 1));
+    }
+    LieDerivatives { h: reals(&h), lie_f_h: reals(&lf_h), lie_f2_h: column(&lf_h, 0), decoupling }
+}
+
+/// `L_g h` (`NY × NU`): zero in every row for relative degree ≥ 2 (eq. 11).
+pub fn lie_g_h<S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<f64, NX>,
+) -> SMatrix<f64, NY, NU>
+where
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+    Const<NU>: InputCount,
+{
+    type Per<const NU: usize> = <Const<NU> as InputCount>::PerInput;
+    let g = sys.input_fields(x);
+    let xs = SVector::<Per<NU>, NX>::from_fn(|i, _| <Per<NU> as Directions>::seeded(x[i], |k| g[(i, k)]));
+    let h = out.output(&xs);
+    let mut lgh = SMatrix::<f64, NY, NU>::zeros();
+    for k in 0..NU {
+        lgh.set_column(k, &column(&h, k));
+    }
+    lgh
+}
+
+/// Vector relative degree at `x` (eq. 11): `[2; NY]` if `L_g h = 0` and every row of `D` is
+/// non-zero, or a [`ControlError::RelativeDegree`] naming the first channel that is not.
+/// Entries count as zero below `tol · (1 + |·|)` of the row.
+pub fn relative_degree<S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<f64, NX>,
+    tol: f64,
+) -> Result<[usize; NY], ControlError>
+where
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+    Const<NU>: InputCount,
+{
+    let lgh = lie_g_h(sys, out, x);
+    let lie = lie_derivatives(sys, out, x)?;
+    for j in 0..NY {
+        let row = lgh.row(j).amax();
+        if row > tol {
+            return Err(ControlError::RelativeDegree {
+                channel: j,
+                found: 1,
+                detail: format!("max |L_g h_{j}| = {row:e} > {tol:e}"),
+            });
+        }
+        let drow = lie.decoupling.row(j).amax();
+        if drow <= tol {
+            return Err(ControlError::RelativeDegree {
+                channel: j,
+                found: 3,
+                detail: format!("row {j} of D = L_g L_f h vanishes (max {drow:e}): degree > 2 or undefined"),
+            });
+        }
+    }
+    Ok([2; NY])
+}
+
+/// Singularity diagnostic of a decoupling matrix (eq. 12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecouplingDiagnostic {
+    /// Smallest singular value.
+    pub sigma_min: f64,
+    /// Largest singular value.
+    pub sigma_max: f64,
+    /// Condition number `σ_max / σ_min` (∞ when singular).
+    pub condition: f64,
+    /// Determinant.
+    pub determinant: f64,
+}
+
+/// Smallest/largest singular value, condition number and determinant of `D` (a diagnostic,
+/// not for the control loop: it allocates for the SVD).
+pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> DecouplingDiagnostic {
+    let d = nalgebra::DMatrix::from_column_slice(K, K, d.as_slice());
+    let sv = d.clone().singular_values();
+    let sigma_min = sv.min();
+    let sigma_max = sv.max();
+    let condition = if sigma_min > 0.0 { sigma_max / sigma_min } else { f64::INFINITY };
+    DecouplingDiagnostic { sigma_min, sigma_max, condition, determinant: d.determinant() }
+}
+
+/// `D⁻¹`, or [`ControlError::SingularDecoupling`] if `D` is not invertible or its Frobenius
+/// condition estimate `‖D‖_F ‖D⁻¹‖_F` (an upper bound of the 2-norm condition number, cheap
+/// and allocation-free for the control loop) exceeds `max_condition`. `which` names the matrix
+/// in the error (`"D"`, `"D_hat"`).
+#[inline]
+pub fn invert_decoupling<const K: usize>(
+    d: &SMatrix<f64, K, K>,
+    which: &'static str,
+    max_condition: f64,
+) -> Result<SMatrix<f64, K, K>, ControlError> {
+    let singular = || {
+        let diag = decoupling_diagnostic(d);
+        ControlError::SingularDecoupling {
+            which,
+            sigma_min: diag.sigma_min,
+            condition: diag.condition,
+            limit: max_condition,
+        }
+    };
+    let inv = d.try_inverse().ok_or_else(singular)?;
+    let condition = d.norm() * inv.norm();
+    if !(condition <= max_condition) {
+        return Err(singular());
+    }
+    Ok(inv)
+}

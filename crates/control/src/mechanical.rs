@@ -1,0 +1,105 @@
+//! The reduced dynamics of a [`PfaffianSystem`] with an [`Actuator`], eqs. (5)–(8), as a
+//! [`ControlAffine`] system on `x = [q; v]`; `Ṡ` along `q̇ = S v` by forward-mode AD.
+
+use nalgebra::{SMatrix, SVector};
+use num_dual::Dual;
+use pfaff_model::{
+    Actuator, ControlAffine, PfaffianSystem, ReducedMatrices, Scalar, join_state, linalg, reduce,
+    split_state,
+};
+
+/// `Ṡ = Σ_k ∂S/∂q_k q̇_k` with `q̇ = S(q) v`: one dual pass seeding `q + ε S(q) v`.
+#[inline(always)]
+pub fn null_space_basis_dot<T, Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> (SMatrix<T, N, K>, SMatrix<T, N, K>)
+where
+    T: Scalar,
+    Sys: PfaffianSystem<N, M, K>,
+{
+    let s = sys.null_space_basis(q);
+    let q_dot = s * v;
+    let qd = SVector::<Dual<T>, N>::from_fn(|i, _| Dual::new(q[i], q_dot[i]));
+    let sd = sys.null_space_basis(&qd);
+    (s, sd.map(|d| d.eps))
+}
+
+/// The reduced matrices `M₂`, `C₂`, `B₂`, `B̄₁` of eq. (7) at `(q, v)`, with `Ṡ` by AD.
+#[inline(always)]
+pub fn reduced_matrices<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    actuator: &Act,
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> ReducedMatrices<T, K>
+where
+    T: Scalar,
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    const { assert!(N == M + K, "K = N - M") };
+    let (s, s_dot) = null_space_basis_dot::<T, Sys, N, M, K>(sys, q, v);
+    let q_dot = s * v;
+    let m = sys.inertia_matrix(q);
+    let c = sys.coriolis_matrix(q, &q_dot);
+    let b = sys.input_matrix(q);
+    reduce(&m, &c, &b, &s, &s_dot, actuator)
+}
+
+/// A mechanical system reduced to the companion form (8):
+/// `f(x) = [S v; −M₂⁻¹ C₂ v]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]`.
+///
+/// `NX = N + K` is checked at compile time. A singular `M₂` yields non-finite values, which
+/// the engine reports as [`crate::ControlError::NonFinite`].
+#[derive(Debug, Clone, Copy)]
+pub struct Reduced<'a, Sys, Act, const N: usize, const M: usize, const K: usize> {
+    /// The mechanical system (eqs. 1–4).
+    pub system: &'a Sys,
+    /// Its actuators (eq. 6).
+    pub actuator: &'a Act,
+}
+
+impl<'a, Sys, Act, const N: usize, const M: usize, const K: usize> Reduced<'a, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    /// The reduction of `system` driven by `actuator`.
+    pub fn new(system: &'a Sys, actuator: &'a Act) -> Self {
+        Self { system, actuator }
+    }
+}
+
+impl<Sys, Act, const N: usize, const M: usize, const K: usize, const NX: usize> ControlAffine<NX, K>
+    for Reduced<'_, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    #[inline(always)]
+    fn drift<T: Scalar>(&self, x: &SVector<T, NX>) -> SVector<T, NX> {
+        let (q, v) = split_state::<T, N, K, NX>(x);
+        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, &q, &v);
+        let q_dot = self.system.null_space_basis(&q) * v;
+        let v_dot = match linalg::solve(&rm.m2, &(rm.c2 * v)) {
+            Some(a) => -a,
+            None => SVector::from_element(T::from(f64::NAN)),
+        };
+        join_state(&q_dot, &v_dot)
+    }
+
+    #[inline(always)]
+    fn input_fields<T: Scalar>(&self, x: &SVector<T, NX>) -> SMatrix<T, NX, K> {
+        let (q, _v) = split_state::<T, N, K, NX>(x);
+        let s = self.system.null_space_basis(&q);
+        let m2 = pfaff_model::reduction::reduced_inertia(&self.system.inertia_matrix(&q), &s);
+        let b1 = pfaff_model::reduction::reduced_input(&s, &self.system.input_matrix(&q));
+        let b2 = b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());
+        let g = linalg::solve(&m2, &b2).unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
+        let mut out = SMatrix::<T, NX, K>::zeros();
+        out.fixed_rows_mut::<K>(N).copy_from(&g);
+        out
+    }
+}

@@ -1,0 +1,42 @@
+//! # pfaff-model
+//!
+//! Model traits for nonholonomic mechanical systems with Pfaffian constraints, after
+//! Shojaei, Tarakameh & Mohammad Shahri (ISME2010), eqs. (1)–(8):
+//!
+//! ```text
+//! M(q) q̈ + C(q, q̇) q̇ + d(t) = B(q) τ − Aᵀ(q) λ        (1)
+//! A(q) q̇ = 0,   A S = 0,   q̇ = S(q) v                  (2)–(4)
+//! ```
+//!
+//! A robot is a set of trait impls written once, generic over the [`Scalar`]:
+//! [`PfaffianSystem`] (M, C, B, A, S), an [`Actuator`] (the DC motor of eq. 6), an
+//! [`OutputMap`] `h(q)` (eq. 9), and optionally a [`ParameterizedModel`] (the reduced
+//! dynamics linear in `θ`, for adaptive control). Dimensions are const generics: no heap
+//! allocation per evaluation and no allocator bounds.
+//!
+//! The reduction formulas (5)/(7) are in [`reduction`]; `pfaff-control` supplies `Ṡ` by AD and
+//! builds `f(x)`, `g(x)` (eq. 8), the Lie derivatives and the decoupling matrix.
+
+mod actuator;
+mod christoffel;
+mod control_affine;
+mod error;
+pub mod linalg;
+mod null_space;
+mod parameterized;
+pub mod reduction;
+mod scalar;
+mod system;
+
+pub use actuator::{Actuator, DcMotor, DirectTorque};
+pub use christoffel::christoffel_coriolis;
+pub use control_affine::{ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state};
+pub use error::ModelError;
+pub use null_space::{check_null_space_basis, orthonormal_null_space};
+pub use parameterized::{AtTheta, ParameterizedModel};
+pub use reduction::{ReducedMatrices, reduce};
+pub use scalar::{DualNum, DualStruct, Scalar, c, lift, lift_vec, real_part};
+pub use system::{Disturbance, NoDisturbance, PfaffianSystem};
+
+pub use nalgebra;
+pub use num_dual;

@@ -1,0 +1,69 @@
+//! Reduced dynamics written linearly in an unknown parameter vector `θ` (eqs. 19, 50).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::{ControlAffine, Scalar, join_state, split_state};
+
+/// Reduced dynamics with the unknown parameters `θ` (`P` of them) made explicit:
+/// `q̇ = S(q) v`, `v̇ = a(q, v; θ) + G(q; θ) u_a`, where `a = −M₂⁻¹ C₂ v` and `G = M₂⁻¹ B₂`
+/// (eq. 8 with `f(x, θ)`, `g(x, θ)`).
+///
+/// The controller evaluates `L_f²ĥ` and `D̂` (eq. 15) through this at `θ̂`; the AD regressor
+/// differentiates `v̇` with respect to `θ` (`Y = ∂v̇/∂θ`, `W = J S Y`, eq. 19). For the
+/// adaptive law to be exact, `v̇` must be affine in `θ` (checked by `pfaff-control`).
+pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
+    /// `S(q)` (eq. 4).
+    fn kinematics<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
+    /// Drift acceleration `a(q, v; θ) = −M₂⁻¹ C₂ v` (eq. 8).
+    fn drift_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, P>,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> SVector<T, K>;
+    /// Input acceleration `G(q; θ) = M₂⁻¹ B₂` (eq. 8), `K × K`.
+    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, P>, q: &SVector<T, N>)
+    -> SMatrix<T, K, K>;
+}
+
+/// A [`ParameterizedModel`] frozen at one parameter vector (e.g. `θ̂`), as a [`ControlAffine`]
+/// system on `x = [q; v]` (`NX = N + K`). `N` is the configuration size.
+#[derive(Debug, Clone, Copy)]
+pub struct AtTheta<'a, Mdl, const N: usize, const P: usize> {
+    /// The model.
+    pub model: &'a Mdl,
+    /// The parameter vector it is evaluated at.
+    pub theta: SVector<f64, P>,
+}
+
+impl<'a, Mdl, const N: usize, const P: usize> AtTheta<'a, Mdl, N, P> {
+    /// `model` at `theta`.
+    pub fn new(model: &'a Mdl, theta: SVector<f64, P>) -> Self {
+        Self { model, theta }
+    }
+}
+
+impl<Mdl, const N: usize, const K: usize, const P: usize, const NX: usize> ControlAffine<NX, K>
+    for AtTheta<'_, Mdl, N, P>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+{
+    #[inline(always)]
+    fn drift<T: Scalar>(&self, x: &SVector<T, NX>) -> SVector<T, NX> {
+        let (q, v) = split_state::<T, N, K, NX>(x);
+        let theta = self.theta.map(T::from);
+        let q_dot = self.model.kinematics(&q) * v;
+        let v_dot = self.model.drift_acceleration(&theta, &q, &v);
+        join_state(&q_dot, &v_dot)
+    }
+
+    #[inline(always)]
+    fn input_fields<T: Scalar>(&self, x: &SVector<T, NX>) -> SMatrix<T, NX, K> {
+        let (q, _v) = split_state::<T, N, K, NX>(x);
+        let theta = self.theta.map(T::from);
+        let g = self.model.input_acceleration(&theta, &q);
+        let mut out = SMatrix::<T, NX, K>::zeros();
+        out.fixed_rows_mut::<K>(N).copy_from(&g);
+        out
+    }
+}

@@ -1,0 +1,51 @@
+//! The scalar type robot code is written in.
+//!
+//! Robot code is written once, generic over `T: Scalar`, and runs with `f64` and with
+//! `num-dual`'s forward-mode dual numbers, nested to any depth (`Dual<DualSVec64<3>>` …).
+//! `Scalar` is a blanket alias of `num_dual::DualNum<Primitive = f64> + Copy`, so no
+//! robot author ever implements it. Branch only on the real part (`x.re()`), so that `f64`
+//! and dual evaluations take the same path.
+//!
+//! Why the model crate depends on `num-dual` although it does no differentiation itself: the
+//! generic reduction needs `Ṡ` along `q̇ = S v` inside code that is itself generic over the
+//! scalar, i.e. it must add one more dual level to an arbitrary `T`. Only a scalar bound that
+//! *is* the AD crate's trait can express "`Dual<T>` is a scalar whenever `T` is"; an AD-free
+//! trait would need its own dual type (hand-writing what num-dual does).
+
+use nalgebra::{SMatrix, SVector};
+pub use num_dual::{DualNum, DualStruct};
+
+/// A real scalar: `f64`, or a (possibly nested) dual number over `f64`.
+///
+/// Provides, through `num_dual::DualNum`: `+ - * /`, `sin_cos`, `sqrt`, `tanh`, `recip`,
+/// `powi`, `T::from(f64)` and `x.re()` (with `DualStruct` in scope). nalgebra's statically
+/// sized products, transposes and sums of `SMatrix<T, R, C>` work with no allocator bounds.
+pub trait Scalar: DualNum<Primitive = f64> + Copy + Send + Sync {}
+
+impl<T: DualNum<Primitive = f64> + Copy + Send + Sync> Scalar for T {}
+
+/// The constant `x` as a scalar `T` (all derivative parts zero).
+#[inline(always)]
+pub fn c<T: Scalar>(x: f64) -> T {
+    T::from(x)
+}
+
+/// Converts a real matrix to constants of the scalar type `T`.
+#[inline(always)]
+pub fn lift<T: Scalar, const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> SMatrix<T, R, C> {
+    m.map(T::from)
+}
+
+/// Converts a real vector to constants of the scalar type `T`.
+#[inline(always)]
+pub fn lift_vec<T: Scalar, const R: usize>(v: &SVector<f64, R>) -> SVector<T, R> {
+    v.map(T::from)
+}
+
+/// The real parts of a matrix of scalars.
+#[inline(always)]
+pub fn real_part<T: Scalar, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+) -> SMatrix<f64, R, C> {
+    m.map(|x| x.re())
+}

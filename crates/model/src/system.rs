@@ -1,0 +1,56 @@
+//! The mechanical system of eqs. (1)–(4): `M(q) q̈ + C(q, q̇) q̇ + d(t) = B(q) τ − Aᵀ(q) λ`,
+//! `A(q) q̇ = 0`, `A S = 0`, `q̇ = S(q) v`.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::Scalar;
+
+/// A mechanical system with Pfaffian velocity constraints, eqs. (1)–(4).
+///
+/// `N` generalized coordinates `q`, `M` independent constraints `A(q) q̇ = 0`, and
+/// `K = N − M` pseudo-velocities `v` (eq. 4), which is also the number of inputs.
+/// Every method is generic over the scalar so the same code runs with `f64` and with dual
+/// numbers; write it once, with concrete sizes, e.g. `impl PfaffianSystem<3, 1, 2> for Wmr`.
+///
+/// Derivatives of these matrices (`Ṡ`, the Lie derivatives, the decoupling matrix) are
+/// computed by `pfaff-control` with forward-mode AD; robot authors never write them.
+pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
+    /// Inertia matrix `M(q)` (eq. 1), symmetric positive definite, `N × N`.
+    fn inertia_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N>;
+
+    /// Coriolis/centripetal matrix `C(q, q̇)` (eq. 1), `N × N`. Any factorization with the same
+    /// vector `C q̇` gives the same motion; the Christoffel form makes `Ṁ − 2C` skew-symmetric
+    /// (see [`crate::christoffel_coriolis`]).
+    fn coriolis_matrix<T: Scalar>(&self, q: &SVector<T, N>, q_dot: &SVector<T, N>)
+    -> SMatrix<T, N, N>;
+
+    /// Input matrix `B(q)` (eq. 1), `N × K`, mapping actuator torques `τ` to generalized forces.
+    fn input_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
+
+    /// Constraint matrix `A(q)` (eq. 2), `M × N`, full row rank.
+    fn constraint_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, M, N>;
+
+    /// Null-space basis `S(q)` (eqs. 3–4), `N × K`, full column rank with `A(q) S(q) = 0`.
+    ///
+    /// A robot author who only has `A(q)` can return [`crate::orthonormal_null_space`] of it
+    /// (f64 only); a closed form is needed for AD.
+    fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
+}
+
+/// The disturbance `d(t)` of eq. (1): unmodeled dynamics and friction, as generalized forces.
+///
+/// Plant-side only (the controller never sees it), so it is evaluated in `f64`.
+pub trait Disturbance<const N: usize> {
+    /// `d(t, q, q̇)`, an `N`-vector of generalized forces.
+    fn disturbance(&self, t: f64, q: &SVector<f64, N>, q_dot: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+/// No disturbance: `d(t) = 0`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NoDisturbance;
+
+impl<const N: usize> Disturbance<N> for NoDisturbance {
+    fn disturbance(&self, _t: f64, _q: &SVector<f64, N>, _q_dot: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::zeros()
+    }
+}

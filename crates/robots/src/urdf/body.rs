@@ -1,0 +1,51 @@
+//! A rigid body made of links joined by fixed joints: its aggregated mass, centre of mass and
+//! inertia tensor (spec S-4: the chassis gives `m_C`, `P_C`, `I_C`; each wheel `m_w`, `I_w`,
+//! `I_m`).
+
+use super::UrdfError;
+use super::inertial::{LinkMass, link_mass};
+use super::spatial::{MassProps, Pose};
+use super::tree::Tree;
+use super::xml_scan::XmlFacts;
+
+/// The aggregate of a set of rigidly joined links.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Body {
+    /// The links, in tree order from the body's reference link.
+    pub(crate) links: Vec<usize>,
+    /// Links with an `<inertial>` of mass 0 (treated as massless frames).
+    pub(crate) zero_mass: Vec<usize>,
+    /// Total mass, centre of mass and inertia about it, in the frame passed to [`aggregate`].
+    pub(crate) props: MassProps,
+}
+
+/// Aggregates `links` (all in the base's tree) in the frame `frame` (`base ← frame`): each
+/// link's inertial is validated, moved through the composed joint origins and its own
+/// `<inertial><origin>` (tensor `R I Rᵀ`), and the parts are summed with the parallel-axis
+/// theorem about the common centre of mass.
+pub(crate) fn aggregate(
+    tree: &Tree<'_>,
+    links: Vec<usize>,
+    frame: &Pose,
+    facts: &XmlFacts,
+    warnings: &mut Vec<String>,
+) -> Result<Body, UrdfError> {
+    let frame_from_base = frame.inverse();
+    let mut parts = Vec::with_capacity(links.len());
+    let mut zero_mass = Vec::new();
+    for &l in &links {
+        let link = &tree.robot.links[l];
+        let has_inertial = facts.links_with_inertial.contains(&link.name);
+        match link_mass(link, has_inertial, warnings)? {
+            LinkMass::Absent => {}
+            LinkMass::ZeroMass => zero_mass.push(l),
+            LinkMass::Body(props) => {
+                // Links of a body are fixed to its reference link, hence in the base's tree.
+                let in_base = tree.pose(l).unwrap_or_else(Pose::identity);
+                parts.push(props.expressed_in(&frame_from_base.compose(&in_base)));
+            }
+        }
+    }
+    let props = MassProps::combine(&parts);
+    Ok(Body { links, zero_mass, props })
+}

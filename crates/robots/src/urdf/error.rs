@@ -1,0 +1,236 @@
+//! The URDF loader's error type (spec S-4 geometry extraction).
+
+use std::path::PathBuf;
+
+/// Why a URDF file could not be turned into WMR parameters (spec S-4).
+///
+/// Every variant names the link or joint at fault. Parse errors of the underlying XML/URDF
+/// parser are carried as plain messages, so no dependency's error type is part of this API.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum UrdfError {
+    /// The file could not be read.
+    #[error("cannot read URDF file {}: {message}", path.display())]
+    Io {
+        /// The path given.
+        path: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The text is not well-formed XML or not a URDF document (a required element or
+    /// attribute is missing, a number does not parse, an unknown joint type...).
+    #[error("cannot parse URDF: {message}")]
+    Parse {
+        /// The parser's message.
+        message: String,
+    },
+    /// An option has an invalid value.
+    #[error("invalid option {name} = {value}: {requirement}")]
+    InvalidOption {
+        /// The option's field name in `UrdfOptions`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// Two `<link>` elements share a name.
+    #[error("duplicate link name '{name}'")]
+    DuplicateLink {
+        /// The repeated name.
+        name: String,
+    },
+    /// Two `<joint>` elements share a name.
+    #[error("duplicate joint name '{name}'")]
+    DuplicateJoint {
+        /// The repeated name.
+        name: String,
+    },
+    /// A joint's `<parent>` or `<child>` names a link that is not in the file.
+    #[error("joint '{joint}' refers to link '{link}', which does not exist")]
+    MissingLink {
+        /// The joint.
+        joint: String,
+        /// The missing link.
+        link: String,
+    },
+    /// A link is the child of more than one joint: the file is not a tree.
+    #[error("link '{link}' is the child of several joints: {joints:?}")]
+    MultipleParents {
+        /// The link.
+        link: String,
+        /// The joints that have it as child.
+        joints: Vec<String>,
+    },
+    /// Some links form a closed loop (a joint chain that never reaches a root).
+    #[error("links {links:?} form a kinematic loop")]
+    KinematicLoop {
+        /// The links on or below the loop.
+        links: Vec<String>,
+    },
+    /// No link is a root (the file has no links, or every link is some joint's child).
+    #[error("no base link: no link is free of a parent joint")]
+    NoBaseLink,
+    /// More than one link has no parent joint and no base link was chosen.
+    #[error("ambiguous base: several root links {candidates:?}; choose one with base_link")]
+    AmbiguousBase {
+        /// The root links.
+        candidates: Vec<String>,
+    },
+    /// The base link chosen in the options does not exist.
+    #[error("base link '{link}' does not exist")]
+    BaseLinkNotFound {
+        /// The name given.
+        link: String,
+    },
+    /// A number the loader uses (origin, axis, mass, inertia, radius) is NaN or infinite.
+    #[error("{owner}: {field} is not finite")]
+    NonFinite {
+        /// The link or joint holding it.
+        owner: String,
+        /// Which value (e.g. `origin xyz`, `mass`).
+        field: &'static str,
+    },
+    /// A link's `<inertial><mass>` is negative (chassis), or not positive (wheel).
+    #[error("link '{link}' has mass {mass}, must be positive")]
+    NonPositiveMass {
+        /// The link.
+        link: String,
+        /// The mass found.
+        mass: f64,
+    },
+    /// A link with positive mass has an inertia tensor that is not positive definite.
+    #[error("link '{link}': inertia tensor is not positive definite (smallest eigenvalue {min_eigenvalue:e})")]
+    InertiaNotPositiveDefinite {
+        /// The link.
+        link: String,
+        /// The tensor's smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// The links rigidly attached to the base have no mass in total (`m_C` would be 0).
+    #[error("the chassis (links fixed to '{base}') has no mass")]
+    NoChassisMass {
+        /// The base link.
+        base: String,
+    },
+    /// Auto-detection needs exactly two continuous joints on the chassis whose child link has
+    /// a collision cylinder.
+    #[error("need exactly two wheel joints (continuous, child with a collision cylinder), found {found:?}")]
+    WheelJointsNotFound {
+        /// The candidates found.
+        found: Vec<String>,
+    },
+    /// A wheel joint named in the options does not exist.
+    #[error("wheel joint '{name}' does not exist")]
+    WheelJointNotFound {
+        /// The name given.
+        name: String,
+    },
+    /// A wheel joint is not of type `continuous`.
+    #[error("wheel joint '{joint}' is {kind}, must be continuous")]
+    WheelJointNotContinuous {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: String,
+    },
+    /// A wheel joint's parent is not part of the chassis (not fixed to the base).
+    #[error("wheel joint '{joint}' hangs from link '{parent}', which is not fixed to the base")]
+    WheelNotOnChassis {
+        /// The joint.
+        joint: String,
+        /// Its parent link.
+        parent: String,
+    },
+    /// The same joint was named as both wheels.
+    #[error("joint '{joint}' is named as both the right and the left wheel")]
+    SameWheelJoint {
+        /// The joint.
+        joint: String,
+    },
+    /// A wheel joint has no `<axis>` element (urdf-rs would silently use `1 0 0`).
+    #[error("wheel joint '{joint}' has no <axis> element")]
+    MissingAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// A wheel joint's axis is the zero vector.
+    #[error("wheel joint '{joint}' has a zero axis")]
+    DegenerateAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// A wheel link has no `<collision>` cylinder, the only source of the wheel radius `r`.
+    #[error("wheel link '{link}' has no <collision><geometry><cylinder>")]
+    NoCollisionCylinder {
+        /// The wheel link.
+        link: String,
+    },
+    /// A wheel link has several collision cylinders of different radii.
+    #[error("wheel link '{link}' has collision cylinders of different radii {radii:?}")]
+    AmbiguousCollisionCylinder {
+        /// The wheel link.
+        link: String,
+        /// The radii found.
+        radii: Vec<f64>,
+    },
+    /// A wheel's collision cylinder radius is not positive.
+    #[error("wheel link '{link}' has cylinder radius {radius}, must be positive")]
+    NonPositiveRadius {
+        /// The wheel link.
+        link: String,
+        /// The radius found.
+        radius: f64,
+    },
+    /// The two wheel joints are at the same place (`b = 0`).
+    #[error("wheel joints '{right}' and '{left}' coincide")]
+    WheelsCoincide {
+        /// The right wheel joint.
+        right: String,
+        /// The left wheel joint.
+        left: String,
+    },
+    /// The line joining the wheel joints is not along the base's lateral `y` axis, so the
+    /// base's `x` axis is not the driving direction the model assumes.
+    #[error("axle '{right}'–'{left}' is {angle_rad} rad off the base's y axis")]
+    AxleNotLateral {
+        /// The right wheel joint.
+        right: String,
+        /// The left wheel joint.
+        left: String,
+        /// Angle between the axle line and the base `y` axis, rad.
+        angle_rad: f64,
+    },
+    /// The joint named as the right wheel is on the left (larger `y`), or vice versa.
+    #[error("wheel joint '{right}' named right is left of '{left}' (x forward, y left)")]
+    WheelsSwapped {
+        /// The joint named right.
+        right: String,
+        /// The joint named left.
+        left: String,
+    },
+    /// The wheel spin axes are not (anti)parallel to each other and to the axle line.
+    #[error("wheel joints '{right}' and '{left}' are not coaxial: {angle_rad} rad off the axle")]
+    NotCoaxial {
+        /// The right wheel joint.
+        right: String,
+        /// The left wheel joint.
+        left: String,
+        /// Largest angle between a spin axis and the axle line, rad.
+        angle_rad: f64,
+    },
+    /// The two wheels differ in a quantity the model takes as common (`r`, `m_w`, `I_w`, `I_m`).
+    #[error("wheels '{right}' and '{left}' differ in {quantity}: {right_value} vs {left_value}")]
+    WheelMismatch {
+        /// The right wheel link.
+        right: String,
+        /// The left wheel link.
+        left: String,
+        /// The quantity (`r`, `m_w`, `i_w`, `i_m`).
+        quantity: &'static str,
+        /// Its value on the right wheel.
+        right_value: f64,
+        /// Its value on the left wheel.
+        left_value: f64,
+    },
+}

@@ -1,0 +1,184 @@
+//! Rigid-body helpers for the spec S-4 aggregation: URDF rotations, poses, and mass properties
+//! (rotated inertia tensors `R I Rᵀ`, parallel-axis theorem).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// The URDF rotation of an `rpy` triple: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes x, y, z).
+pub(crate) fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr);
+    let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
+    let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
+    rz * ry * rx
+}
+
+/// A frame `B` seen from a frame `A`: `p_A = rotation · p_B + translation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pose {
+    /// Columns: `B`'s axes in `A`.
+    pub(crate) rotation: Matrix3<f64>,
+    /// `B`'s origin in `A`.
+    pub(crate) translation: Vector3<f64>,
+}
+
+impl Pose {
+    /// The identity pose.
+    pub(crate) fn identity() -> Self {
+        Self { rotation: Matrix3::identity(), translation: Vector3::zeros() }
+    }
+
+    /// A URDF `<origin xyz rpy>`.
+    pub(crate) fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        Self { rotation: rpy_matrix(rpy), translation: Vector3::from(xyz) }
+    }
+
+    /// `self ∘ inner`: with `self` = `A ← B` and `inner` = `B ← C`, the pose `A ← C`.
+    pub(crate) fn compose(&self, inner: &Self) -> Self {
+        Self {
+            rotation: self.rotation * inner.rotation,
+            translation: self.translation + self.rotation * inner.translation,
+        }
+    }
+
+    /// `B ← A` from `A ← B`.
+    pub(crate) fn inverse(&self) -> Self {
+        let rt = self.rotation.transpose();
+        Self { rotation: rt, translation: -(rt * self.translation) }
+    }
+
+    /// A point given in `B`, expressed in `A`.
+    pub(crate) fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * p + self.translation
+    }
+}
+
+/// `R I Rᵀ`: an inertia tensor given in frame `B`, expressed in frame `A` (`R` = `A ← B`).
+pub(crate) fn rotate_inertia(rotation: &Matrix3<f64>, inertia: &Matrix3<f64>) -> Matrix3<f64> {
+    rotation * inertia * rotation.transpose()
+}
+
+/// Parallel-axis (Steiner) theorem: the tensor about a point `o`, from the tensor about the
+/// centre of mass, `I_o = I_C + m (|r|² E − r rᵀ)` with `r = C − o`.
+pub(crate) fn parallel_axis(
+    inertia_about_com: &Matrix3<f64>,
+    mass: f64,
+    com_minus_point: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let r = com_minus_point;
+    inertia_about_com + (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * mass
+}
+
+/// A body's mass, centre of mass and inertia tensor about that centre, all in one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MassProps {
+    /// Mass, kg.
+    pub(crate) mass: f64,
+    /// Centre of mass, m.
+    pub(crate) com: Vector3<f64>,
+    /// Inertia tensor about `com`, kg m².
+    pub(crate) inertia: Matrix3<f64>,
+}
+
+impl MassProps {
+    /// No mass.
+    pub(crate) fn zero() -> Self {
+        Self { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+    }
+
+    /// The same body expressed in frame `A`, given in `B`, with `pose` = `A ← B`.
+    pub(crate) fn expressed_in(&self, pose: &Pose) -> Self {
+        Self {
+            mass: self.mass,
+            com: pose.transform_point(&self.com),
+            inertia: rotate_inertia(&pose.rotation, &self.inertia),
+        }
+    }
+
+    /// The rigid union of bodies given in one frame: total mass, mass-weighted centre, and the
+    /// sum of each tensor moved to the common centre by the parallel-axis theorem.
+    /// Massless parts are skipped; with no mass at all the result is [`MassProps::zero`].
+    pub(crate) fn combine<'a>(parts: impl IntoIterator<Item = &'a Self> + Clone) -> Self {
+        let mass: f64 = parts.clone().into_iter().map(|p| p.mass).sum();
+        if mass <= 0.0 {
+            return Self::zero();
+        }
+        let com = parts.clone().into_iter().fold(Vector3::zeros(), |acc, p| acc + p.com * p.mass)
+            / mass;
+        let inertia = parts
+            .into_iter()
+            .filter(|p| p.mass > 0.0)
+            .fold(Matrix3::zeros(), |acc, p| acc + parallel_axis(&p.inertia, p.mass, &(p.com - com)));
+        Self { mass, com, inertia }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn close(a: &Matrix3<f64>, b: &Matrix3<f64>) -> bool {
+        (a - b).abs().max() < 1e-12
+    }
+
+    #[test]
+    fn rpy_single_axes_match_hand_rotations() {
+        // Roll +90°: y → z, z → −y (columns are the rotated axes).
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
+        assert!(close(&rpy_matrix([FRAC_PI_2, 0.0, 0.0]), &rx));
+        // Pitch +90°: x → −z, z → x.
+        let ry = Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
+        assert!(close(&rpy_matrix([0.0, FRAC_PI_2, 0.0]), &ry));
+        // Yaw +90°: x → y, y → −x.
+        let rz = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(close(&rpy_matrix([0.0, 0.0, FRAC_PI_2]), &rz));
+        // Order: roll then yaw about the fixed axes, R = Rz Rx. Hand product of the two above:
+        // Rz·Rx = [[0,-1,0],[1,0,0],[0,0,1]]·[[1,0,0],[0,0,-1],[0,1,0]] = [[0,0,1],[1,0,0],[0,1,0]].
+        let rzx = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        assert!(close(&rpy_matrix([FRAC_PI_2, 0.0, FRAC_PI_2]), &rzx));
+    }
+
+    #[test]
+    fn pose_compose_and_inverse() {
+        // B is 1 m along A's x and yawed 90°; C is 2 m along B's x. C's origin in A: (1, 2, 0).
+        let ab = Pose::from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, FRAC_PI_2]);
+        let bc = Pose::from_xyz_rpy([2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        let ac = ab.compose(&bc);
+        assert!((ac.translation - Vector3::new(1.0, 2.0, 0.0)).norm() < 1e-12);
+        let back = ac.inverse().compose(&ac);
+        assert!(close(&back.rotation, &Matrix3::identity()));
+        assert!(back.translation.norm() < 1e-12);
+    }
+
+    #[test]
+    fn rotated_tensor_and_parallel_axis_by_hand() {
+        // diag(1, 2, 3) rolled by 90°: the new y axis is the old −z and the new z the old y,
+        // so R I Rᵀ = diag(1, 3, 2).
+        let i = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
+        let r = rpy_matrix([FRAC_PI_2, 0.0, 0.0]);
+        assert!(close(&rotate_inertia(&r, &i), &Matrix3::from_diagonal(&Vector3::new(1.0, 3.0, 2.0))));
+        // Point mass 2 kg offset r = (1, 2, 0) from the reference point, no own inertia:
+        // m(|r|²E − r rᵀ) = 2·[[5−1, −2, 0], [−2, 5−4, 0], [0, 0, 5]] = [[8, −4, 0], [−4, 2, 0], [0, 0, 10]].
+        let pa = parallel_axis(&Matrix3::zeros(), 2.0, &Vector3::new(1.0, 2.0, 0.0));
+        let hand = Matrix3::new(8.0, -4.0, 0.0, -4.0, 2.0, 0.0, 0.0, 0.0, 10.0);
+        assert!(close(&pa, &hand));
+    }
+
+    #[test]
+    fn combine_two_point_masses_by_hand() {
+        // 1 kg at x = 0 and 3 kg at x = 4: COM at x = 3; yaw inertia about it
+        // 1·3² + 3·1² = 12, same about y; none about x.
+        let a = MassProps { mass: 1.0, com: Vector3::zeros(), inertia: Matrix3::zeros() };
+        let b = MassProps { mass: 3.0, com: Vector3::new(4.0, 0.0, 0.0), inertia: Matrix3::zeros() };
+        let c = MassProps::combine(&[a, b]);
+        assert_eq!(c.mass, 4.0);
+        assert!((c.com - Vector3::new(3.0, 0.0, 0.0)).norm() < 1e-12);
+        assert!(close(&c.inertia, &Matrix3::from_diagonal(&Vector3::new(0.0, 12.0, 12.0))));
+        // Massless parts change nothing; all-massless gives zero.
+        let z = MassProps::zero();
+        assert_eq!(MassProps::combine(&[a, b, z]), c);
+        assert_eq!(MassProps::combine(&[z]), z);
+    }
+}

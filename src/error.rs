@@ -1,0 +1,31 @@
+//! The facade's error type: everything a command can fail with, by kind.
+
+use thiserror::Error;
+
+/// An error of a `pfaff` command or facade function.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A model error (invalid parameter, rank-deficient basis…).
+    #[error(transparent)]
+    Model(#[from] pfaff_model::ModelError),
+    /// A control error (singular D, invalid gains, non-finite state…).
+    #[error(transparent)]
+    Control(#[from] pfaff_control::ControlError),
+    /// A malformed command-line value.
+    #[error("invalid {what}: {reason}")]
+    InvalidArgument {
+        /// Which argument.
+        what: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+}

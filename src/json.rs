@@ -1,0 +1,13 @@
+//! Matrices and vectors as JSON: arrays of rows, full-precision floats.
+
+use nalgebra::{SMatrix, SVector};
+
+/// A matrix as an array of rows.
+pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+    (0..R).map(|i| (0..C).map(|j| m[(i, j)]).collect()).collect()
+}
+
+/// A vector as an array.
+pub fn vector<const R: usize>(v: &SVector<f64, R>) -> Vec<f64> {
+    v.iter().copied().collect()
+}

@@ -1,0 +1,28 @@
+//! Shared test helpers: the spec's reference file and tolerance checks.
+#![allow(dead_code, reason = "each test binary uses a subset")]
+
+use serde_json::Value;
+
+/// The spec's `wmr_reference.json` (a verbatim copy of ../shared/spec/wmr_reference.json).
+pub(crate) fn reference() -> Value {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/wmr_reference.json");
+    serde_json::from_str(&std::fs::read_to_string(path).expect("reference file")).expect("json")
+}
+
+/// All numbers of a JSON value, flattened row-major.
+pub(crate) fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Number(n) => vec![n.as_f64().unwrap()],
+        Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        other => panic!("not numeric: {other}"),
+    }
+}
+
+/// `|a − b| ≤ rel · |b| + abs` entry by entry, with a message naming the key.
+pub(crate) fn assert_close(key: &str, got: &[f64], want: &[f64], rel: f64, abs: f64) {
+    assert_eq!(got.len(), want.len(), "{key}: length {} vs {}", got.len(), want.len());
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        let tol = rel * w.abs() + abs;
+        assert!((g - w).abs() <= tol, "{key}[{i}]: got {g:e}, want {w:e}, |diff| {:e} > {tol:e}", (g - w).abs());
+    }
+}
