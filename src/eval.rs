@@ -85,3 +85,102 @@ pub fn model_report(
         det_D_hat: lie_hat.decoupling.determinant(),
     })
 }
+
+/// The control quantities of issue 3 at time `t` against a reference, gains of spec S-6.
+#[derive(Debug, Clone, Serialize)]
+#[expect(non_snake_case, reason = "keys are the reference file's symbols")]
+pub struct ControlReport {
+    /// `e = y − y_r`.
+    pub e: Vec<f64>,
+    /// `ė = ẏ − ẏ_r`.
+    pub e_dot: Vec<f64>,
+    /// `η` (eq. 20).
+    pub eta: Vec<f64>,
+    /// `ε = ė + α e` (eq. 22).
+    pub eps: Vec<f64>,
+    /// `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eq. 14).
+    pub ua_cmd: Vec<f64>,
+    /// `clip(u_cmd, ±24)`.
+    pub ua_sat: Vec<f64>,
+    /// `W(x, u_sat)` (eq. 19).
+    pub W_at_ua_sat: Vec<Vec<f64>>,
+    /// `W(x, u_cmd)`.
+    pub W_at_ua_cmd: Vec<Vec<f64>>,
+    /// `θ̂̇` with `σ = 0`.
+    pub theta_hat_dot_sigma0: Vec<f64>,
+    /// `θ̂̇` with `σ = 0.1`.
+    pub theta_hat_dot_sigma: Vec<f64>,
+    /// `u_cmd` with `θ̂ = θ`.
+    pub ua_cmd_with_exact_theta: Vec<f64>,
+    /// `u_cmd` of the P5 variant (`θ̂₁…θ̂₅`, `θ₆` known).
+    pub ua_cmd_variant_P5_theta6_known: Vec<f64>,
+}
+
+/// Evaluates the control quantities (eqs. 13–22) at `x`, time `t`, estimate `theta_hat`.
+///
+/// Everything goes through the generic machinery: `D̂`, `L_f²ĥ` from the Lie-derivative
+/// engine on the θ-parametrized model, `W` from the AD regressor.
+pub fn control_report<R: pfaff_control::Reference<2>>(
+    wmr: &Wmr,
+    output: &LookAhead,
+    x: &Vector5<f64>,
+    theta_hat: &Vector6<f64>,
+    t: f64,
+    reference: &R,
+) -> Result<ControlReport, crate::Error> {
+    use pfaff_control::{AdRegressor, AdaptationError, AdaptiveController};
+    use pfaff_model::Regressor;
+    use pfaff_robots::wmr::WmrThetaP5;
+    if !t.is_finite() {
+        return Err(crate::Error::InvalidArgument { what: "t".into(), reason: format!("{t} is not finite") });
+    }
+    let p = wmr.params();
+    let model = WmrTheta::new(p);
+    let reg = AdRegressor::<_, _, 3>::new(&model, output);
+    let make = |sigma: f64, th: Vector6<f64>| {
+        let cfg = crate::paper::controller_config(sigma, AdaptationError::Paper, false)?;
+        AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, output, reg, cfg, th)
+    };
+    let s0 = make(0.0, *theta_hat)?.evaluate(t, x, reference)?;
+    let s1 = make(crate::paper::SIGMA, *theta_hat)?.evaluate(t, x, reference)?;
+    let exact = make(0.0, p.theta())?.evaluate(t, x, reference)?;
+    let p5 = WmrThetaP5::new(p);
+    let reg5 = pfaff_robots::wmr::WmrRegressorP5::new(p, output);
+    let cfg5 = pfaff_control::ControllerConfig {
+        law: pfaff_control::AdaptiveLaw::diagonal(
+            SVector::<f64, 5>::from_column_slice(&crate::paper::GAMMA_DIAG[..5]),
+            pfaff_control::Modification::None,
+        )?,
+        gains: pfaff_control::TrackingGains::paper(),
+        u_max: Some(Vector2::repeat(crate::paper::U_MAX)),
+        error: AdaptationError::Paper,
+        max_condition: crate::paper::MAX_CONDITION,
+    };
+    let th5 = theta_hat.fixed_rows::<5>(0).into_owned();
+    let s5 = AdaptiveController::<_, _, _, 3, 2, 5, 5>::new(&p5, output, reg5, cfg5, th5)?.evaluate(t, x, reference)?;
+    Ok(ControlReport {
+        e: vector(&s0.e),
+        e_dot: vector(&s0.e_dot),
+        eta: vector(&s0.eta),
+        eps: vector(&s0.eps),
+        ua_cmd: vector(&s0.ua_cmd),
+        ua_sat: vector(&s0.ua_sat),
+        W_at_ua_sat: rows(&s0.w),
+        W_at_ua_cmd: rows(&reg.regressor(x, &s0.ua_cmd)),
+        theta_hat_dot_sigma0: vector(&s0.theta_hat_dot),
+        theta_hat_dot_sigma: vector(&s1.theta_hat_dot),
+        ua_cmd_with_exact_theta: vector(&exact.ua_cmd),
+        ua_cmd_variant_P5_theta6_known: vector(&s5.ua_cmd),
+    })
+}
+
+/// The whole `pfaff eval` object: [`ModelReport`] and [`ControlReport`] keys side by side.
+#[derive(Debug, Clone, Serialize)]
+pub struct EvalReport {
+    /// Model and Lie-derivative keys.
+    #[serde(flatten)]
+    pub model: ModelReport,
+    /// Control keys.
+    #[serde(flatten)]
+    pub control: ControlReport,
+}

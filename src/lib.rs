@@ -14,5 +14,6 @@ pub use pfaff_robots as robots;
 mod error;
 pub mod eval;
 pub mod json;
+pub mod paper;
 
 pub use error::Error;

@@ -7,16 +7,36 @@
 //!   `ẋ = f(x) + g(x) u` (eqs. 5–8), `Ṡ` by AD;
 //! * [`lie_derivatives`]: `L_f h`, `L_f²h` and the decoupling matrix `D = L_g L_f h`
 //!   (eqs. 11–12) for any control-affine system, in one outer AD pass; [`relative_degree`],
-//!   [`decoupling_diagnostic`], [`invert_decoupling`].
+//!   [`decoupling_diagnostic`], [`invert_decoupling`];
+//! * [`AdaptiveController`]: `u_a = D̂⁻¹(η − L_f²ĥ)` (eqs. 13–14, 20) with the adaptive law
+//!   [`AdaptiveLaw`] (eq. 13 and robust modifications), gains validated by the SPR condition
+//!   of eq. (23) ([`TrackingGains`]), KYP matrices (eq. 24);
+//! * [`AdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19), [`check_regressor`],
+//!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected).
 
+mod adapt;
+mod bound;
+mod controller;
 mod error;
+mod gains;
 mod lie;
 mod mechanical;
+mod reference;
+mod regressor;
 pub mod seeds;
 
+pub use adapt::{AdaptiveLaw, BoxProjection, Modification};
+pub use bound::{UltimateBound, ultimate_bound};
+pub use controller::{AdaptationError, AdaptiveController, ControlStep, ControllerConfig, certainty_equivalence};
 pub use error::ControlError;
+pub use gains::{Kyp, TrackingGains, solve_lyapunov};
 pub use lie::{
     DecouplingDiagnostic, LieDerivatives, check_finite, decoupling_diagnostic, invert_decoupling,
     lie_derivatives, lie_derivatives_unchecked, lie_f_h_generic, lie_g_h, relative_degree,
 };
 pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
+pub use reference::{Circle, FromFn, Lissajous, Reference, ReferenceSample, StraightLine};
+pub use regressor::{
+    AdRegressor, RegressorSample, acceleration_jacobian, check_affine_in_theta, check_regressor,
+    output_velocity_jacobian,
+};

@@ -25,6 +25,7 @@ pub mod linalg;
 mod null_space;
 mod parameterized;
 pub mod reduction;
+mod regressor;
 mod scalar;
 mod system;
 
@@ -35,6 +36,7 @@ pub use error::ModelError;
 pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel};
 pub use reduction::{ReducedMatrices, reduce};
+pub use regressor::Regressor;
 pub use scalar::{DualNum, DualStruct, Scalar, c, lift, lift_vec, real_part};
 pub use system::{Disturbance, NoDisturbance, PfaffianSystem};
 

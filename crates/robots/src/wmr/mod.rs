@@ -3,8 +3,10 @@
 pub mod closed_form;
 mod model;
 mod params;
+mod regressor;
 mod theta;
 
 pub use model::{LookAhead, Wmr};
 pub use params::{WheelSpin, WmrParams};
+pub use regressor::{WmrRegressor, WmrRegressorP5};
 pub use theta::{WmrTheta, WmrThetaP5};

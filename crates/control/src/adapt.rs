@@ -1,0 +1,227 @@
+//! Adaptive laws: eq. (13) `θ̂̇ = Γ Wᵀ E₁ − Γ Σ θ̂` and its robust modifications (spec S-7).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::ControlError;
+
+/// The robust modification term of the adaptive law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Modification<const P: usize> {
+    /// `σ = 0`: the unmodified gradient law (the comparison law of the paper's ref. [11]).
+    None,
+    /// σ-modification (eq. 13): `− Γ Σ θ̂`, `Σ = diag(σ)`; the paper uses `Σ = σ I`.
+    Sigma(SVector<f64, P>),
+    /// Leakage towards a prior `θ₀`: `− Γ Σ (θ̂ − θ₀)` (spec S-7.3).
+    LeakageToPrior {
+        /// `diag(Σ)`.
+        sigma: SVector<f64, P>,
+        /// The prior `θ₀`.
+        prior: SVector<f64, P>,
+    },
+    /// Switching σ (Ioannou): `− σ_s Γ θ̂` with `σ_s = 0` for `‖θ̂‖ ≤ M₀`,
+    /// `σ₀ (‖θ̂‖/M₀ − 1)` for `M₀ < ‖θ̂‖ ≤ 2M₀`, `σ₀` beyond.
+    SwitchingSigma {
+        /// `σ₀ > 0`.
+        sigma0: f64,
+        /// `M₀ > 0`, a bound expected to exceed `‖θ‖`.
+        threshold: f64,
+    },
+    /// e₁-modification (Narendra–Annaswamy): `− ν ‖E₁‖ Γ θ̂`.
+    E1 {
+        /// `ν > 0`.
+        nu: f64,
+    },
+}
+
+impl<const P: usize> Modification<P> {
+    /// σ-modification with `Σ = σ I` (the paper's eq. 13).
+    pub fn sigma(sigma: f64) -> Self {
+        Self::Sigma(SVector::repeat(sigma))
+    }
+
+    /// The leakage vector `ℓ` such that `θ̂̇ = Γ (Wᵀ E₁ − ℓ)`.
+    #[inline(always)]
+    fn leakage<const NY: usize>(&self, theta_hat: &SVector<f64, P>, eps: &SVector<f64, NY>) -> SVector<f64, P> {
+        match self {
+            Self::None => SVector::zeros(),
+            Self::Sigma(s) => s.component_mul(theta_hat),
+            Self::LeakageToPrior { sigma, prior } => sigma.component_mul(&(theta_hat - prior)),
+            Self::SwitchingSigma { sigma0, threshold } => {
+                let n = theta_hat.norm();
+                let s = if n <= *threshold {
+                    0.0
+                } else if n <= 2.0 * threshold {
+                    sigma0 * (n / threshold - 1.0)
+                } else {
+                    *sigma0
+                };
+                theta_hat * s
+            }
+            Self::E1 { nu } => theta_hat * (nu * eps.norm()),
+        }
+    }
+
+    fn validate(&self) -> Result<(), ControlError> {
+        let bad = |name: &str, reason: &str| Err(ControlError::InvalidGain { name: name.into(), reason: reason.into() });
+        let nonneg = |v: &SVector<f64, P>| v.iter().all(|s| s.is_finite() && *s >= 0.0);
+        match self {
+            Self::None => Ok(()),
+            Self::Sigma(s) if !nonneg(s) => bad("sigma", "every entry must be finite and >= 0"),
+            Self::LeakageToPrior { sigma, prior } if !nonneg(sigma) || !prior.iter().all(|p| p.is_finite()) => {
+                bad("sigma/prior", "sigma must be finite and >= 0, the prior finite")
+            }
+            Self::SwitchingSigma { sigma0, threshold } if !(*sigma0 > 0.0 && sigma0.is_finite()) || !(*threshold > 0.0 && threshold.is_finite()) => {
+                bad("switching sigma", "sigma0 and the threshold M0 must be finite and > 0")
+            }
+            Self::E1 { nu } if !(*nu > 0.0 && nu.is_finite()) => bad("nu", "must be finite and > 0"),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Box bounds on `θ̂`, applied after every update (spec S-7.1: keeps `θ̂₁`, `θ̂₃` away from
+/// zero so that `D̂` stays invertible). Use `±∞` for unbounded entries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxProjection<const P: usize> {
+    lower: SVector<f64, P>,
+    upper: SVector<f64, P>,
+}
+
+impl<const P: usize> BoxProjection<P> {
+    /// Bounds `lower ≤ θ̂ ≤ upper`; `lower_i ≤ upper_i`, no NaN.
+    pub fn new(lower: SVector<f64, P>, upper: SVector<f64, P>) -> Result<Self, ControlError> {
+        for i in 0..P {
+            if lower[i].is_nan() || upper[i].is_nan() || lower[i] > upper[i] {
+                return Err(ControlError::InvalidGain {
+                    name: format!("projection[{i}]"),
+                    reason: format!("need lower <= upper, got [{}, {}]", lower[i], upper[i]),
+                });
+            }
+        }
+        Ok(Self { lower, upper })
+    }
+
+    /// Only lower bounds (floors) on the listed entries, e.g. `[(0, 0.01), (2, 0.01)]`.
+    pub fn floors(floors: &[(usize, f64)]) -> Result<Self, ControlError> {
+        let mut lower = SVector::repeat(f64::NEG_INFINITY);
+        for &(i, f) in floors {
+            if i >= P {
+                return Err(ControlError::InvalidGain { name: format!("projection[{i}]"), reason: format!("index out of range (P = {P})") });
+            }
+            lower[i] = f;
+        }
+        Self::new(lower, SVector::repeat(f64::INFINITY))
+    }
+
+    /// Clamps `θ̂` into the box.
+    #[inline(always)]
+    pub fn apply(&self, theta_hat: &SVector<f64, P>) -> SVector<f64, P> {
+        theta_hat.zip_zip_map(&self.lower, &self.upper, |t, lo, hi| t.max(lo).min(hi))
+    }
+
+    /// The lower bounds.
+    pub fn lower(&self) -> &SVector<f64, P> {
+        &self.lower
+    }
+}
+
+/// The adaptive law `θ̂̇ = Γ (Wᵀ E₁ − ℓ(θ̂, E₁))` (eq. 13 with a [`Modification`]), optional
+/// dead-zone, normalization and projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveLaw<const P: usize> {
+    gamma: SMatrix<f64, P, P>,
+    modification: Modification<P>,
+    projection: Option<BoxProjection<P>>,
+    dead_zone: Option<f64>,
+    normalization: Option<f64>,
+}
+
+impl<const P: usize> AdaptiveLaw<P> {
+    /// A law with adaptation gain `Γ` (symmetric positive definite, else
+    /// [`ControlError::InvalidGain`]) and the given modification.
+    pub fn new(gamma: SMatrix<f64, P, P>, modification: Modification<P>) -> Result<Self, ControlError> {
+        if gamma.iter().any(|g| !g.is_finite()) {
+            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "has a non-finite entry".into() });
+        }
+        if (gamma - gamma.transpose()).amax() > 1e-12 * gamma.amax() {
+            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "must be symmetric".into() });
+        }
+        if gamma.cholesky().is_none() {
+            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "must be positive definite".into() });
+        }
+        modification.validate()?;
+        Ok(Self { gamma, modification, projection: None, dead_zone: None, normalization: None })
+    }
+
+    /// `Γ = diag(gamma)`.
+    pub fn diagonal(gamma: SVector<f64, P>, modification: Modification<P>) -> Result<Self, ControlError> {
+        Self::new(SMatrix::from_diagonal(&gamma), modification)
+    }
+
+    /// Adds box projection after every update.
+    pub fn with_projection(mut self, projection: BoxProjection<P>) -> Self {
+        self.projection = Some(projection);
+        self
+    }
+
+    /// Adds a dead-zone: no adaptation while `‖E₁‖ ≤ eps0` (`eps0 ≥ 0`).
+    pub fn with_dead_zone(mut self, eps0: f64) -> Result<Self, ControlError> {
+        if !(eps0.is_finite() && eps0 >= 0.0) {
+            return Err(ControlError::InvalidGain { name: "dead_zone".into(), reason: format!("{eps0} must be finite and >= 0") });
+        }
+        self.dead_zone = Some(eps0);
+        Ok(self)
+    }
+
+    /// Normalizes the gradient term: `Γ Wᵀ E₁ / (1 + ν ‖W‖²_F)` (`ν > 0`).
+    pub fn with_normalization(mut self, nu: f64) -> Result<Self, ControlError> {
+        if !(nu.is_finite() && nu > 0.0) {
+            return Err(ControlError::InvalidGain { name: "normalization".into(), reason: format!("{nu} must be finite and > 0") });
+        }
+        self.normalization = Some(nu);
+        Ok(self)
+    }
+
+    /// `Γ`.
+    pub fn gamma(&self) -> &SMatrix<f64, P, P> {
+        &self.gamma
+    }
+    /// The modification.
+    pub fn modification(&self) -> &Modification<P> {
+        &self.modification
+    }
+    /// The projection, if any.
+    pub fn projection(&self) -> Option<&BoxProjection<P>> {
+        self.projection.as_ref()
+    }
+
+    /// `θ̂̇` (eq. 13): `Γ (Wᵀ E₁ − ℓ)`, or 0 inside the dead-zone.
+    #[inline(always)]
+    pub fn rate<const NY: usize>(
+        &self,
+        w: &SMatrix<f64, NY, P>,
+        eps: &SVector<f64, NY>,
+        theta_hat: &SVector<f64, P>,
+    ) -> SVector<f64, P> {
+        if let Some(eps0) = self.dead_zone
+            && eps.norm() <= eps0
+        {
+            return SVector::zeros();
+        }
+        let mut grad = w.transpose() * eps;
+        if let Some(nu) = self.normalization {
+            grad /= 1.0 + nu * w.norm_squared();
+        }
+        self.gamma * (grad - self.modification.leakage(theta_hat, eps))
+    }
+
+    /// One explicit-Euler update `θ̂ + dt θ̂̇`, then the projection (spec S-6 step 5).
+    #[inline(always)]
+    pub fn update(&self, theta_hat: &SVector<f64, P>, rate: &SVector<f64, P>, dt: f64) -> SVector<f64, P> {
+        let next = theta_hat + rate * dt;
+        match &self.projection {
+            Some(p) => p.apply(&next),
+            None => next,
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The robust adaptive feedback-linearizing tracking controller, eqs. (13)–(22), with the
+//! per-step algorithm of spec S-6 and the safeguards of spec S-7.
+
+use nalgebra::{Const, SMatrix, SVector};
+use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor};
+
+use crate::seeds::InputCount;
+use crate::{
+    AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains, check_finite,
+    invert_decoupling, lie_derivatives_unchecked,
+};
+
+/// Which error drives the adaptive law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AdaptationError {
+    /// `ε = ė + α e` (eq. 22), as printed.
+    Paper,
+    /// `ε = (ė − ζ̇) + α (e − ζ)` with `ζ̈ + β₁ ζ̇ + β₂ ζ = D̂ (u_sat − u_cmd)` (spec S-7.2): the
+    /// saturation mismatch is filtered out of the error the gradient law sees.
+    #[default]
+    SaturationAware,
+}
+
+/// Controller settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerConfig<const K: usize, const P: usize> {
+    /// `β₁`, `β₂`, `α`.
+    pub gains: TrackingGains<K>,
+    /// The adaptive law.
+    pub law: AdaptiveLaw<P>,
+    /// Component-wise input limits `|u_a,i| ≤ u_max,i` (`None`: no saturation).
+    pub u_max: Option<SVector<f64, K>>,
+    /// The adaptation error.
+    pub error: AdaptationError,
+    /// Largest accepted Frobenius condition estimate of `D̂` before
+    /// [`ControlError::SingularDecoupling`].
+    pub max_condition: f64,
+}
+
+impl<const K: usize, const P: usize> ControllerConfig<K, P> {
+    /// Validates `u_max` (finite, > 0) and `max_condition` (> 1).
+    pub fn validate(&self) -> Result<(), ControlError> {
+        if let Some(u) = &self.u_max
+            && let Some((i, v)) = u.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0))
+        {
+            return Err(ControlError::InvalidGain { name: format!("u_max[{i}]"), reason: format!("{v} must be finite and > 0") });
+        }
+        if !(self.max_condition > 1.0) {
+            return Err(ControlError::InvalidGain { name: "max_condition".into(), reason: format!("{} must be > 1", self.max_condition) });
+        }
+        Ok(())
+    }
+}
+
+/// Everything one control step computed (spec S-6 steps 2–5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlStep<const K: usize, const P: usize> {
+    /// The reference at this step.
+    pub reference: ReferenceSample<K>,
+    /// `h`, `ẏ = L_f h`, `L_f²ĥ`, `D̂` at the measured state and `θ̂` (eq. 15).
+    pub lie_hat: LieDerivatives<K, K>,
+    /// `e = y − y_r`.
+    pub e: SVector<f64, K>,
+    /// `ė = ẏ − ẏ_r`.
+    pub e_dot: SVector<f64, K>,
+    /// `η` (eq. 20).
+    pub eta: SVector<f64, K>,
+    /// `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eq. 14).
+    pub ua_cmd: SVector<f64, K>,
+    /// The applied input, `clip(u_cmd, ±u_max)`.
+    pub ua_sat: SVector<f64, K>,
+    /// `W(x, u_sat)` (eq. 19).
+    pub w: SMatrix<f64, K, P>,
+    /// The error fed to the adaptive law (eq. 22, or spec S-7.2).
+    pub eps: SVector<f64, K>,
+    /// `θ̂̇` (eq. 13).
+    pub theta_hat_dot: SVector<f64, P>,
+}
+
+/// The certainty-equivalence part (eqs. 14, 20): `e`, `ė`, `η`, `u_cmd` from the Lie
+/// derivatives at `θ̂` and the reference.
+#[inline(always)]
+pub fn certainty_equivalence<const K: usize>(
+    gains: &TrackingGains<K>,
+    lie_hat: &LieDerivatives<K, K>,
+    d_hat_inv: &SMatrix<f64, K, K>,
+    r: &ReferenceSample<K>,
+) -> (SVector<f64, K>, SVector<f64, K>, SVector<f64, K>, SVector<f64, K>) {
+    let e = lie_hat.h - r.y;
+    let e_dot = lie_hat.lie_f_h - r.y_dot;
+    // η = ÿ_r + β₁ (ẏ_r − ẏ) + β₂ (y_r − y)  (eq. 20)
+    let eta = r.y_ddot - gains.beta1().component_mul(&e_dot) - gains.beta2().component_mul(&e);
+    let ua_cmd = d_hat_inv * (eta - lie_hat.lie_f2_h);
+    (e, e_dot, eta, ua_cmd)
+}
+
+/// The adaptive tracking controller of eq. (13) for a [`ParameterizedModel`] with output
+/// `h(q)` and a [`Regressor`], state `x = [q; v]` (`NX = N + K`).
+///
+/// State: `θ̂` and the saturation filter `(ζ, ζ̇)`. [`Self::step`] performs spec S-6 steps 2–5
+/// (measure → control → W at the applied input → error → `θ̂` update and projection) and
+/// allocates nothing.
+#[derive(Debug, Clone)]
+pub struct AdaptiveController<'a, Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize> {
+    model: &'a Mdl,
+    output: &'a H,
+    regressor: Reg,
+    config: ControllerConfig<K, P>,
+    theta_hat: SVector<f64, P>,
+    zeta: SVector<f64, K>,
+    zeta_dot: SVector<f64, K>,
+}
+
+impl<'a, Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize>
+    AdaptiveController<'a, Mdl, H, Reg, N, K, P, NX>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+    Reg: Regressor<NX, K, K, P>,
+    Const<K>: InputCount,
+{
+    /// A controller starting from `θ̂(0) = theta_hat0` (projected into the box if the law has
+    /// one is *not* done silently: an initial estimate outside the box is an error).
+    pub fn new(
+        model: &'a Mdl,
+        output: &'a H,
+        regressor: Reg,
+        config: ControllerConfig<K, P>,
+        theta_hat0: SVector<f64, P>,
+    ) -> Result<Self, ControlError> {
+        const { assert!(NX == N + K, "state size must be N + K") };
+        config.validate()?;
+        check_finite("theta_hat0", &theta_hat0)?;
+        if let Some(p) = config.law.projection()
+            && p.apply(&theta_hat0) != theta_hat0
+        {
+            return Err(ControlError::InvalidGain {
+                name: "theta_hat0".into(),
+                reason: "the initial estimate lies outside the projection box".into(),
+            });
+        }
+        Ok(Self { model, output, regressor, config, theta_hat: theta_hat0, zeta: SVector::zeros(), zeta_dot: SVector::zeros() })
+    }
+
+    /// `θ̂`.
+    pub fn theta_hat(&self) -> &SVector<f64, P> {
+        &self.theta_hat
+    }
+
+    /// The saturation filter state `(ζ, ζ̇)` (spec S-7.2).
+    pub fn zeta(&self) -> (&SVector<f64, K>, &SVector<f64, K>) {
+        (&self.zeta, &self.zeta_dot)
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &ControllerConfig<K, P> {
+        &self.config
+    }
+
+    /// Evaluates one step at measured state `xm` without changing the controller's state.
+    #[inline]
+    pub fn evaluate<R: Reference<K>>(&self, t: f64, xm: &SVector<f64, NX>, reference: &R) -> Result<ControlStep<K, P>, ControlError> {
+        check_finite("measured state", xm)?;
+        let r = reference.sample(t);
+        let sys = AtTheta::<Mdl, N, P>::new(self.model, self.theta_hat);
+        let lie_hat = lie_derivatives_unchecked(&sys, &OnConfiguration(self.output), xm);
+        let d_hat_inv = invert_decoupling(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
+        let (e, e_dot, eta, ua_cmd) = certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
+        if ua_cmd.iter().any(|u| !u.is_finite()) {
+            return Err(ControlError::NonFinite { what: "ua_cmd" });
+        }
+        let ua_sat = match &self.config.u_max {
+            Some(u) => ua_cmd.zip_map(u, |c, m| c.clamp(-m, m)),
+            None => ua_cmd,
+        };
+        let w = self.regressor.regressor(xm, &ua_sat);
+        let alpha = self.config.gains.alpha();
+        let eps = match self.config.error {
+            AdaptationError::Paper => e_dot + alpha.component_mul(&e),
+            AdaptationError::SaturationAware => (e_dot - self.zeta_dot) + alpha.component_mul(&(e - self.zeta)),
+        };
+        let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
+        Ok(ControlStep { reference: r, lie_hat, e, e_dot, eta, ua_cmd, ua_sat, w, eps, theta_hat_dot })
+    }
+
+    /// One controller period of length `dt`: [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
+    /// projection, and (sat-aware) one Euler step of the `ζ` filter. The returned `ua_sat` is
+    /// to be held over the period (zero-order hold).
+    #[inline]
+    pub fn step<R: Reference<K>>(&mut self, t: f64, xm: &SVector<f64, NX>, reference: &R, dt: f64) -> Result<ControlStep<K, P>, ControlError> {
+        let s = self.evaluate(t, xm, reference)?;
+        self.theta_hat = self.config.law.update(&self.theta_hat, &s.theta_hat_dot, dt);
+        if self.config.error == AdaptationError::SaturationAware {
+            let g = &self.config.gains;
+            let zeta_ddot = s.lie_hat.decoupling * (s.ua_sat - s.ua_cmd)
+                - g.beta1().component_mul(&self.zeta_dot)
+                - g.beta2().component_mul(&self.zeta);
+            self.zeta += self.zeta_dot * dt;
+            self.zeta_dot += zeta_ddot * dt;
+        }
+        Ok(s)
+    }
+}

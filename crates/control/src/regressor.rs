@@ -1,0 +1,162 @@
+//! Regressors by AD (`W = J S Y`, `Y = ∂v̇/∂θ`, eq. 19) and checkers for models and
+//! user-supplied regressors.
+
+use nalgebra::{Const, SMatrix, SVector};
+use num_dual::DualSVec64;
+use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state};
+
+use crate::seeds::{Directions, InputCount, column};
+use crate::{ControlError, lie_derivatives};
+
+/// `W(x, u_a) = J S Y` with `Y = ∂v̇/∂θ` (eq. 19, spec S-3 recipe), both by forward-mode AD,
+/// from a [`ParameterizedModel`] and an output `h(q)`. Exact when `v̇` is affine in `θ`
+/// (check with [`check_affine_in_theta`]).
+#[derive(Debug, Clone, Copy)]
+pub struct AdRegressor<'a, Mdl, H, const N: usize> {
+    /// The model.
+    pub model: &'a Mdl,
+    /// The output map.
+    pub output: &'a H,
+}
+
+impl<'a, Mdl, H, const N: usize> AdRegressor<'a, Mdl, H, N> {
+    /// The AD regressor of `model` with output `output`.
+    pub fn new(model: &'a Mdl, output: &'a H) -> Self {
+        Self { model, output }
+    }
+}
+
+/// `Y = ∂v̇/∂θ` (`K × P`) at `(q, v, u_a)`: one pass with `θ` seeded along the unit directions.
+#[inline(always)]
+pub fn acceleration_jacobian<Mdl, const N: usize, const K: usize, const P: usize>(
+    model: &Mdl,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, K>,
+    ua: &SVector<f64, K>,
+    theta: &SVector<f64, P>,
+) -> (SVector<f64, K>, SMatrix<f64, K, P>)
+where
+    Mdl: ParameterizedModel<N, K, P>,
+{
+    type D<const P: usize> = DualSVec64<P>;
+    let th = SVector::<D<P>, P>::from_fn(|i, _| D::<P>::seeded(theta[i], |k| if k == i { 1.0 } else { 0.0 }));
+    let qd = q.map(D::<P>::from);
+    let vd = v.map(D::<P>::from);
+    let ud = ua.map(D::<P>::from);
+    let vdot = model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
+    let mut y = SMatrix::<f64, K, P>::zeros();
+    for p in 0..P {
+        y.set_column(p, &column(&vdot, p));
+    }
+    (vdot.map(|d| d.real()), y)
+}
+
+/// `J S` (`NY × K`) at `q`: `h` seeded along the columns of `S(q)`.
+#[inline(always)]
+pub fn output_velocity_jacobian<Mdl, H, const N: usize, const K: usize, const P: usize, const NY: usize>(
+    model: &Mdl,
+    output: &H,
+    q: &SVector<f64, N>,
+) -> SMatrix<f64, NY, K>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, NY>,
+{
+    let s = model.kinematics(q);
+    let qs = SVector::<DualSVec64<K>, N>::from_fn(|i, _| DualSVec64::<K>::seeded(q[i], |k| s[(i, k)]));
+    let h = output.output(&qs);
+    let mut js = SMatrix::<f64, NY, K>::zeros();
+    for k in 0..K {
+        js.set_column(k, &column(&h, k));
+    }
+    js
+}
+
+impl<Mdl, H, const N: usize, const K: usize, const P: usize, const NX: usize> Regressor<NX, K, K, P>
+    for AdRegressor<'_, Mdl, H, N>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+{
+    #[inline(always)]
+    fn regressor(&self, x: &SVector<f64, NX>, ua: &SVector<f64, K>) -> SMatrix<f64, K, P> {
+        let (q, v) = split_state::<f64, N, K, NX>(x);
+        // Y does not depend on θ for an affine model; evaluate at θ = 0.
+        let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
+        output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q) * y
+    }
+}
+
+/// One random test point for the checkers: state, input, true and estimated `θ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegressorSample<const NX: usize, const K: usize, const P: usize> {
+    /// `x = [q; v]`.
+    pub x: SVector<f64, NX>,
+    /// `u_a`.
+    pub ua: SVector<f64, K>,
+    /// `θ`.
+    pub theta: SVector<f64, P>,
+    /// `θ̂`.
+    pub theta_hat: SVector<f64, P>,
+}
+
+/// Checks on each sample that `v̇(q, v, u_a; θ)` is affine in `θ`: `∂v̇/∂θ` is the same at `θ`
+/// and `θ̂`, and `v̇(θ) − v̇(θ̂) = Y (θ − θ̂)`. Returns [`ControlError::RegressorCheck`] naming the
+/// first failing sample; `tol` is relative to the size of `v̇`.
+pub fn check_affine_in_theta<Mdl, const N: usize, const K: usize, const P: usize, const NX: usize>(
+    model: &Mdl,
+    samples: &[RegressorSample<NX, K, P>],
+    tol: f64,
+) -> Result<(), ControlError>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+{
+    for (i, s) in samples.iter().enumerate() {
+        let (q, v) = split_state::<f64, N, K, NX>(&s.x);
+        let (a1, y1) = acceleration_jacobian(model, &q, &v, &s.ua, &s.theta);
+        let (a2, y2) = acceleration_jacobian(model, &q, &v, &s.ua, &s.theta_hat);
+        let scale = 1.0 + a1.amax().max(a2.amax()) + y1.amax();
+        let jac = (y1 - y2).amax();
+        if !(jac <= tol * scale) {
+            return Err(ControlError::RegressorCheck { sample: i, reason: "dv/dtheta differs between theta and theta_hat: the model is not affine in theta".into(), residual: jac });
+        }
+        let lin = (a1 - a2 - y1 * (s.theta - s.theta_hat)).amax();
+        if !(lin <= tol * scale) {
+            return Err(ControlError::RegressorCheck { sample: i, reason: "vdot(theta) - vdot(theta_hat) != Y (theta - theta_hat)".into(), residual: lin });
+        }
+    }
+    Ok(())
+}
+
+/// Checks a regressor against eq. (19) on each sample:
+/// `(L_f²h(θ) − L_f²h(θ̂)) + (D(θ) − D(θ̂)) u_a = W(x, u_a) (θ − θ̂)`, with both sides from the
+/// Lie-derivative engine on the model at `θ` and at `θ̂`. [`ControlError::RegressorCheck`]
+/// names the first failing sample; `tol` is relative to the size of the terms.
+pub fn check_regressor<Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize>(
+    model: &Mdl,
+    output: &H,
+    regressor: &Reg,
+    samples: &[RegressorSample<NX, K, P>],
+    tol: f64,
+) -> Result<(), ControlError>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+    Reg: Regressor<NX, K, K, P>,
+    Const<K>: InputCount,
+{
+    let out = OnConfiguration(output);
+    for (i, s) in samples.iter().enumerate() {
+        let at = |th: SVector<f64, P>| lie_derivatives(&AtTheta::<Mdl, N, P>::new(model, th), &out, &s.x);
+        let (l1, l2) = (at(s.theta)?, at(s.theta_hat)?);
+        let lhs = (l1.lie_f2_h - l2.lie_f2_h) + (l1.decoupling - l2.decoupling) * s.ua;
+        let w = regressor.regressor(&s.x, &s.ua);
+        let rhs = w * (s.theta - s.theta_hat);
+        let scale = 1.0 + l1.lie_f2_h.amax() + (l1.decoupling * s.ua).amax() + rhs.amax();
+        let residual = (lhs - rhs).amax();
+        if !(residual <= tol * scale) {
+            return Err(ControlError::RegressorCheck { sample: i, reason: "(Lf2h - Lf2h_hat) + (D - D_hat) ua != W (theta - theta_hat)".into(), residual });
+        }
+    }
+    Ok(())
+}

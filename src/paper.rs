@@ -1,0 +1,52 @@
+//! The spec's settings for the paper's experiment (S-6): gains, `Γ`, `σ`, `θ̂(0)`, safeguards.
+
+use nalgebra::{SVector, Vector2, Vector6};
+use pfaff_control::{
+    AdaptationError, AdaptiveLaw, BoxProjection, ControlError, ControllerConfig, Modification, TrackingGains,
+};
+use pfaff_robots::wmr::WmrParams;
+
+/// `Γ = diag(2e-4, 0.05, 0.01, 0.02, 0.05, 0.05)` (spec S-6).
+pub const GAMMA_DIAG: [f64; 6] = [2e-4, 0.05, 0.01, 0.02, 0.05, 0.05];
+/// `σ = 0.1` of the robust law (spec S-6).
+pub const SIGMA: f64 = 0.1;
+/// `θ̂(0) = factors ∘ θ` (spec S-6, the printed `2 θ₄` read as `2 θ₅`; `θ̂₆(0) = 0.05 θ₆`).
+pub const THETA_HAT0_FACTORS: [f64; 6] = [0.1, 0.05, 0.3, 2.0, 2.0, 0.05];
+/// Input limit `|u_a,i| ≤ 24` V (spec S-6).
+pub const U_MAX: f64 = 24.0;
+/// Projection floors `θ̂₁, θ̂₃ ≥ 0.01` (spec S-7.1).
+pub const THETA_FLOORS: [(usize, f64); 2] = [(0, 0.01), (2, 0.01)];
+/// Largest accepted condition estimate of `D̂`.
+pub const MAX_CONDITION: f64 = 1e12;
+
+/// `θ̂(0)` for a robot (spec S-6).
+pub fn theta_hat0(params: &WmrParams) -> Vector6<f64> {
+    params.theta().component_mul(&Vector6::from(THETA_HAT0_FACTORS))
+}
+
+/// The controller settings of spec S-6 with leakage `sigma` (0: the paper's comparison law),
+/// the adaptation `error` and the projection of S-7.1 on or off.
+pub fn controller_config(
+    sigma: f64,
+    error: AdaptationError,
+    projection: bool,
+) -> Result<ControllerConfig<2, 6>, ControlError> {
+    let modification = if sigma == 0.0 { Modification::None } else { Modification::sigma(sigma) };
+    let mut law = AdaptiveLaw::diagonal(SVector::from(GAMMA_DIAG), modification)?;
+    if projection {
+        law = law.with_projection(BoxProjection::floors(&THETA_FLOORS)?);
+    }
+    Ok(ControllerConfig {
+        gains: TrackingGains::paper(),
+        law,
+        u_max: Some(Vector2::repeat(U_MAX)),
+        error,
+        max_condition: MAX_CONDITION,
+    })
+}
+
+/// The paper-literal configuration: eq. (13) exactly as printed (`ε = ė + α e`, no
+/// projection), with saturation at ±24 V as in the paper's simulation.
+pub fn paper_literal(sigma: f64) -> Result<ControllerConfig<2, 6>, ControlError> {
+    controller_config(sigma, AdaptationError::Paper, false)
+}
