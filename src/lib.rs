@@ -11,9 +11,15 @@ pub use pfaff_control as control;
 pub use pfaff_model as model;
 pub use pfaff_robots as robots;
 
+pub mod cli;
 mod error;
 pub mod eval;
 pub mod json;
 pub mod paper;
 
 pub use error::Error;
+
+/// The paper's WMR with geometry and inertia from a URDF file (motor constants of eq. 52).
+pub fn urdf_robot(path: &std::path::Path) -> Result<pfaff_robots::wmr::Wmr, Error> {
+    Err(Error::InvalidArgument { what: "--urdf".into(), reason: format!("{}: URDF loading is not available yet", path.display()) })
+}

@@ -1,10 +1,9 @@
 //! The robust adaptive feedback-linearizing tracking controller, eqs. (13)–(22), with the
 //! per-step algorithm of spec S-6 and the safeguards of spec S-7.
 
-use nalgebra::{Const, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor};
 
-use crate::seeds::InputCount;
 use crate::{
     AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains, check_finite,
     invert_decoupling, lie_derivatives_unchecked,
@@ -117,7 +116,6 @@ where
     Mdl: ParameterizedModel<N, K, P>,
     H: OutputMap<N, K>,
     Reg: Regressor<NX, K, K, P>,
-    Const<K>: InputCount,
 {
     /// A controller starting from `θ̂(0) = theta_hat0` (projected into the box if the law has
     /// one is *not* done silently: an initial estimate outside the box is an error).

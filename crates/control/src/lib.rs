@@ -6,7 +6,7 @@
 //! * [`Reduced`]: any [`pfaff_model::PfaffianSystem`] with an actuator as the companion form
 //!   `ẋ = f(x) + g(x) u` (eqs. 5–8), `Ṡ` by AD;
 //! * [`lie_derivatives`]: `L_f h`, `L_f²h` and the decoupling matrix `D = L_g L_f h`
-//!   (eqs. 11–12) for any control-affine system, in one outer AD pass; [`relative_degree`],
+//!   (eqs. 11–12) for any control-affine system, by nested forward-mode AD; [`relative_degree`],
 //!   [`decoupling_diagnostic`], [`invert_decoupling`];
 //! * [`AdaptiveController`]: `u_a = D̂⁻¹(η − L_f²ĥ)` (eqs. 13–14, 20) with the adaptive law
 //!   [`AdaptiveLaw`] (eq. 13 and robust modifications), gains validated by the SPR condition
@@ -23,7 +23,6 @@ mod lie;
 mod mechanical;
 mod reference;
 mod regressor;
-pub mod seeds;
 
 pub use adapt::{AdaptiveLaw, BoxProjection, Modification};
 pub use bound::{UltimateBound, ultimate_bound};

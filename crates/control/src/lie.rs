@@ -2,18 +2,17 @@
 //! system `ẋ = f(x) + g(x) u` with output `y = h(x)`.
 //!
 //! `L_f h(x) = Dh(x)·f(x)` is one inner dual pass, written generic over the scalar so it can be
-//! differentiated again. One outer pass of a vector dual seeded with the directions
-//! `[f(x), g₁(x), …, g_NU(x)]` around it gives `L_f h` (real part), `L_f²h` (direction 0) and
-//! the columns of `D = L_g L_f h` (directions 1…NU) at once. This is the correct route past the
-//! "L_f²h seeding trap": seeding a second-order dual along the line `x + t f` would give only
-//! `D²h[f, f]` and miss `Dh·(Df·f)`.
+//! differentiated again. Outer dual passes around it along `f(x)` and along each `g_k(x)` give
+//! `L_f h` (real part), `L_f²h = D(L_f h)·f` and the columns `L_{g_k} L_f h` of `D`. This is the
+//! correct route past the "L_f²h seeding trap": seeding a second-order dual along the line
+//! `x + t f` would give only `D²h[f, f]` and miss `Dh·(Df·f)`, because `f` must be evaluated at
+//! the perturbed point.
 
-use nalgebra::{Const, SMatrix, SVector};
-use num_dual::Dual;
+use nalgebra::{SMatrix, SVector};
+use num_dual::{Dual, Dual64};
 use pfaff_model::{ControlAffine, Output, Scalar};
 
 use crate::ControlError;
-use crate::seeds::{Directions, InputCount, column, reals};
 
 /// `h`, `L_f h`, `L_f²h` and `D` at one state (eqs. 11–12).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,7 +67,6 @@ pub fn lie_derivatives<S, O, const NX: usize, const NU: usize, const NY: usize>(
 where
     S: ControlAffine<NX, NU>,
     O: Output<NX, NY>,
-    Const<NU>: InputCount,
 {
     check_finite("state x", x)?;
     let lie = lie_derivatives_unchecked(sys, out, x);
@@ -79,32 +77,21 @@ where
     Ok(lie)
 }
 
-/// [`lie_derivatives`] without the input and output finiteness checks (the hot path of a
-/// caller that has checked already).
+/// `(h, L_f h)` at `x + ε dir` with `ε` a scalar dual: the derivative parts are
+/// `Dh·dir` and `D(L_f h)·dir`.
 #[inline(always)]
-pub fn lie_derivatives_unchecked<S, O, const NX: usize, const NU: usize, const NY: usize>(
+fn outer_pass<S, O, const NX: usize, const NU: usize, const NY: usize>(
     sys: &S,
     out: &O,
     x: &SVector<f64, NX>,
-) -> LieDerivatives<NY, NU>
+    dir: &SVector<f64, NX>,
+) -> (SVector<Dual64, NY>, SVector<Dual64, NY>)
 where
     S: ControlAffine<NX, NU>,
     O: Output<NX, NY>,
-    Const<NU>: InputCount,
 {
-    type Outer<const NU: usize> = <Const<NU> as InputCount>::OnePass;
-    let f = sys.drift(x);
-    let g = sys.input_fields(x);
-    // x + ε₀ f + Σ_k ε_k g_k
-    let xs = SVector::<Outer<NU>, NX>::from_fn(|i, _| {
-        <Outer<NU> as Directions>::seeded(x[i], |k| if k == 0 { f[i] } else { g[(i, k - 1)] })
-    });
-    let (h, lf_h) = lie_f_h_generic::<_, S, O, NX, NU, NY>(sys, out, &xs);
-    let mut decoupling = SMatrix::<f64, NY, NU>::zeros();
-    for k in 0..NU {
-        decoupling.set_column(k, &column(&lf_h, k + 1));
-    }
-    LieDerivatives { h: reals(&h), lie_f_h: reals(&lf_h), lie_f2_h: column(&lf_h, 0), decoupling }
+    let xs = x.zip_map(dir, Dual64::new);
+    lie_f_h_generic::<_, S, O, NX, NU, NY>(sys, out, &xs)
 }
 
 /// `L_g h` (`NY × NU`): zero in every row for relative degree ≥ 2 (eq. 11).
@@ -116,15 +103,12 @@ pub fn lie_g_h<S, O, const NX: usize, const NU: usize, const NY: usize>(
 where
     S: ControlAffine<NX, NU>,
     O: Output<NX, NY>,
-    Const<NU>: InputCount,
 {
-    type Per<const NU: usize> = <Const<NU> as InputCount>::PerInput;
     let g = sys.input_fields(x);
-    let xs = SVector::<Per<NU>, NX>::from_fn(|i, _| <Per<NU> as Directions>::seeded(x[i], |k| g[(i, k)]));
-    let h = out.output(&xs);
     let mut lgh = SMatrix::<f64, NY, NU>::zeros();
     for k in 0..NU {
-        lgh.set_column(k, &column(&h, k));
+        let xs = SVector::<Dual64, NX>::from_fn(|i, _| Dual64::new(x[i], g[(i, k)]));
+        lgh.set_column(k, &out.output(&xs).map(|d| d.eps));
     }
     lgh
 }
@@ -141,7 +125,6 @@ pub fn relative_degree<S, O, const NX: usize, const NU: usize, const NY: usize>(
 where
     S: ControlAffine<NX, NU>,
     O: Output<NX, NY>,
-    Const<NU>: InputCount,
 {
     let lgh = lie_g_h(sys, out, x);
     let lie = lie_derivatives(sys, out, x)?;
@@ -215,4 +198,33 @@ pub fn invert_decoupling<const K: usize>(
         return Err(singular());
     }
     Ok(inv)
+}
+
+/// [`lie_derivatives`] without the finiteness checks (the hot path of a caller that has
+/// checked already).
+///
+/// `NU + 1` scalar outer passes (`Dual64` around the inner `Dual<Dual64>`), one per direction
+/// `f, g₁, …, g_NU`. A single vector-dual pass (`DualSVec64<NU + 1>`) does the same
+/// arithmetic, but num-dual stores its derivative part as an `Option`, and on the WMR that
+/// pass measured ~4× slower than these plain scalar passes, whose identical real-part work
+/// (one `sin_cos`) the optimizer shares.
+#[inline(always)]
+pub fn lie_derivatives_unchecked<S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<f64, NX>,
+) -> LieDerivatives<NY, NU>
+where
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+{
+    let f = sys.drift(x);
+    let g = sys.input_fields(x);
+    let (h, lf_h) = outer_pass(sys, out, x, &f);
+    let mut decoupling = SMatrix::<f64, NY, NU>::zeros();
+    for k in 0..NU {
+        let (_, lk) = outer_pass(sys, out, x, &g.column(k).into_owned());
+        decoupling.set_column(k, &lk.map(|d| d.eps));
+    }
+    LieDerivatives { h: h.map(|d| d.re), lie_f_h: lf_h.map(|d| d.re), lie_f2_h: lf_h.map(|d| d.eps), decoupling }
 }

@@ -1,11 +1,10 @@
-//! Regressors by AD (`W = J S Y`, `Y = ∂v̇/∂θ`, eq. 19) and checkers for models and
+//! Regressors by AD (`W = J S Y`, `Y = ∂v̇/∂θ`, eq. 19; scalar dual passes) and checkers for models and
 //! user-supplied regressors.
 
-use nalgebra::{Const, SMatrix, SVector};
-use num_dual::DualSVec64;
+use nalgebra::{SMatrix, SVector};
+use num_dual::Dual64;
 use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state};
 
-use crate::seeds::{Directions, InputCount, column};
 use crate::{ControlError, lie_derivatives};
 
 /// `W(x, u_a) = J S Y` with `Y = ∂v̇/∂θ` (eq. 19, spec S-3 recipe), both by forward-mode AD,
@@ -38,17 +37,18 @@ pub fn acceleration_jacobian<Mdl, const N: usize, const K: usize, const P: usize
 where
     Mdl: ParameterizedModel<N, K, P>,
 {
-    type D<const P: usize> = DualSVec64<P>;
-    let th = SVector::<D<P>, P>::from_fn(|i, _| D::<P>::seeded(theta[i], |k| if k == i { 1.0 } else { 0.0 }));
-    let qd = q.map(D::<P>::from);
-    let vd = v.map(D::<P>::from);
-    let ud = ua.map(D::<P>::from);
-    let vdot = model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
+    let qd = q.map(Dual64::from);
+    let vd = v.map(Dual64::from);
+    let ud = ua.map(Dual64::from);
     let mut y = SMatrix::<f64, K, P>::zeros();
+    let mut vdot_re = SVector::<f64, K>::zeros();
     for p in 0..P {
-        y.set_column(p, &column(&vdot, p));
+        let th = SVector::<Dual64, P>::from_fn(|i, _| Dual64::new(theta[i], if i == p { 1.0 } else { 0.0 }));
+        let vdot = model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
+        y.set_column(p, &vdot.map(|d| d.eps));
+        vdot_re = vdot.map(|d| d.re);
     }
-    (vdot.map(|d| d.real()), y)
+    (vdot_re, y)
 }
 
 /// `J S` (`NY × K`) at `q`: `h` seeded along the columns of `S(q)`.
@@ -63,11 +63,10 @@ where
     H: OutputMap<N, NY>,
 {
     let s = model.kinematics(q);
-    let qs = SVector::<DualSVec64<K>, N>::from_fn(|i, _| DualSVec64::<K>::seeded(q[i], |k| s[(i, k)]));
-    let h = output.output(&qs);
     let mut js = SMatrix::<f64, NY, K>::zeros();
     for k in 0..K {
-        js.set_column(k, &column(&h, k));
+        let qs = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], s[(i, k)]));
+        js.set_column(k, &output.output(&qs).map(|d| d.eps));
     }
     js
 }
@@ -143,7 +142,6 @@ where
     Mdl: ParameterizedModel<N, K, P>,
     H: OutputMap<N, K>,
     Reg: Regressor<NX, K, K, P>,
-    Const<K>: InputCount,
 {
     let out = OnConfiguration(output);
     for (i, s) in samples.iter().enumerate() {

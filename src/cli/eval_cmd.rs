@@ -1,0 +1,83 @@
+//! `pfaff eval`.
+
+use clap::{Args, ValueEnum};
+use nalgebra::{Vector5, Vector6};
+use pfaff_control::Lissajous;
+use pfaff_robots::wmr::{LookAhead, Wmr};
+
+use crate::Error;
+use crate::cli::parse::parse_vector;
+use crate::eval::{EvalReport, control_report, model_report};
+
+/// Robots `pfaff eval` knows.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum RobotName {
+    /// The paper's differential-drive WMR (eq. 52).
+    PaperWmr,
+}
+
+/// The reference of eq. (51).
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ReferenceName {
+    /// The text's (x_g, y_g, R, ω_r) = (10, 25, 7.5, 0.05).
+    Text,
+    /// The figure-consistent (2.5, 5.5, 2.5, 0.05).
+    Figure,
+}
+
+impl ReferenceName {
+    /// The reference's parameters.
+    pub fn lissajous(self) -> Lissajous {
+        match self {
+            Self::Text => Lissajous::TEXT,
+            Self::Figure => Lissajous::FIGURE,
+        }
+    }
+}
+
+/// Arguments of `pfaff eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The robot.
+    #[arg(long, value_enum, default_value = "paper-wmr")]
+    pub robot: RobotName,
+    /// The state x0,y0,phi,v,omega (m, m, rad, m/s, rad/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub state: String,
+    /// θ̂ (6 entries, P6); default θ̂(0) of spec S-6.
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta_hat: Option<String>,
+    /// Time t (s) at which the reference is evaluated.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub t: f64,
+    /// The reference variant.
+    #[arg(long, value_enum, default_value = "text")]
+    pub reference: ReferenceName,
+    /// Take the robot's geometry and inertia from a URDF file (motor constants k1, k2 of the paper).
+    #[arg(long)]
+    pub urdf: Option<std::path::PathBuf>,
+}
+
+/// Runs `pfaff eval`.
+pub fn run(args: &EvalArgs) -> Result<(), Error> {
+    let x = Vector5::from_vec(parse_vector("--state", &args.state, 5)?);
+    let wmr = match &args.urdf {
+        Some(path) => crate::urdf_robot(path)?,
+        None => match args.robot {
+            RobotName::PaperWmr => Wmr::paper(),
+        },
+    };
+    let theta_hat = match &args.theta_hat {
+        Some(t) => Vector6::from_vec(parse_vector("--theta-hat", t, 6)?),
+        None => crate::paper::theta_hat0(wmr.params()),
+    };
+    let output = LookAhead::PAPER;
+    let report = EvalReport {
+        model: model_report(&wmr, &output, &x, &theta_hat)?,
+        control: control_report(&wmr, &output, &x, &theta_hat, args.t, &args.reference.lissajous())?,
+    };
+    let text = serde_json::to_string_pretty(&report)
+        .map_err(|e| Error::InvalidArgument { what: "report".into(), reason: e.to_string() })?;
+    println!("{text}");
+    Ok(())
+}
