@@ -12,6 +12,15 @@ pub enum Error {
     /// A control error (singular D, invalid gains, non-finite state…).
     #[error(transparent)]
     Control(#[from] pfaff_control::ControlError),
+    /// A scenario file is malformed or out of range.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// A URDF file could not be turned into robot parameters.
+    #[error(transparent)]
+    Urdf(#[from] pfaff_robots::urdf::UrdfError),
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
     /// A malformed command-line value.
     #[error("invalid {what}: {reason}")]
     InvalidArgument {

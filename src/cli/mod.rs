@@ -1,7 +1,11 @@
 //! The `pfaff` command line (clap).
 
 pub mod eval_cmd;
+pub mod paper_cmd;
 pub mod parse;
+pub mod sim_cmd;
+pub mod sweep_cmd;
+pub mod urdf_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -21,11 +25,24 @@ pub enum Command {
     /// Print the model, Lie-derivative and control quantities at one state as JSON
     /// (keys and conventions of the spec's wmr_reference.json).
     Eval(eval_cmd::EvalArgs),
+    /// The paper's experiment: both set-ups × both controllers, CSV/JSON per run, Fig. 2, Fig. 3
+    /// and θ̂(t) as PNG and SVG, and a comparison table.
+    Paper(paper_cmd::PaperArgs),
+    /// One closed-loop run.
+    Simulate(sim_cmd::SimulateArgs),
+    /// Monte Carlo over noise seeds, in parallel.
+    Sweep(sweep_cmd::SweepArgs),
+    /// The WMR parameters extracted from a URDF file.
+    Urdf(urdf_cmd::UrdfArgs),
 }
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), crate::Error> {
     match cli.command {
         Command::Eval(args) => eval_cmd::run(&args),
+        Command::Paper(args) => paper_cmd::run(&args),
+        Command::Simulate(args) => sim_cmd::run(&args),
+        Command::Sweep(args) => sweep_cmd::run(&args),
+        Command::Urdf(args) => urdf_cmd::run(&args),
     }
 }

@@ -3,6 +3,14 @@
 //! Robots for pfaff, each a set of trait impls of `pfaff-model`:
 //!
 //! * [`wmr`]: the differential-drive wheeled mobile robot of Shojaei et al. (ISME2010),
-//!   eqs. (47)–(52), with the look-ahead output and its `θ` parametrizations.
+//!   eqs. (47)–(52), with the look-ahead output and its `θ` parametrizations;
+//! * [`car`]: a front-steered car (kinematic bicycle with dynamics), `q ∈ ℝ⁴`, two
+//!   constraints, and its decoupling matrix's singular set (beyond the paper);
+//! * [`trailers`]: a tractor with `N` on-axle trailers, `q ∈ ℝ^(N+3)`, `N + 1` constraints,
+//!   aliases for `N = 1…10` (beyond the paper);
+//! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file.
 
+pub mod car;
+pub mod trailers;
+pub mod urdf;
 pub mod wmr;

@@ -2,11 +2,9 @@
 //! inertia tensor (spec S-4: the chassis gives `m_C`, `P_C`, `I_C`; each wheel `m_w`, `I_w`,
 //! `I_m`).
 
-use super::UrdfError;
-use super::inertial::{LinkMass, link_mass};
+use super::inertial::LinkMass;
 use super::spatial::{MassProps, Pose};
 use super::tree::Tree;
-use super::xml_scan::XmlFacts;
 
 /// The aggregate of a set of rigidly joined links.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,23 +18,20 @@ pub(crate) struct Body {
 }
 
 /// Aggregates `links` (all in the base's tree) in the frame `frame` (`base ← frame`): each
-/// link's inertial is validated, moved through the composed joint origins and its own
-/// `<inertial><origin>` (tensor `R I Rᵀ`), and the parts are summed with the parallel-axis
-/// theorem about the common centre of mass.
+/// link's validated inertial (`masses`, by link index, in the link frame, already holding its
+/// `<inertial><origin>` rotation `R I Rᵀ`) is moved through the composed joint origins, and
+/// the parts are summed with the parallel-axis theorem about the common centre of mass.
 pub(crate) fn aggregate(
     tree: &Tree<'_>,
     links: Vec<usize>,
     frame: &Pose,
-    facts: &XmlFacts,
-    warnings: &mut Vec<String>,
-) -> Result<Body, UrdfError> {
+    masses: &[LinkMass],
+) -> Body {
     let frame_from_base = frame.inverse();
     let mut parts = Vec::with_capacity(links.len());
     let mut zero_mass = Vec::new();
     for &l in &links {
-        let link = &tree.robot.links[l];
-        let has_inertial = facts.links_with_inertial.contains(&link.name);
-        match link_mass(link, has_inertial, warnings)? {
+        match masses[l] {
             LinkMass::Absent => {}
             LinkMass::ZeroMass => zero_mass.push(l),
             LinkMass::Body(props) => {
@@ -47,5 +42,9 @@ pub(crate) fn aggregate(
         }
     }
     let props = MassProps::combine(&parts);
-    Ok(Body { links, zero_mass, props })
+    Body {
+        links,
+        zero_mass,
+        props,
+    }
 }

@@ -100,7 +100,9 @@ pub enum UrdfError {
         mass: f64,
     },
     /// A link with positive mass has an inertia tensor that is not positive definite.
-    #[error("link '{link}': inertia tensor is not positive definite (smallest eigenvalue {min_eigenvalue:e})")]
+    #[error(
+        "link '{link}': inertia tensor is not positive definite (smallest eigenvalue {min_eigenvalue:e})"
+    )]
     InertiaNotPositiveDefinite {
         /// The link.
         link: String,
@@ -115,7 +117,9 @@ pub enum UrdfError {
     },
     /// Auto-detection needs exactly two continuous joints on the chassis whose child link has
     /// a collision cylinder.
-    #[error("need exactly two wheel joints (continuous, child with a collision cylinder), found {found:?}")]
+    #[error(
+        "need exactly two wheel joints (continuous, child with a collision cylinder), found {found:?}"
+    )]
     WheelJointsNotFound {
         /// The candidates found.
         found: Vec<String>,

@@ -32,13 +32,18 @@ fn finite(owner: &str, field: &'static str, values: &[f64]) -> Result<(), UrdfEr
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(UrdfError::NonFinite { owner: owner.to_owned(), field })
+        Err(UrdfError::NonFinite {
+            owner: owner.to_owned(),
+            field,
+        })
     }
 }
 
 /// The symmetric tensor of a URDF `<inertia>` element.
 pub(crate) fn inertia_matrix(i: &urdf_rs::Inertia) -> Matrix3<f64> {
-    Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz)
+    Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    )
 }
 
 /// Validates `link`'s inertial block and returns its mass properties in the link frame.
@@ -60,7 +65,10 @@ pub(crate) fn link_mass(
     let mass = inertial.mass.value;
     finite(&link.name, "mass", &[mass])?;
     if mass < 0.0 {
-        return Err(UrdfError::NonPositiveMass { link: link.name.clone(), mass });
+        return Err(UrdfError::NonPositiveMass {
+            link: link.name.clone(),
+            mass,
+        });
     }
     if mass == 0.0 {
         return Ok(LinkMass::ZeroMass);
@@ -71,8 +79,11 @@ pub(crate) fn link_mass(
     finite(&link.name, "inertia", tensor.as_slice())?;
     let eigen = tensor.symmetric_eigenvalues();
     let min_eigenvalue = eigen.min();
-    if !(min_eigenvalue > 0.0) {
-        return Err(UrdfError::InertiaNotPositiveDefinite { link: link.name.clone(), min_eigenvalue });
+    if min_eigenvalue.is_nan() || min_eigenvalue <= 0.0 {
+        return Err(UrdfError::InertiaNotPositiveDefinite {
+            link: link.name.clone(),
+            min_eigenvalue,
+        });
     }
     let (a, b, c) = (eigen[0], eigen[1], eigen[2]);
     let slack = 1e-9 * (a + b + c);
@@ -84,7 +95,11 @@ pub(crate) fn link_mass(
         ));
     }
     let origin = Pose::from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
-    let in_inertial_frame = MassProps { mass, com: nalgebra::Vector3::zeros(), inertia: tensor };
+    let in_inertial_frame = MassProps {
+        mass,
+        com: nalgebra::Vector3::zeros(),
+        inertia: tensor,
+    };
     Ok(LinkMass::Body(in_inertial_frame.expressed_in(&origin)))
 }
 
@@ -115,8 +130,14 @@ mod tests {
     #[test]
     fn rules_for_mass_and_tensor() {
         let mut w = Vec::new();
-        assert_eq!(link_mass(&link(0.0, [0.0; 3], 0.0), false, &mut w), Ok(LinkMass::Absent));
-        assert_eq!(link_mass(&link(0.0, [1.0; 3], 0.0), true, &mut w), Ok(LinkMass::ZeroMass));
+        assert_eq!(
+            link_mass(&link(0.0, [0.0; 3], 0.0), false, &mut w),
+            Ok(LinkMass::Absent)
+        );
+        assert_eq!(
+            link_mass(&link(0.0, [1.0; 3], 0.0), true, &mut w),
+            Ok(LinkMass::ZeroMass)
+        );
         assert!(matches!(
             link_mass(&link(-1.0, [1.0; 3], 0.0), true, &mut w),
             Err(UrdfError::NonPositiveMass { mass: -1.0, .. })
@@ -128,7 +149,10 @@ mod tests {
         ));
         assert!(w.is_empty());
         // diag(1, 1, 3): positive definite, but 3 > 1 + 1.
-        assert!(matches!(link_mass(&link(1.0, [1.0, 1.0, 3.0], 0.0), true, &mut w), Ok(LinkMass::Body(_))));
+        assert!(matches!(
+            link_mass(&link(1.0, [1.0, 1.0, 3.0], 0.0), true, &mut w),
+            Ok(LinkMass::Body(_))
+        ));
         assert_eq!(w.len(), 1);
     }
 }

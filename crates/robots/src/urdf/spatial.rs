@@ -26,12 +26,18 @@ pub(crate) struct Pose {
 impl Pose {
     /// The identity pose.
     pub(crate) fn identity() -> Self {
-        Self { rotation: Matrix3::identity(), translation: Vector3::zeros() }
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
     }
 
     /// A URDF `<origin xyz rpy>`.
     pub(crate) fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
-        Self { rotation: rpy_matrix(rpy), translation: Vector3::from(xyz) }
+        Self {
+            rotation: rpy_matrix(rpy),
+            translation: Vector3::from(xyz),
+        }
     }
 
     /// `self ∘ inner`: with `self` = `A ← B` and `inner` = `B ← C`, the pose `A ← C`.
@@ -45,7 +51,10 @@ impl Pose {
     /// `B ← A` from `A ← B`.
     pub(crate) fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
-        Self { rotation: rt, translation: -(rt * self.translation) }
+        Self {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
     }
 
     /// A point given in `B`, expressed in `A`.
@@ -84,7 +93,11 @@ pub(crate) struct MassProps {
 impl MassProps {
     /// No mass.
     pub(crate) fn zero() -> Self {
-        Self { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+        Self {
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        }
     }
 
     /// The same body expressed in frame `A`, given in `B`, with `pose` = `A ← B`.
@@ -104,12 +117,17 @@ impl MassProps {
         if mass <= 0.0 {
             return Self::zero();
         }
-        let com = parts.clone().into_iter().fold(Vector3::zeros(), |acc, p| acc + p.com * p.mass)
+        let com = parts
+            .clone()
+            .into_iter()
+            .fold(Vector3::zeros(), |acc, p| acc + p.com * p.mass)
             / mass;
         let inertia = parts
             .into_iter()
             .filter(|p| p.mass > 0.0)
-            .fold(Matrix3::zeros(), |acc, p| acc + parallel_axis(&p.inertia, p.mass, &(p.com - com)));
+            .fold(Matrix3::zeros(), |acc, p| {
+                acc + parallel_axis(&p.inertia, p.mass, &(p.com - com))
+            });
         Self { mass, com, inertia }
     }
 }
@@ -158,9 +176,13 @@ mod tests {
         // so R I Rᵀ = diag(1, 3, 2).
         let i = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
         let r = rpy_matrix([FRAC_PI_2, 0.0, 0.0]);
-        assert!(close(&rotate_inertia(&r, &i), &Matrix3::from_diagonal(&Vector3::new(1.0, 3.0, 2.0))));
+        assert!(close(
+            &rotate_inertia(&r, &i),
+            &Matrix3::from_diagonal(&Vector3::new(1.0, 3.0, 2.0))
+        ));
         // Point mass 2 kg offset r = (1, 2, 0) from the reference point, no own inertia:
-        // m(|r|²E − r rᵀ) = 2·[[5−1, −2, 0], [−2, 5−4, 0], [0, 0, 5]] = [[8, −4, 0], [−4, 2, 0], [0, 0, 10]].
+        // m(|r|²E − r rᵀ) = 2·[[5−1, −2, 0], [−2, 5−4, 0], [0, 0, 5]]
+        //                = [[8, −4, 0], [−4, 2, 0], [0, 0, 10]].
         let pa = parallel_axis(&Matrix3::zeros(), 2.0, &Vector3::new(1.0, 2.0, 0.0));
         let hand = Matrix3::new(8.0, -4.0, 0.0, -4.0, 2.0, 0.0, 0.0, 0.0, 10.0);
         assert!(close(&pa, &hand));
@@ -170,12 +192,23 @@ mod tests {
     fn combine_two_point_masses_by_hand() {
         // 1 kg at x = 0 and 3 kg at x = 4: COM at x = 3; yaw inertia about it
         // 1·3² + 3·1² = 12, same about y; none about x.
-        let a = MassProps { mass: 1.0, com: Vector3::zeros(), inertia: Matrix3::zeros() };
-        let b = MassProps { mass: 3.0, com: Vector3::new(4.0, 0.0, 0.0), inertia: Matrix3::zeros() };
+        let a = MassProps {
+            mass: 1.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        };
+        let b = MassProps {
+            mass: 3.0,
+            com: Vector3::new(4.0, 0.0, 0.0),
+            inertia: Matrix3::zeros(),
+        };
         let c = MassProps::combine(&[a, b]);
         assert_eq!(c.mass, 4.0);
         assert!((c.com - Vector3::new(3.0, 0.0, 0.0)).norm() < 1e-12);
-        assert!(close(&c.inertia, &Matrix3::from_diagonal(&Vector3::new(0.0, 12.0, 12.0))));
+        assert!(close(
+            &c.inertia,
+            &Matrix3::from_diagonal(&Vector3::new(0.0, 12.0, 12.0))
+        ));
         // Massless parts change nothing; all-massless gives zero.
         let z = MassProps::zero();
         assert_eq!(MassProps::combine(&[a, b, z]), c);

@@ -28,7 +28,10 @@ pub(crate) struct Tree<'a> {
 fn check_origin(owner: &str, origin: &urdf_rs::Pose) -> Result<(), UrdfError> {
     for (field, v) in [("origin xyz", origin.xyz.0), ("origin rpy", origin.rpy.0)] {
         if !v.iter().all(|x| x.is_finite()) {
-            return Err(UrdfError::NonFinite { owner: owner.to_owned(), field });
+            return Err(UrdfError::NonFinite {
+                owner: owner.to_owned(),
+                field,
+            });
         }
     }
     Ok(())
@@ -59,7 +62,9 @@ impl<'a> Tree<'a> {
         let mut links = HashMap::new();
         for (i, link) in robot.links.iter().enumerate() {
             if links.insert(link.name.as_str(), i).is_some() {
-                return Err(UrdfError::DuplicateLink { name: link.name.clone() });
+                return Err(UrdfError::DuplicateLink {
+                    name: link.name.clone(),
+                });
             }
         }
         let mut joints = HashMap::new();
@@ -67,28 +72,40 @@ impl<'a> Tree<'a> {
         let mut children = vec![Vec::new(); robot.links.len()];
         for (j, joint) in robot.joints.iter().enumerate() {
             if joints.insert(joint.name.as_str(), j).is_some() {
-                return Err(UrdfError::DuplicateJoint { name: joint.name.clone() });
+                return Err(UrdfError::DuplicateJoint {
+                    name: joint.name.clone(),
+                });
             }
             check_origin(&joint.name, &joint.origin)?;
             let find = |link: &str| {
-                links.get(link).copied().ok_or_else(|| UrdfError::MissingLink {
-                    joint: joint.name.clone(),
-                    link: link.to_owned(),
-                })
+                links
+                    .get(link)
+                    .copied()
+                    .ok_or_else(|| UrdfError::MissingLink {
+                        joint: joint.name.clone(),
+                        link: link.to_owned(),
+                    })
             };
             let (p, c) = (find(&joint.parent.link)?, find(&joint.child.link)?);
             if p == c {
-                return Err(UrdfError::KinematicLoop { links: vec![joint.child.link.clone()] });
+                return Err(UrdfError::KinematicLoop {
+                    links: vec![joint.child.link.clone()],
+                });
             }
             if let Some(other) = parent[c] {
                 let joints = vec![robot.joints[other].name.clone(), joint.name.clone()];
-                return Err(UrdfError::MultipleParents { link: joint.child.link.clone(), joints });
+                return Err(UrdfError::MultipleParents {
+                    link: joint.child.link.clone(),
+                    joints,
+                });
             }
             parent[c] = Some(j);
             children[p].push(j);
         }
         let child_link = |j: usize| links[robot.joints[j].child.link.as_str()];
-        let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent[l].is_none()).collect();
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| parent[l].is_none())
+            .collect();
         // Every link must hang below some root; the others sit on a loop.
         let mut reached = vec![false; robot.links.len()];
         let mut queue: VecDeque<usize> = roots.iter().copied().collect();
@@ -104,9 +121,9 @@ impl<'a> Tree<'a> {
             return Err(UrdfError::KinematicLoop { links: looped });
         }
         let base = match base_link {
-            Some(name) => *links
-                .get(name)
-                .ok_or_else(|| UrdfError::BaseLinkNotFound { link: name.to_owned() })?,
+            Some(name) => *links.get(name).ok_or_else(|| UrdfError::BaseLinkNotFound {
+                link: name.to_owned(),
+            })?,
             None => match roots.as_slice() {
                 [] => return Err(UrdfError::NoBaseLink),
                 [root] => *root,
@@ -133,13 +150,19 @@ impl<'a> Tree<'a> {
             }
         }
         let base_from_root = in_root[base].unwrap_or_else(Pose::identity).inverse();
-        let pose = in_root.iter().map(|p| p.map(|p| base_from_root.compose(&p))).collect();
-        Ok(Self { robot, links, joints, parent, children, base, pose })
-    }
-
-    /// A link's index by name.
-    pub(crate) fn link_index(&self, name: &str) -> Option<usize> {
-        self.links.get(name).copied()
+        let pose = in_root
+            .iter()
+            .map(|p| p.map(|p| base_from_root.compose(&p)))
+            .collect();
+        Ok(Self {
+            robot,
+            links,
+            joints,
+            parent,
+            children,
+            base,
+            pose,
+        })
     }
 
     /// A joint's index by name.

@@ -6,6 +6,7 @@ use urdf_rs::{Geometry, JointType};
 
 use super::UrdfError;
 use super::body::{Body, aggregate};
+use super::inertial::LinkMass;
 use super::options::UrdfOptions;
 use super::spatial::rpy_matrix;
 use super::tree::{Tree, joint_kind};
@@ -29,15 +30,23 @@ fn collision_cylinders(link: &urdf_rs::Link) -> Vec<(f64, Vector3<f64>)> {
 fn named_joint(tree: &Tree<'_>, name: &str, in_chassis: &[bool]) -> Result<usize, UrdfError> {
     let j = tree
         .joint_index(name)
-        .ok_or_else(|| UrdfError::WheelJointNotFound { name: name.to_owned() })?;
+        .ok_or_else(|| UrdfError::WheelJointNotFound {
+            name: name.to_owned(),
+        })?;
     let joint = &tree.robot.joints[j];
     if joint.joint_type != JointType::Continuous {
         let kind = joint_kind(&joint.joint_type).to_owned();
-        return Err(UrdfError::WheelJointNotContinuous { joint: name.to_owned(), kind });
+        return Err(UrdfError::WheelJointNotContinuous {
+            joint: name.to_owned(),
+            kind,
+        });
     }
     if !in_chassis[tree.joint_parent(j)] {
         let parent = joint.parent.link.clone();
-        return Err(UrdfError::WheelNotOnChassis { joint: name.to_owned(), parent });
+        return Err(UrdfError::WheelNotOnChassis {
+            joint: name.to_owned(),
+            parent,
+        });
     }
     Ok(j)
 }
@@ -51,12 +60,20 @@ pub(crate) fn select(
     in_chassis: &[bool],
     opts: &UrdfOptions,
 ) -> Result<([usize; 2], [Option<usize>; 2]), UrdfError> {
-    let right = opts.right_wheel_joint.as_deref().map(|n| named_joint(tree, n, in_chassis));
-    let left = opts.left_wheel_joint.as_deref().map(|n| named_joint(tree, n, in_chassis));
+    let right = opts
+        .right_wheel_joint
+        .as_deref()
+        .map(|n| named_joint(tree, n, in_chassis));
+    let left = opts
+        .left_wheel_joint
+        .as_deref()
+        .map(|n| named_joint(tree, n, in_chassis));
     let named = [right.transpose()?, left.transpose()?];
     if let [Some(r), Some(l)] = named {
         if r == l {
-            return Err(UrdfError::SameWheelJoint { joint: tree.robot.joints[r].name.clone() });
+            return Err(UrdfError::SameWheelJoint {
+                joint: tree.robot.joints[r].name.clone(),
+            });
         }
         return Ok(([r, l], named));
     }
@@ -68,7 +85,10 @@ pub(crate) fn select(
         })
         .collect();
     let not_found = || UrdfError::WheelJointsNotFound {
-        found: candidates.iter().map(|&j| tree.robot.joints[j].name.clone()).collect(),
+        found: candidates
+            .iter()
+            .map(|&j| tree.robot.joints[j].name.clone())
+            .collect(),
     };
     let pair = match named {
         [Some(given), None] | [None, Some(given)] => {
@@ -110,12 +130,13 @@ pub(crate) struct Wheel {
 }
 
 /// Validates wheel joint `j` (axis given and nonzero, collision cylinder) and computes the
-/// wheel's properties. `tolerance` (rad) bounds the cylinder-vs-axis misalignment that passes
-/// without a warning.
+/// wheel's properties from the validated link masses `masses`. `tolerance` (rad) bounds the
+/// cylinder-vs-axis misalignment that passes without a warning.
 pub(crate) fn analyse(
     tree: &Tree<'_>,
     j: usize,
     facts: &XmlFacts,
+    masses: &[LinkMass],
     tolerance: f64,
     warnings: &mut Vec<String>,
 ) -> Result<Wheel, UrdfError> {
@@ -123,28 +144,49 @@ pub(crate) fn analyse(
     let link_index = tree.joint_child(j);
     let link = &tree.robot.links[link_index];
     if !facts.joints_with_axis.contains(&joint.name) {
-        return Err(UrdfError::MissingAxis { joint: joint.name.clone() });
+        return Err(UrdfError::MissingAxis {
+            joint: joint.name.clone(),
+        });
     }
     let axis_child = Vector3::from(joint.axis.xyz.0);
     if !axis_child.iter().all(|v| v.is_finite()) {
-        return Err(UrdfError::NonFinite { owner: joint.name.clone(), field: "axis xyz" });
+        return Err(UrdfError::NonFinite {
+            owner: joint.name.clone(),
+            field: "axis xyz",
+        });
     }
     let Some(axis_child) = axis_child.try_normalize(0.0) else {
-        return Err(UrdfError::DegenerateAxis { joint: joint.name.clone() });
+        return Err(UrdfError::DegenerateAxis {
+            joint: joint.name.clone(),
+        });
     };
     let cylinders = collision_cylinders(link);
     let Some(&(radius, cylinder_axis)) = cylinders.first() else {
-        return Err(UrdfError::NoCollisionCylinder { link: link.name.clone() });
+        return Err(UrdfError::NoCollisionCylinder {
+            link: link.name.clone(),
+        });
     };
     if !radius.is_finite() {
-        return Err(UrdfError::NonFinite { owner: link.name.clone(), field: "cylinder radius" });
+        return Err(UrdfError::NonFinite {
+            owner: link.name.clone(),
+            field: "cylinder radius",
+        });
     }
     if radius <= 0.0 {
-        return Err(UrdfError::NonPositiveRadius { link: link.name.clone(), radius });
+        return Err(UrdfError::NonPositiveRadius {
+            link: link.name.clone(),
+            radius,
+        });
     }
-    if cylinders.iter().any(|&(other, _)| !same(other, radius, 1e-9)) {
+    if cylinders
+        .iter()
+        .any(|&(other, _)| !same(other, radius, 1e-9))
+    {
         let radii = cylinders.iter().map(|c| c.0).collect();
-        return Err(UrdfError::AmbiguousCollisionCylinder { link: link.name.clone(), radii });
+        return Err(UrdfError::AmbiguousCollisionCylinder {
+            link: link.name.clone(),
+            radii,
+        });
     }
     if axis_child.dot(&cylinder_axis).abs() < tolerance.cos() {
         warnings.push(format!(
@@ -153,11 +195,16 @@ pub(crate) fn analyse(
         ));
     }
     // Poses in the base's tree exist: the wheel hangs from the chassis.
-    let pose = tree.pose(link_index).unwrap_or_else(super::spatial::Pose::identity);
-    let body = aggregate(tree, tree.fixed_component(link_index), &pose, facts, warnings)?;
+    let pose = tree
+        .pose(link_index)
+        .unwrap_or_else(super::spatial::Pose::identity);
+    let body = aggregate(tree, tree.fixed_component(link_index), &pose, masses);
     let mass = body.props.mass;
-    if !(mass > 0.0) {
-        return Err(UrdfError::NonPositiveMass { link: link.name.clone(), mass });
+    if mass.is_nan() || mass <= 0.0 {
+        return Err(UrdfError::NonPositiveMass {
+            link: link.name.clone(),
+            mass,
+        });
     }
     let vertical = pose.rotation.transpose() * Vector3::z();
     let inertia = &body.props.inertia;

@@ -126,7 +126,12 @@ pub struct UrdfSummary {
 impl UrdfWmr {
     /// The full [`WmrParams`] (spec S-4, eq. 52 layout) with the motor constants `k₁`, `k₂` and
     /// the wheel-spin switch, validated by [`WmrParams::validate`].
-    pub fn to_params(&self, k1: f64, k2: f64, wheel_spin: WheelSpin) -> Result<WmrParams, ModelError> {
+    pub fn to_params(
+        &self,
+        k1: f64,
+        k2: f64,
+        wheel_spin: WheelSpin,
+    ) -> Result<WmrParams, ModelError> {
         let params = WmrParams {
             r: self.r,
             b: self.b,

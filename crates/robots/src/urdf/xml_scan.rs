@@ -29,7 +29,9 @@ enum Kind {
 }
 
 fn parse_error(e: impl std::fmt::Display) -> UrdfError {
-    UrdfError::Parse { message: e.to_string() }
+    UrdfError::Parse {
+        message: e.to_string(),
+    }
 }
 
 /// The `name` attribute of a tag, unescaped.
@@ -37,7 +39,9 @@ fn name_of(tag: &BytesStart<'_>, reader: &Reader<&[u8]>) -> Result<Option<String
     for attr in tag.attributes() {
         let attr = attr.map_err(parse_error)?;
         if attr.key.as_ref() == b"name" {
-            let value = attr.decode_and_unescape_value(reader.decoder()).map_err(parse_error)?;
+            let value = attr
+                .decode_and_unescape_value(reader.decoder())
+                .map_err(parse_error)?;
             return Ok(Some(value.into_owned()));
         }
     }
@@ -123,6 +127,9 @@ mod tests {
 
     #[test]
     fn malformed_is_a_parse_error() {
-        assert!(matches!(scan("<robot><link name='a'></robot>"), Err(UrdfError::Parse { .. })));
+        assert!(matches!(
+            scan("<robot><link name='a'></robot>"),
+            Err(UrdfError::Parse { .. })
+        ));
     }
 }

@@ -29,9 +29,10 @@ impl WheelSpin {
 /// The WMR's physical parameters (spec S-4; the paper's values in eq. 52).
 ///
 /// Geometry: `P₀` is the axle midpoint, the centre of mass `P_C = P₀ + d [cos φ, sin φ]`, the
-/// wheels at `P₀ ± b [sin φ, −cos φ]` (+ = right), radius `r`.
+/// wheels at `P₀ ± b [sin φ, −cos φ]` (+ = right), radius `r`. Deserialized fields that are
+/// absent take the paper's values; unknown fields are rejected.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct WmrParams {
     /// Wheel radius `r`, in m (paper: 0.15).
     pub r: f64,
@@ -54,7 +55,6 @@ pub struct WmrParams {
     /// Motor back-EMF damping `k₂`, in N m s / rad (paper: 2.6).
     pub k2: f64,
     /// The `kappa` wheel-spin switch (paper: neglected).
-    #[serde(default)]
     pub wheel_spin: WheelSpin,
 }
 

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Create (idempotently) the Python venv for the CasADi / SymPy peers of pfaff's
+# WMR control step, at bench/peers/.venv, and install the pinned requirements.
+#
+#   bash bench/peers/install.sh          # from anywhere
+#   PYTHON=python3.11 bash bench/peers/install.sh
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+venv="$here/.venv"
+req="$here/requirements.txt"
+py="${PYTHON:-python3}"
+
+if ! command -v "$py" >/dev/null 2>&1; then
+    echo "install.sh: '$py' not found; set PYTHON=/path/to/python3 (>= 3.9)" >&2
+    exit 1
+fi
+
+if [ ! -x "$venv/bin/python" ]; then
+    echo "install.sh: creating venv at $venv"
+    "$py" -m venv "$venv"
+fi
+
+stamp="$venv/.requirements.sha256"
+want="$(sha256sum "$req" | cut -d' ' -f1)"
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] \
+    && "$venv/bin/python" -c 'import casadi, sympy, numpy' >/dev/null 2>&1; then
+    echo "install.sh: requirements already installed in $venv"
+else
+    "$venv/bin/python" -m pip install --disable-pip-version-check -q --upgrade pip
+    "$venv/bin/python" -m pip install --disable-pip-version-check -q -r "$req"
+    echo "$want" > "$stamp"
+fi
+
+"$venv/bin/python" - <<'PY'
+import casadi, sympy, numpy, sys
+print(f"install.sh: python {sys.version.split()[0]}, casadi {casadi.__version__}, "
+      f"sympy {sympy.__version__}, numpy {numpy.__version__}")
+PY
+
+if ! command -v cc >/dev/null 2>&1; then
+    echo "install.sh: warning: no 'cc' on PATH; the CasADi C-codegen timing will be skipped" >&2
+fi

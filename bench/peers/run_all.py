@@ -1,0 +1,212 @@
+"""Run pfaff's Rust control step and its CasADi / SymPy peers; print one table.
+
+    bash bench/peers/install.sh && bench/peers/.venv/bin/python bench/peers/run_all.py
+
+Steps:
+1. If this interpreter lacks casadi/sympy, run install.sh and re-run under the venv.
+2. Rust: `cargo run --release --example bench_report -- --json` from the repo root;
+   its last stdout line must be a JSON object with "control_step_ad_ns" and
+   "control_step_closed_ns". If it fails, say so and go on with the peers.
+3. Each peer script with --json, in its own process (each validates against
+   wmr_reference.json first and exits non-zero on a miss).
+4. Print `implementation | ns/step | ratio vs pfaff AD` and write results.json.
+
+Exit status: 0 if every peer validated and timed; 1 if a peer failed; the Rust part
+failing only prints a message (unless --require-rust).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO_ROOT = HERE.parent.parent
+VENV_PY = HERE / ".venv" / "bin" / "python"
+RUST_CMD = "cargo run --release --example bench_report -- --json"
+PEERS = [("casadi", "wmr_casadi.py"), ("sympy", "wmr_sympy.py")]
+
+
+def ensure_env() -> None:
+    """Re-exec under bench/peers/.venv, running install.sh first (it is idempotent),
+    unless this already is that venv with casadi, sympy and numpy importable."""
+    if Path(sys.prefix).resolve() == (HERE / ".venv").resolve():
+        try:
+            import casadi  # noqa: F401
+            import numpy  # noqa: F401
+            import sympy  # noqa: F401
+            return
+        except ImportError:
+            pass
+    if os.environ.get("PFAFF_PEERS_REEXEC"):
+        sys.exit("run_all: casadi/sympy still missing after install.sh; see its output")
+    print("run_all: running install.sh, then re-running under the venv", file=sys.stderr)
+    subprocess.run(["bash", str(HERE / "install.sh")], check=True)
+    env = dict(os.environ, PFAFF_PEERS_REEXEC="1")
+    os.execve(str(VENV_PY), [str(VENV_PY), str(Path(__file__).resolve())] + sys.argv[1:], env)
+
+
+def last_json_line(stdout: str):
+    for line in reversed(stdout.strip().splitlines()):
+        line = line.strip()
+        if line:
+            return json.loads(line)
+    raise ValueError("no output")
+
+
+def run_rust(cmd: str, timeout: float) -> dict:
+    """Run pfaff's bench_report; return its JSON, or {"error": ...}."""
+    print(f"run_all: rust: {cmd}  (cwd {REPO_ROOT})", file=sys.stderr)
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run(shlex.split(cmd), cwd=REPO_ROOT, capture_output=True, text=True,
+                           timeout=timeout)
+    except FileNotFoundError as exc:
+        return {"error": f"could not start: {exc}", "command": cmd}
+    except subprocess.TimeoutExpired:
+        return {"error": f"timed out after {timeout:.0f} s", "command": cmd}
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        tail = "\n".join(p.stderr.strip().splitlines()[-15:])
+        return {"error": f"exit status {p.returncode}", "command": cmd, "stderr_tail": tail}
+    try:
+        data = last_json_line(p.stdout)
+    except ValueError as exc:
+        return {"error": f"last stdout line is not JSON ({exc})", "command": cmd,
+                "stdout_tail": p.stdout.strip()[-500:]}
+    if not isinstance(data, dict):
+        return {"error": "last stdout line is JSON but not an object", "command": cmd}
+    missing = [k for k in ("control_step_ad_ns", "control_step_closed_ns") if k not in data]
+    if missing:
+        return {"error": f"JSON lacks {missing}", "command": cmd, "json": data}
+    return {"command": cmd, "wall_s": wall, **data}
+
+
+def run_peer(name: str, script: str, quick: bool, reference: str | None) -> dict:
+    cmd = [sys.executable, str(HERE / script), "--json"]
+    if quick:
+        cmd.append("--quick")
+    if reference:
+        cmd += ["--reference", reference]
+    print(f"run_all: {name}: {' '.join(cmd)}", file=sys.stderr)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=HERE, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    sys.stderr.write(p.stderr)
+    if p.returncode != 0:
+        return {"error": f"{script} exited with status {p.returncode}"
+                         + (" (VALIDATION FAILED)" if p.returncode == 2 else "")}
+    try:
+        res = last_json_line(p.stdout)
+    except ValueError as exc:
+        return {"error": f"{script}: last stdout line is not JSON ({exc})"}
+    res["wall_s"] = wall
+    return res
+
+
+def machine_info() -> dict:
+    info = {"platform": platform.platform(), "python": platform.python_version(),
+            "cpus": os.cpu_count()}
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                info["cpu"] = line.split(":", 1)[1].strip()
+                break
+        info["loadavg_start"] = Path("/proc/loadavg").read_text().split()[:3]
+    except OSError:
+        pass
+    return info
+
+
+def table_rows(rust: dict, casadi: dict, sympy: dict) -> list[dict]:
+    rows = [
+        ("pfaff AD (Rust, release)", rust.get("control_step_ad_ns")),
+        ("pfaff closed form (Rust, release)", rust.get("control_step_closed_ns")),
+        ("CasADi SX -> C (cc -O3), C loop", casadi.get("c_codegen_ns")),
+        ("CasADi SX Function, Python call (DM args)", casadi.get("python_call_ns")),
+        ("CasADi SX Function, Python call (numpy args)", casadi.get("python_call_numpy_ns")),
+        ("CasADi generated .so via external, Python call", casadi.get("so_python_call_ns")),
+        ("SymPy lambdify[math], Python call", sympy.get("math_call_ns")),
+        ("SymPy lambdify[numpy], Python call", sympy.get("numpy_call_ns")),
+    ]
+    ad = rust.get("control_step_ad_ns")
+    out = []
+    for label, ns in rows:
+        ratio = ns / ad if (ns is not None and ad) else None
+        out.append({"implementation": label, "ns_per_step": ns, "ratio_vs_pfaff_ad": ratio})
+    return out
+
+
+def print_table(rows: list[dict]) -> None:
+    w = max(len(r["implementation"]) for r in rows)
+    print(f"{'implementation':<{w}} | {'ns/step':>12} | ratio vs pfaff AD")
+    print(f"{'-' * w}-+-{'-' * 12}-+-{'-' * 17}")
+    for r in rows:
+        ns = "n/a" if r["ns_per_step"] is None else f"{r['ns_per_step']:.1f}"
+        ratio = "n/a" if r["ratio_vs_pfaff_ad"] is None else f"{r['ratio_vs_pfaff_ad']:.2f}x"
+        print(f"{r['implementation']:<{w}} | {ns:>12} | {ratio}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer timing repeats in the peers")
+    ap.add_argument("--no-rust", action="store_true", help="skip the cargo command")
+    ap.add_argument("--require-rust", action="store_true",
+                    help="exit non-zero if the Rust command fails")
+    ap.add_argument("--rust-cmd", default=RUST_CMD,
+                    help=f"command for pfaff's numbers (default: {RUST_CMD!r})")
+    ap.add_argument("--rust-timeout", type=float, default=1800.0,
+                    help="seconds allowed for the Rust command, build included")
+    ap.add_argument("--reference", help="path to wmr_reference.json (passed to the peers)")
+    ap.add_argument("--out", default=str(HERE / "results.json"))
+    a = ap.parse_args()
+    ensure_env()
+
+    started = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    machine = machine_info()
+    if a.no_rust:
+        rust = {"error": "skipped (--no-rust)"}
+    else:
+        rust = run_rust(a.rust_cmd, a.rust_timeout)   # first: its build must not overlap peers
+    peers = {name: run_peer(name, script, a.quick, a.reference) for name, script in PEERS}
+    try:
+        machine["loadavg_end"] = Path("/proc/loadavg").read_text().split()[:3]
+    except OSError:
+        pass
+
+    print()
+    if "error" in rust:
+        print(f"NOTE: pfaff's Rust numbers are missing: {rust['error']}")
+        for k in ("stderr_tail", "stdout_tail"):
+            if rust.get(k):
+                print("  " + rust[k].replace("\n", "\n  "))
+        print("  (ratios vs pfaff AD are n/a; the peers' results follow)\n")
+    for name, res in peers.items():
+        if "error" in res:
+            print(f"ERROR: peer {name}: {res['error']}")
+    rows = table_rows(rust, peers["casadi"], peers["sympy"])
+    print_table(rows)
+    if "sympy" in peers and "best_backend" in peers["sympy"]:
+        print(f"\nSymPy: faster lambdify back end per scalar call: "
+              f"modules={peers['sympy']['best_backend']!r}")
+
+    results = {"started_utc": started, "machine": machine, "timed_case":
+               "C_near_reference_unsaturated", "rust": rust, **peers, "table": rows}
+    Path(a.out).write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
+    print(f"\nrun_all: wrote {a.out}")
+
+    failed = [n for n, r in peers.items() if "error" in r]
+    if failed or (a.require_rust and "error" in rust):
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

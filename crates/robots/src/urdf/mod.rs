@@ -1,0 +1,80 @@
+//! URDF → the differential-drive WMR parameters of spec S-4 (`r`, `b`, `d`, `m_C`, `m_w`,
+//! `I_C`, `I_w`, `I_m`).
+//!
+//! # What is read (spec S-4 geometry)
+//!
+//! * **Base**: the root link of the kinematic tree (no joint has it as child), or
+//!   [`UrdfOptions::base_link`]. Its frame is the robot frame: x forward, y left, z up.
+//! * **Chassis**: the base and every link connected to it through `fixed` joints only (in
+//!   either direction, recursively). Their masses, centres of mass and inertia tensors are
+//!   composed in the base frame (joint origins down the tree, `R = Rz(yaw) Ry(pitch) Rx(roll)`,
+//!   then each `<inertial><origin>`; tensors rotated `R I Rᵀ` and moved to the common centre
+//!   of mass `P_C` by the parallel-axis theorem). `m_C` is the total mass, `I_C` the `zz`
+//!   entry of the tensor about `P_C`.
+//! * **Wheels**: two `continuous` joints hanging from the chassis whose child link has a
+//!   `<collision><geometry><cylinder>` (auto-detected), or the joints named in
+//!   [`UrdfOptions`]. Right = the one with the smaller `y`. Both spin axes (the joint `<axis>`
+//!   after the joint rotation) must be (anti)parallel to the line joining the two joint
+//!   origins, and that line must be along the base `y` axis. `b` is half the distance between
+//!   the origins, `P₀` their midpoint, `d = (P_C − P₀)·x̂`. `r` is the cylinder radius, `m_w`
+//!   the wheel mass (the wheel link plus any link fixed to it, normally none), `I_w = aᵀ I a`
+//!   (unit spin axis `a`) and `I_m = ẑᵀ I ẑ` (base vertical), both about the wheel's centre of
+//!   mass. Then `m = m_C + 2 m_w`, `I = I_C + m_C d² + 2 m_w b² + 2 I_m`.
+//!
+//! # What is validated (urdf-rs does not)
+//!
+//! Unique link and joint names; every joint's parent and child exist; the links form a tree;
+//! masses finite and not negative (mass 0 = massless frame, listed in the diagnostics);
+//! positive-definite inertia tensors for links with mass > 0; finite origins; wheel joints
+//! continuous with an `<axis>` actually written (urdf-rs silently defaults it to `1 0 0`),
+//! coaxial, with equal radii and masses.
+//!
+//! # What is ignored
+//!
+//! The loader reads only link names, `<inertial>`, wheel `<collision>` cylinders, and joint
+//! names, types, parents, children, `<origin>` and `<axis>`. Explicitly ignored:
+//!
+//! * `<visual>` elements: meshes, materials, colours, textures; top-level `<material>`;
+//! * `<collision>` geometry of every link except the wheel cylinders;
+//! * `<gazebo>` tags, sensors and plugins, `<transmission>`, `<ros2_control>`;
+//! * xacro: `xacro:` elements (`xacro:arg`, `xacro:property`, `xacro:include`,
+//!   `xacro:macro` and whatever a macro body holds) are not expanded, and `${...}` text in
+//!   names is kept literally (`${namespace}base_link` is just a name);
+//! * joint `<limit>`, `<dynamics>` (damping, friction), `<calibration>`, `<mimic>`,
+//!   `<safety_controller>`;
+//! * movable non-wheel joints (casters on `continuous` joints, arms, ...) and the links below
+//!   them: their masses are not counted. Each is listed in [`UrdfDiagnostics::ignored`] with
+//!   the mass dropped, never silently;
+//! * the chassis centre of mass's lateral offset and height: the model puts `P_C` on the
+//!   forward axis; the offset is reported in [`UrdfDiagnostics::com_lateral_offset`].
+
+mod body;
+mod error;
+mod inertial;
+mod loader;
+mod options;
+mod spatial;
+mod tree;
+mod wheels;
+mod wmr;
+mod xml_scan;
+
+use std::path::Path;
+
+pub use error::UrdfError;
+pub use options::UrdfOptions;
+pub use wmr::{Ignored, IgnoredKind, UrdfDiagnostics, UrdfSummary, UrdfWmr};
+
+/// Reads the URDF file at `path` as the spec S-4 WMR (see the [module docs](self)).
+pub fn load_wmr_urdf(path: &Path, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
+    let xml = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    parse_wmr_urdf(&xml, opts)
+}
+
+/// Reads URDF text as the spec S-4 WMR (see the [module docs](self)).
+pub fn parse_wmr_urdf(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
+    loader::build(xml, opts)
+}

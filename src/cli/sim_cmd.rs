@@ -1,0 +1,127 @@
+//! `pfaff simulate`: one run.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::Error;
+use crate::scenario::{ErrorKind, Scenario};
+use crate::sim::{ControllerKind, Integrator, simulate, write_run};
+
+/// Options shared by `simulate` and `sweep` that modify a scenario.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// A built-in scenario (paper-text, paper-figure) or a TOML file.
+    #[arg(long, default_value = "paper-text")]
+    pub scenario: String,
+    /// The controller.
+    #[arg(long, value_enum, default_value = "robust-afl")]
+    pub controller: ControllerKind,
+    /// The adaptation error [default: the scenario's `controller.error`, which defaults to sat-aware].
+    #[arg(long, value_enum)]
+    pub error: Option<ErrorKind>,
+    /// Turn off the projection floors on θ̂₁, θ̂₃ (spec S-7.1).
+    #[arg(long)]
+    pub no_projection: bool,
+    /// Turn off measurement noise.
+    #[arg(long)]
+    pub no_noise: bool,
+    /// Noise seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Controller period (s); the integration step is dt / substeps.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// The integrator.
+    #[arg(long, value_enum)]
+    pub integrator: Option<IntegratorArg>,
+    /// End time (s).
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Robot geometry and inertia from a URDF file (motor constants from the scenario).
+    #[arg(long)]
+    pub urdf: Option<PathBuf>,
+}
+
+/// `--integrator` values.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum IntegratorArg {
+    /// Explicit Euler.
+    Euler,
+    /// Runge–Kutta 4.
+    Rk4,
+}
+
+impl ScenarioArgs {
+    /// The scenario with the command-line overrides applied (and validated).
+    pub fn scenario(&self) -> Result<Scenario, Error> {
+        let mut s = Scenario::load(&self.scenario)?;
+        if let Some(e) = self.error {
+            s.controller.error = e;
+        }
+        if self.no_projection {
+            s.controller.projection = false;
+        }
+        if self.no_noise {
+            s.noise.enabled = false;
+        }
+        if let Some(seed) = self.seed {
+            s.noise.seed = seed;
+        }
+        if let Some(dt) = self.dt {
+            s.dt = dt;
+        }
+        if let Some(i) = self.integrator {
+            s.integrator = match i {
+                IntegratorArg::Euler => Integrator::Euler,
+                IntegratorArg::Rk4 => Integrator::Rk4,
+            };
+        }
+        if let Some(t) = self.t_end {
+            s.t_end = t;
+        }
+        if let Some(u) = &self.urdf {
+            s.urdf = Some(u.clone());
+        }
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+/// Arguments of `pfaff simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Scenario and overrides.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output folder (default out/simulate/<scenario>/<controller>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `pfaff simulate`.
+pub fn run(args: &SimulateArgs) -> Result<(), Error> {
+    let s = args.scenario.scenario()?;
+    let kind = args.scenario.controller;
+    let result = simulate(&s, kind)?;
+    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out/simulate").join(&s.name).join(kind.name()));
+    write_run(&dir, &result)?;
+    let m = &result.summary;
+    println!(
+        "{} / {}: rms_e = ({:.4}, {:.4}) m, max_e = ({:.4}, {:.4}) m (t >= 20 s), |theta_hat| = {:.4}, saturated {:.1} %{}",
+        s.name,
+        kind.name(),
+        m.rms_e1,
+        m.rms_e2,
+        m.max_e1,
+        m.max_e2,
+        m.theta_hat_norm_final,
+        100.0 * m.saturation_fraction,
+        if m.diverged { "  DIVERGED" } else { "" }
+    );
+    if let Some(f) = &result.failure {
+        println!("stopped early: {f}");
+    }
+    println!("wrote {}", dir.display());
+    Ok(())
+}

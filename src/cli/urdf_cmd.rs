@@ -1,0 +1,62 @@
+//! `pfaff urdf FILE [--json]`: the WMR parameters extracted from a URDF file (spec S-4).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use pfaff_robots::urdf::{UrdfOptions, load_wmr_urdf};
+
+use crate::Error;
+
+/// Arguments of `pfaff urdf`.
+#[derive(Debug, Args)]
+pub struct UrdfArgs {
+    /// The URDF file.
+    pub file: PathBuf,
+    /// Print JSON (keys r, b, d, m_c, m_w, i_c, i_w, i_m, m, i, wheel_joints, diagnostics).
+    #[arg(long)]
+    pub json: bool,
+    /// The right drive-wheel joint (when not found automatically).
+    #[arg(long)]
+    pub right_wheel_joint: Option<String>,
+    /// The left drive-wheel joint.
+    #[arg(long)]
+    pub left_wheel_joint: Option<String>,
+    /// The base link (default: the root of the tree).
+    #[arg(long)]
+    pub base_link: Option<String>,
+}
+
+/// Runs `pfaff urdf`.
+pub fn run(args: &UrdfArgs) -> Result<(), Error> {
+    let opts = UrdfOptions {
+        right_wheel_joint: args.right_wheel_joint.clone(),
+        left_wheel_joint: args.left_wheel_joint.clone(),
+        base_link: args.base_link.clone(),
+        ..UrdfOptions::default()
+    };
+    let wmr = load_wmr_urdf(&args.file, &opts)?;
+    let summary = wmr.summary();
+    if args.json {
+        let text = serde_json::to_string_pretty(&summary)
+            .map_err(|e| Error::InvalidArgument { what: "summary".into(), reason: e.to_string() })?;
+        println!("{text}");
+    } else {
+        println!("{}", args.file.display());
+        for (name, unit, v) in [
+            ("r (wheel radius)", "m", wmr.r),
+            ("b (half track)", "m", wmr.b),
+            ("d (CoM ahead of axle)", "m", wmr.d),
+            ("m_c (chassis mass)", "kg", wmr.m_c),
+            ("m_w (wheel mass)", "kg", wmr.m_w),
+            ("i_c (chassis yaw inertia)", "kg m^2", wmr.i_c),
+            ("i_w (wheel spin inertia)", "kg m^2", wmr.i_w),
+            ("i_m (wheel inertia, vertical)", "kg m^2", wmr.i_m),
+            ("m (total mass)", "kg", wmr.total_mass()),
+            ("i (total yaw inertia)", "kg m^2", wmr.total_inertia()),
+        ] {
+            println!("  {name:<31} {v:>14.8} {unit}");
+        }
+        println!("  wheel joints (right, left)      {}, {}", wmr.wheel_joints[0], wmr.wheel_joints[1]);
+    }
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! The tracking errors `e₁(t)`, `e₂(t)` (the paper's Fig. 3).
+
+use std::path::Path;
+
+use plotters::chart::ChartBuilder;
+use plotters::coord::Shift;
+use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, LineSeries, WHITE};
+use plotters::style::Color;
+
+use super::PlotError;
+use super::clip::{Rect, clip_polyline};
+use super::font::FAMILY;
+use super::header::{self, Header};
+use super::legend::{Entry, Swatch};
+use super::range::{Extent, Limits, robust_limits, settle_time, time_range, usable};
+use super::render::{DrawFail, Figure, write_png_and_svg};
+use super::style::{self, AXIS_SIZE, LINE_WIDTH, TICK_SIZE};
+use crate::sim::Trajectory;
+
+/// The y-range is cut to the settled data when all the data spans more than this many times
+/// as much.
+const CLIP_RATIO: f64 = 20.0;
+/// Settled errors count as at least ±5 cm for that comparison, m.
+const FLOOR_M: f64 = 0.05;
+
+/// Draws the tracking errors (Fig. 3) into `<out_base>.png` and `<out_base>.svg`: two stacked
+/// panels, `e₁(t)` and `e₂(t)`, with every run on each ("t [s]", "e1 [m]", "e2 [m]") and a
+/// legend with the run names.
+///
+/// Each panel's y-range is symmetric about 0 and covers all the data, unless an initial
+/// transient would dwarf the rest (more than 20 times the span of the data after the first
+/// 5 s, or after the first quarter of a shorter run, taken as at least ±5 cm). Then the range
+/// is set from the data after that time, the transient runs off-scale (clipped at the frame),
+/// and a note under the title says so. Non-finite rows are skipped.
+///
+/// # Errors
+///
+/// [`PlotError::NoData`] if `runs` is empty or no row has a finite time and error;
+/// [`PlotError::Io`], [`PlotError::Font`] or [`PlotError::Draw`] if the files cannot be
+/// written.
+pub fn plot_errors(
+    out_base: &Path,
+    title: &str,
+    runs: &[(&str, &Trajectory)],
+) -> Result<(), PlotError> {
+    let no_data = |what: &str| PlotError::NoData { path: out_base.to_path_buf(), what: what.into() };
+    if runs.is_empty() {
+        return Err(no_data("no runs"));
+    }
+    let series: [Vec<Vec<(f64, f64)>>; 2] = [0, 1].map(|k| {
+        runs.iter().map(|(_, tr)| tr.t.iter().zip(&tr.e).map(|(&t, e)| (t, e[k])).collect()).collect()
+    });
+    let mut t = Extent::default();
+    for (ti, v) in series.iter().flatten().flatten() {
+        if usable(*ti) && usable(*v) {
+            t.add(*ti);
+        }
+    }
+    let Some((t0, t1)) = time_range(&t) else {
+        return Err(no_data("no row with a finite time and error"));
+    };
+    let t_settle = settle_time(t0, t1);
+    let mut notes = Vec::new();
+    let limits = [0, 1].map(|k| {
+        let (mut all, mut settled) = (Extent::default(), Extent::default());
+        for &(ti, v) in series[k].iter().flatten() {
+            if usable(ti) && usable(v) {
+                all.add(v);
+                all.add(-v);
+                if ti >= t_settle {
+                    settled.add(v);
+                    settled.add(-v);
+                }
+            }
+        }
+        let limits = robust_limits(&all, &settled, 2.0 * FLOOR_M, CLIP_RATIO);
+        if limits.clipped {
+            notes.push(format!(
+                "e{k1}: y-range from the data at t ≥ {} s; the initial transient \
+                 (|e{k1}| up to {} m) is off-scale",
+                short(t_settle),
+                short(all.abs_max()),
+                k1 = k + 1,
+            ));
+        }
+        limits
+    });
+    let figure = Errors {
+        title,
+        names: runs.iter().map(|(n, _)| *n).collect(),
+        series,
+        t: (t0, t1),
+        limits,
+        notes,
+    };
+    write_png_and_svg(out_base, &figure)
+}
+
+/// `x` with at most 3 decimals and no trailing zeros.
+pub(super) fn short(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+struct Errors<'a> {
+    title: &'a str,
+    names: Vec<&'a str>,
+    /// `[e₁, e₂]`, each one `(t, eₖ)` polyline per run.
+    series: [Vec<Vec<(f64, f64)>>; 2],
+    t: (f64, f64),
+    limits: [Limits; 2],
+    notes: Vec<String>,
+}
+
+impl Figure for Errors<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawFail> {
+        root.fill(&WHITE)?;
+        let entries: Vec<Entry> = self
+            .names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Entry { label: (*n).into(), swatch: Swatch::Line(style::run_color(i)) })
+            .collect();
+        let body =
+            header::draw(root, &Header { title: self.title, notes: &self.notes, legend: &entries })?;
+        let panels = body.split_evenly((2, 1));
+        for (k, panel) in panels.iter().enumerate() {
+            let Limits { lo, hi, .. } = self.limits[k];
+            let (t0, t1) = self.t;
+            let bottom = k == 1;
+            let mut chart = ChartBuilder::on(panel)
+                .margin(10)
+                .margin_right(30)
+                .x_label_area_size(if bottom { 60 } else { 36 })
+                .y_label_area_size(85)
+                .build_cartesian_2d(t0..t1, lo..hi)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.bold_line_style(style::GRID_BOLD)
+                .light_line_style(style::GRID_LIGHT)
+                .label_style((FAMILY, TICK_SIZE))
+                .axis_desc_style((FAMILY, AXIS_SIZE))
+                .y_labels(7)
+                .y_desc(format!("e{} [m]", k + 1));
+            if bottom {
+                mesh.x_desc("t [s]");
+            }
+            mesh.draw()?;
+            chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.5)))?;
+            let rect = Rect { x0: t0, x1: t1, y0: lo, y1: hi };
+            for (i, pts) in self.series[k].iter().enumerate() {
+                let color = style::run_color(i);
+                for piece in clip_polyline(pts, &rect) {
+                    chart.draw_series(LineSeries::new(piece, color.stroke_width(LINE_WIDTH)))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}

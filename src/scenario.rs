@@ -1,0 +1,384 @@
+//! Simulation scenarios as TOML (spec S-6), two built in: `paper-text` and `paper-figure`.
+//!
+//! Every table rejects unknown keys with a message naming them; absent keys take the spec's
+//! values. A scenario file need only say what differs, e.g.
+//!
+//! ```toml
+//! name = "slow"
+//! t_end = 60.0
+//! [reference]
+//! wr = 0.03
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use pfaff_robots::wmr::WmrParams;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::sim::Integrator;
+
+/// What is wrong with a scenario.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+    /// Not valid TOML, an unknown key, or a value of the wrong type (the message names the key
+    /// and the line).
+    #[error("{source_name}: {message}")]
+    Toml {
+        /// The file (or built-in) name.
+        source_name: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value out of range.
+    #[error("scenario field `{field}`: {reason}")]
+    Invalid {
+        /// The dotted key, e.g. `noise.std[2]`.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Neither a built-in scenario nor a `.toml` file.
+    #[error("unknown scenario {name:?}: built-in scenarios are {known:?}, or give a .toml file")]
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The built-in names.
+        known: Vec<&'static str>,
+    },
+}
+
+/// The reference of eq. (51).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReferenceSpec {
+    /// `x_g`, m.
+    pub xg: f64,
+    /// `y_g`, m.
+    pub yg: f64,
+    /// `R`, m.
+    pub r: f64,
+    /// `ω_r`, rad/s.
+    pub wr: f64,
+}
+
+impl Default for ReferenceSpec {
+    fn default() -> Self {
+        Self { xg: 10.0, yg: 25.0, r: 7.5, wr: 0.05 }
+    }
+}
+
+/// Wheel friction (spec S-6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrictionSpec {
+    /// On or off.
+    pub enabled: bool,
+    /// `c_v`, N m s / rad.
+    pub viscous: f64,
+    /// `c_c`, N m.
+    pub coulomb: f64,
+    /// `ε_s`, rad/s.
+    pub smoothing: f64,
+}
+
+impl Default for FrictionSpec {
+    fn default() -> Self {
+        Self { enabled: true, viscous: 0.9, coulomb: 0.75, smoothing: 0.1 }
+    }
+}
+
+/// Wheel disturbance torques `A sin(ω_d t)` (spec S-6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DisturbanceSpec {
+    /// On or off.
+    pub enabled: bool,
+    /// `A`, N m.
+    pub amplitude: f64,
+    /// `ω_d`, rad/s.
+    pub frequency: f64,
+}
+
+impl Default for DisturbanceSpec {
+    fn default() -> Self {
+        Self { enabled: true, amplitude: 10.0, frequency: 3.0 }
+    }
+}
+
+/// Measurement noise (spec S-6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NoiseSpec {
+    /// On or off.
+    pub enabled: bool,
+    /// Standard deviations for `[x₀, y₀, φ, v, ω]`.
+    pub std: [f64; 5],
+    /// RNG seed.
+    pub seed: u64,
+}
+
+impl Default for NoiseSpec {
+    fn default() -> Self {
+        Self { enabled: true, std: [0.01, 0.01, 0.005, 0.01, 0.01], seed: 1 }
+    }
+}
+
+/// Which error drives adaptation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorKind {
+    /// `ε = ė + α e` (eq. 22).
+    Paper,
+    /// The ζ-filtered error of spec S-7.2.
+    #[default]
+    SatAware,
+}
+
+/// Which regressor the controller uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RegressorKind {
+    /// `W = J S ∂v̇/∂θ` by AD (the generic route).
+    #[default]
+    Ad,
+    /// The hand-written `W` of spec S-5.
+    ClosedForm,
+}
+
+/// The controller (spec S-6 gains; S-7 safeguards).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerSpec {
+    /// `β₁` (both channels).
+    pub beta1: f64,
+    /// `β₂`.
+    pub beta2: f64,
+    /// `α`.
+    pub alpha: f64,
+    /// `diag(Γ)`.
+    pub gamma: [f64; 6],
+    /// `σ` of the `robust-afl` controller (the `afl` controller uses 0).
+    pub sigma: f64,
+    /// `|u_a,i| ≤ u_max`, V.
+    pub u_max: f64,
+    /// `θ̂(0) = factors ∘ θ`.
+    pub theta_hat0_factors: [f64; 6],
+    /// The adaptation error.
+    pub error: ErrorKind,
+    /// Box projection `θ̂₁ ≥ floors[0]`, `θ̂₃ ≥ floors[1]` (spec S-7.1).
+    pub projection: bool,
+    /// The projection floors for `θ̂₁`, `θ̂₃`.
+    pub theta_floors: [f64; 2],
+    /// Adaptation on (off: `θ̂` stays at `θ̂(0)`).
+    pub adaptation: bool,
+    /// The regressor.
+    pub regressor: RegressorKind,
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        Self {
+            beta1: 6.0,
+            beta2: 9.0,
+            alpha: 3.0,
+            gamma: crate::paper::GAMMA_DIAG,
+            sigma: crate::paper::SIGMA,
+            u_max: crate::paper::U_MAX,
+            theta_hat0_factors: crate::paper::THETA_HAT0_FACTORS,
+            error: ErrorKind::SatAware,
+            projection: true,
+            theta_floors: [0.01, 0.01],
+            adaptation: true,
+            regressor: RegressorKind::Ad,
+        }
+    }
+}
+
+/// A simulation scenario (spec S-6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Name (used for output folders).
+    pub name: String,
+    /// End time, s.
+    pub t_end: f64,
+    /// Controller period (zero-order hold), s.
+    pub dt: f64,
+    /// Integration steps per controller period.
+    pub substeps: usize,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// `x(0) = [x₀, y₀, φ, v, ω]`.
+    pub initial_state: [f64; 5],
+    /// Look-ahead `L`, m.
+    pub look_ahead: f64,
+    /// Robot parameters (absent fields: eq. 52).
+    pub robot: WmrParams,
+    /// Take geometry and inertia from this URDF (motor constants from `robot`).
+    pub urdf: Option<PathBuf>,
+    /// The reference.
+    pub reference: ReferenceSpec,
+    /// Friction.
+    pub friction: FrictionSpec,
+    /// Disturbance.
+    pub disturbance: DisturbanceSpec,
+    /// Noise.
+    pub noise: NoiseSpec,
+    /// Controller.
+    pub controller: ControllerSpec,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "paper-text".into(),
+            t_end: 140.0,
+            dt: 0.02,
+            substeps: 1,
+            integrator: Integrator::Euler,
+            initial_state: [2.5, 6.0, -std::f64::consts::FRAC_PI_6, 0.0, 0.0],
+            look_ahead: 0.1,
+            robot: WmrParams::PAPER,
+            urdf: None,
+            reference: ReferenceSpec::default(),
+            friction: FrictionSpec::default(),
+            disturbance: DisturbanceSpec::default(),
+            noise: NoiseSpec::default(),
+            controller: ControllerSpec::default(),
+        }
+    }
+}
+
+/// The built-in scenario names.
+pub const BUILT_IN: [&str; 2] = ["paper-text", "paper-figure"];
+
+impl Scenario {
+    /// `paper-text`: the text's reference `(x_g, y_g, R) = (10, 25, 7.5)`, everything per S-6.
+    pub fn paper_text() -> Self {
+        Self::default()
+    }
+
+    /// `paper-figure`: the figure-consistent `(2.5, 5.5, 2.5)`.
+    pub fn paper_figure() -> Self {
+        Self { name: "paper-figure".into(), reference: ReferenceSpec { xg: 2.5, yg: 5.5, r: 2.5, wr: 0.05 }, ..Self::default() }
+    }
+
+    /// A built-in name or a path to a `.toml` file.
+    pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
+        match name_or_path {
+            "paper-text" => Ok(Self::paper_text()),
+            "paper-figure" => Ok(Self::paper_figure()),
+            other if other.ends_with(".toml") || Path::new(other).exists() => Self::from_file(Path::new(other)),
+            other => Err(ScenarioError::Unknown { name: other.into(), known: BUILT_IN.to_vec() }),
+        }
+    }
+
+    /// Reads and validates a TOML file. A file without `name` is named after its stem.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let mut s = Self::from_toml(&text, &path.display().to_string())?;
+        if !text.lines().any(|l| l.trim_start().starts_with("name")) {
+            s.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scenario".into());
+        }
+        if let Some(u) = &s.urdf
+            && u.is_relative()
+            && let Some(dir) = path.parent()
+        {
+            s.urdf = Some(dir.join(u));
+        }
+        Ok(s)
+    }
+
+    /// Parses and validates TOML text; `source_name` names it in errors.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let s: Self = toml::from_str(text)
+            .map_err(|e| ScenarioError::Toml { source_name: source_name.into(), message: e.to_string() })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Checks every value; the error names the field.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |field: &str, reason: String| Err(ScenarioError::Invalid { field: field.into(), reason });
+        let pos = |field: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { bad(field, format!("{v} must be finite and > 0")) };
+        if self.name.is_empty() || self.name.contains(['/', '\\']) {
+            return bad("name", format!("{:?} must be non-empty and contain no path separators", self.name));
+        }
+        pos("t_end", self.t_end)?;
+        pos("dt", self.dt)?;
+        if self.dt > self.t_end {
+            return bad("dt", format!("{} exceeds t_end = {}", self.dt, self.t_end));
+        }
+        if self.substeps == 0 {
+            return bad("substeps", "must be >= 1".into());
+        }
+        for (i, v) in self.initial_state.iter().enumerate() {
+            if !v.is_finite() {
+                return bad(&format!("initial_state[{i}]"), format!("{v} is not finite"));
+            }
+        }
+        pos("look_ahead", self.look_ahead)?;
+        self.robot.validate().map_err(|e| ScenarioError::Invalid { field: "robot".into(), reason: e.to_string() })?;
+        let r = &self.reference;
+        for (f, v) in [("reference.xg", r.xg), ("reference.yg", r.yg)] {
+            if !v.is_finite() {
+                return bad(f, format!("{v} is not finite"));
+            }
+        }
+        pos("reference.r", r.r)?;
+        pos("reference.wr", r.wr)?;
+        if self.friction.enabled {
+            let f = &self.friction;
+            for (name, v) in [("friction.viscous", f.viscous), ("friction.coulomb", f.coulomb)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return bad(name, format!("{v} must be finite and >= 0"));
+                }
+            }
+            pos("friction.smoothing", f.smoothing)?;
+        }
+        if self.disturbance.enabled {
+            let d = &self.disturbance;
+            if !(d.amplitude.is_finite() && d.frequency.is_finite()) {
+                return bad("disturbance", "amplitude and frequency must be finite".into());
+            }
+        }
+        for (i, v) in self.noise.std.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return bad(&format!("noise.std[{i}]"), format!("{v} must be finite and >= 0"));
+            }
+        }
+        let c = &self.controller;
+        pos("controller.beta1", c.beta1)?;
+        pos("controller.beta2", c.beta2)?;
+        if !(c.alpha > 0.0 && c.alpha < c.beta1) {
+            return bad("controller.alpha", format!("{}: T(s) is SPR iff 0 < alpha < beta1 = {}", c.alpha, c.beta1));
+        }
+        for (i, g) in c.gamma.iter().enumerate() {
+            pos(&format!("controller.gamma[{i}]"), *g)?;
+        }
+        if !(c.sigma.is_finite() && c.sigma >= 0.0) {
+            return bad("controller.sigma", format!("{} must be finite and >= 0", c.sigma));
+        }
+        pos("controller.u_max", c.u_max)?;
+        for (i, f) in c.theta_hat0_factors.iter().enumerate() {
+            if !f.is_finite() {
+                return bad(&format!("controller.theta_hat0_factors[{i}]"), format!("{f} is not finite"));
+            }
+        }
+        for (i, f) in c.theta_floors.iter().enumerate() {
+            pos(&format!("controller.theta_floors[{i}]"), *f)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,47 @@
+//! Writing a run's `trajectory.csv` and `summary.json`.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::Error;
+use crate::sim::{RunResult, Trajectory};
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+/// The CSV header: `t,x0,y0,phi,v,omega,yr1,yr2,e1,e2,uR,uL,theta_hat1,...,theta_hat6`.
+pub fn csv_header() -> Vec<String> {
+    let mut h: Vec<String> =
+        ["t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL"].iter().map(|s| s.to_string()).collect();
+    h.extend((1..=6).map(|i| format!("theta_hat{i}")));
+    h
+}
+
+/// Writes `trajectory.csv` (full-precision floats, one row per controller step).
+pub fn write_trajectory(path: &Path, traj: &Trajectory) -> Result<(), Error> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| io_err(path, e))?;
+    w.write_record(csv_header()).map_err(|e| io_err(path, e))?;
+    let mut row: Vec<String> = Vec::with_capacity(18);
+    for i in 0..traj.len() {
+        row.clear();
+        row.push(traj.t[i].to_string());
+        row.extend(traj.x[i].iter().map(f64::to_string));
+        row.extend(traj.yr[i].iter().map(f64::to_string));
+        row.extend(traj.e[i].iter().map(f64::to_string));
+        row.extend(traj.ua[i].iter().map(f64::to_string));
+        row.extend(traj.theta_hat[i].iter().map(f64::to_string));
+        w.write_record(&row).map_err(|e| io_err(path, e))?;
+    }
+    w.flush().map_err(|e| io_err(path, e))
+}
+
+/// Writes a run's folder: `trajectory.csv` and `summary.json`.
+pub fn write_run(dir: &Path, run: &RunResult) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    write_trajectory(&dir.join("trajectory.csv"), &run.trajectory)?;
+    let path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&run.summary).map_err(|e| io_err(&path, e))?;
+    let mut f = std::fs::File::create(&path).map_err(|e| io_err(&path, e))?;
+    writeln!(f, "{text}").map_err(|e| io_err(&path, e))
+}

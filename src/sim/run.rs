@@ -1,0 +1,158 @@
+//! One closed-loop run of the paper's experiment, with the per-step algorithm of spec S-6:
+//! measure → control → `W` at the applied input → error → `θ̂` update and projection → plant.
+
+use nalgebra::{SVector, Vector2, Vector5, Vector6};
+use pfaff_control::{AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous};
+use pfaff_model::{OutputMap, Regressor};
+use pfaff_robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
+use serde::Serialize;
+
+use crate::Error;
+use crate::scenario::{ErrorKind, RegressorKind, Scenario};
+use crate::sim::{Friction, MeasurementNoise, Summary, Trajectory, WheelDisturbance, WmrPlant};
+
+/// A state error this large (m) counts as divergence.
+pub const DIVERGENCE_LIMIT: f64 = 1e4;
+
+/// The two controllers of the paper's comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// The unmodified law, `σ = 0` (the paper's ref. [11]).
+    Afl,
+    /// The σ-modified law of eq. (13), `σ` from the scenario (0.1).
+    RobustAfl,
+}
+
+impl ControllerKind {
+    /// The folder and label name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Afl => "afl",
+            Self::RobustAfl => "robust-afl",
+        }
+    }
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The recorded trajectory.
+    pub trajectory: Trajectory,
+    /// Its metrics.
+    pub summary: Summary,
+    /// Why the run stopped early, if it did.
+    pub failure: Option<String>,
+}
+
+/// The robot parameters of a scenario (its `robot` table, or the URDF's geometry with the
+/// table's motor constants).
+pub fn scenario_params(s: &Scenario) -> Result<WmrParams, Error> {
+    match &s.urdf {
+        None => Ok(s.robot),
+        Some(path) => crate::urdf_params(path, s.robot.k1, s.robot.k2, s.robot.wheel_spin),
+    }
+}
+
+/// The controller settings of a scenario for one of the two controllers.
+pub fn controller_config(s: &Scenario, kind: ControllerKind) -> Result<ControllerConfig<2, 6>, Error> {
+    use pfaff_control::{AdaptiveLaw, BoxProjection, Modification, TrackingGains};
+    let c = &s.controller;
+    let modification = match kind {
+        ControllerKind::Afl => Modification::None,
+        ControllerKind::RobustAfl if c.sigma == 0.0 => Modification::None,
+        ControllerKind::RobustAfl => Modification::sigma(c.sigma),
+    };
+    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
+    if c.projection {
+        law = law.with_projection(BoxProjection::floors(&[(0, c.theta_floors[0]), (2, c.theta_floors[1])])?);
+    }
+    Ok(ControllerConfig {
+        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
+        law,
+        u_max: Some(Vector2::repeat(c.u_max)),
+        error: match c.error {
+            ErrorKind::Paper => AdaptationError::Paper,
+            ErrorKind::SatAware => AdaptationError::SaturationAware,
+        },
+        max_condition: crate::paper::MAX_CONDITION,
+    })
+}
+
+/// Runs one scenario with one controller.
+pub fn simulate(s: &Scenario, kind: ControllerKind) -> Result<RunResult, Error> {
+    s.validate().map_err(Error::Scenario)?;
+    let params = scenario_params(s)?;
+    let model = WmrTheta::new(&params);
+    let output = LookAhead { l: s.look_ahead };
+    match s.controller.regressor {
+        RegressorKind::Ad => run_with(s, kind, &params, &model, &output, AdRegressor::<_, _, 3>::new(&model, &output)),
+        RegressorKind::ClosedForm => run_with(s, kind, &params, &model, &output, WmrRegressor::new(&params, &output)),
+    }
+}
+
+fn run_with<Reg: Regressor<5, 2, 2, 6>>(
+    s: &Scenario,
+    kind: ControllerKind,
+    params: &WmrParams,
+    model: &WmrTheta,
+    output: &LookAhead,
+    regressor: Reg,
+) -> Result<RunResult, Error> {
+    let config = controller_config(s, kind)?;
+    let theta = params.theta();
+    let theta_hat0 = theta.component_mul(&Vector6::from(s.controller.theta_hat0_factors));
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(model, output, regressor, config, theta_hat0)?;
+    let friction = s.friction.enabled.then_some(Friction {
+        viscous: s.friction.viscous,
+        coulomb: s.friction.coulomb,
+        smoothing: s.friction.smoothing,
+    });
+    let disturbance = s.disturbance.enabled.then_some(WheelDisturbance {
+        amplitude: s.disturbance.amplitude,
+        frequency: s.disturbance.frequency,
+    });
+    let plant = WmrPlant::new(params, friction, disturbance);
+    let mut noise = s.noise.enabled.then(|| MeasurementNoise::new(SVector::from(s.noise.std), s.noise.seed));
+    let reference = Lissajous { xg: s.reference.xg, yg: s.reference.yg, r: s.reference.r, wr: s.reference.wr };
+    let n = (s.t_end / s.dt).round() as usize;
+    let mut traj = Trajectory::with_capacity(n + 1);
+    let mut x = Vector5::from(s.initial_state);
+    let mut failure = None;
+    for k in 0..=n {
+        let t = k as f64 * s.dt;
+        let xm = match noise.as_mut() {
+            Some(nz) => nz.measure(&x),
+            None => x,
+        };
+        let theta_used = *ctl.theta_hat();
+        let step = if s.controller.adaptation { ctl.step(t, &xm, &reference, s.dt) } else { ctl.evaluate(t, &xm, &reference) };
+        let step = match step {
+            Ok(st) => st,
+            Err(e) => {
+                failure = Some(format!("t = {t:.2} s: {e}"));
+                break;
+            }
+        };
+        let y = output.output(&x.fixed_rows::<3>(0).into_owned());
+        let e = y - step.reference.y;
+        traj.t.push(t);
+        traj.x.push(x.into());
+        traj.yr.push(step.reference.y.into());
+        traj.e.push(e.into());
+        traj.ua.push(step.ua_sat.into());
+        traj.saturated.push(step.ua_sat != step.ua_cmd);
+        traj.theta_hat.push(theta_used.into());
+        if k == n {
+            break;
+        }
+        x = s.integrator.advance(&plant, t, &x, &step.ua_sat, s.dt, s.substeps);
+        if !x.iter().all(|v| v.is_finite()) || (x[0].abs() + x[1].abs()) > DIVERGENCE_LIMIT {
+            failure = Some(format!("t = {:.2} s: the state left every bound (non-finite or > {DIVERGENCE_LIMIT} m)", t + s.dt));
+            break;
+        }
+    }
+    let diverged = failure.is_some();
+    let summary = Summary::of(&traj, s.t_end, (*ctl.theta_hat()).into(), diverged);
+    Ok(RunResult { trajectory: traj, summary, failure })
+}
