@@ -11,6 +11,7 @@ pub use pfaff_control as control;
 pub use pfaff_model as model;
 pub use pfaff_robots as robots;
 
+pub mod bench;
 pub mod cli;
 mod error;
 pub mod eval;
@@ -41,3 +42,8 @@ pub fn urdf_robot(path: &std::path::Path) -> Result<pfaff_robots::wmr::Wmr, Erro
     let p = pfaff_robots::wmr::WmrParams::PAPER;
     Ok(pfaff_robots::wmr::Wmr::new(urdf_params(path, p.k1, p.k2, p.wheel_spin)?)?)
 }
+
+/// The README's Rust example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -30,13 +30,13 @@ pub struct ScenarioArgs {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Controller period (s); the integration step is dt / substeps.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// The integrator.
     #[arg(long, value_enum)]
     pub integrator: Option<IntegratorArg>,
     /// End time (s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub t_end: Option<f64>,
     /// Robot geometry and inertia from a URDF file (motor constants from the scenario).
     #[arg(long)]

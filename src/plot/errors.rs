@@ -4,17 +4,18 @@ use std::path::Path;
 
 use plotters::chart::ChartBuilder;
 use plotters::coord::Shift;
-use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, LineSeries, WHITE};
+use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
 use super::PlotError;
-use super::clip::{Rect, clip_polyline};
-use super::font::FAMILY;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
-use super::range::{Extent, Limits, robust_limits, settle_time, time_range, usable};
+use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
 use super::render::{DrawFail, Figure, write_png_and_svg};
-use super::style::{self, AXIS_SIZE, LINE_WIDTH, TICK_SIZE};
+use super::series::draw_line;
+use super::mesh::draw_mesh;
+use super::numfmt::short;
+use super::style::{self, LINE_WIDTH};
 use crate::sim::Trajectory;
 
 /// The y-range is cut to the settled data when all the data spans more than this many times
@@ -28,10 +29,12 @@ const FLOOR_M: f64 = 0.05;
 /// legend with the run names.
 ///
 /// Each panel's y-range is symmetric about 0 and covers all the data, unless an initial
-/// transient would dwarf the rest (more than 20 times the span of the data after the first
-/// 5 s, or after the first quarter of a shorter run, taken as at least ±5 cm). Then the range
-/// is set from the data after that time, the transient runs off-scale (clipped at the frame),
-/// and a note under the title says so. Non-finite rows are skipped.
+/// transient (or a run that blew up) would dwarf the rest: more than 20 times the span of the
+/// settled data, i.e. after the first 5 s (or the first quarter of a shorter run), between
+/// each run's 0.5 % and 99.5 % quantiles, leaving out runs whose settled span is over 20 times
+/// the smallest one, and taken as at least ±5 cm. Then the range is set from that settled
+/// data, the rest runs off-scale (clipped at the frame), and a note under the title says so.
+/// Non-finite rows are skipped.
 ///
 /// # Errors
 ///
@@ -62,22 +65,13 @@ pub fn plot_errors(
     let t_settle = settle_time(t0, t1);
     let mut notes = Vec::new();
     let limits = [0, 1].map(|k| {
-        let (mut all, mut settled) = (Extent::default(), Extent::default());
-        for &(ti, v) in series[k].iter().flatten() {
-            if usable(ti) && usable(v) {
-                all.add(v);
-                all.add(-v);
-                if ti >= t_settle {
-                    settled.add(v);
-                    settled.add(-v);
-                }
-            }
-        }
-        let limits = robust_limits(&all, &settled, 2.0 * FLOOR_M, CLIP_RATIO);
+        let per_run: Vec<RunExtent> =
+            series[k].iter().map(|pts| RunExtent::of(pts, t_settle, true)).collect();
+        let (limits, all) = panel_limits(&per_run, None, 2.0 * FLOOR_M, CLIP_RATIO);
         if limits.clipped {
             notes.push(format!(
-                "e{k1}: y-range from the data at t ≥ {} s; the initial transient \
-                 (|e{k1}| up to {} m) is off-scale",
+                "e{k1}: y-range from the data at t ≥ {} s; larger values \
+                 (|e{k1}| up to {} m) are off-scale",
                 short(t_settle),
                 short(all.abs_max()),
                 k1 = k + 1,
@@ -94,12 +88,6 @@ pub fn plot_errors(
         notes,
     };
     write_png_and_svg(out_base, &figure)
-}
-
-/// `x` with at most 3 decimals and no trailing zeros.
-pub(super) fn short(x: f64) -> String {
-    let s = format!("{x:.3}");
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 struct Errors<'a> {
@@ -134,24 +122,12 @@ impl Figure for Errors<'_> {
                 .x_label_area_size(if bottom { 60 } else { 36 })
                 .y_label_area_size(85)
                 .build_cartesian_2d(t0..t1, lo..hi)?;
-            let mut mesh = chart.configure_mesh();
-            mesh.bold_line_style(style::GRID_BOLD)
-                .light_line_style(style::GRID_LIGHT)
-                .label_style((FAMILY, TICK_SIZE))
-                .axis_desc_style((FAMILY, AXIS_SIZE))
-                .y_labels(7)
-                .y_desc(format!("e{} [m]", k + 1));
-            if bottom {
-                mesh.x_desc("t [s]");
-            }
-            mesh.draw()?;
-            chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.5)))?;
-            let rect = Rect { x0: t0, x1: t1, y0: lo, y1: hi };
+            let y_desc = format!("e{} [m]", k + 1);
+            let x_desc = bottom.then_some("t [s]");
+            draw_mesh(&mut chart, (10, 7), (x_desc, Some(&y_desc)))?;
+            draw_line(&mut chart, &[(t0, 0.0), (t1, 0.0)], BLACK.mix(0.5).stroke_width(1), false)?;
             for (i, pts) in self.series[k].iter().enumerate() {
-                let color = style::run_color(i);
-                for piece in clip_polyline(pts, &rect) {
-                    chart.draw_series(LineSeries::new(piece, color.stroke_width(LINE_WIDTH)))?;
-                }
+                draw_line(&mut chart, pts, style::run_color(i).stroke_width(LINE_WIDTH), false)?;
             }
         }
         Ok(())

@@ -10,6 +10,9 @@
 //! so no system fonts are needed. Rows that are not finite (a diverged run) are skipped and the
 //! lines break there; values beyond ±10¹² count as diverged too. Lines are clipped to the
 //! plotting area, so an off-scale transient ends at the frame.
+//!
+//! The PNG text renderer (plotters with `ab_glyph`) does no shaping: combining marks such as
+//! the hat of `θ̂` land on the next character, so prefer titles without them (the SVG is fine).
 
 mod clip;
 mod error;
@@ -17,9 +20,12 @@ mod errors;
 mod font;
 mod header;
 mod legend;
+mod mesh;
+mod numfmt;
 mod paths;
 mod range;
 mod render;
+mod series;
 mod style;
 mod theta;
 

@@ -50,6 +50,11 @@ impl Extent {
         self.bounds().map_or(0.0, |(lo, hi)| lo.abs().max(hi.abs()))
     }
 
+    /// The extent of both.
+    pub(super) fn union(&self, other: &Self) -> Self {
+        Self { lo: self.lo.min(other.lo), hi: self.hi.max(other.hi) }
+    }
+
     /// The bounds widened by `frac` of the span on each side; a constant (or empty) extent
     /// gets ±10 % of its value, or ±1 around 0.
     pub(super) fn padded(&self, frac: f64) -> (f64, f64) {
@@ -66,6 +71,23 @@ impl Extent {
     }
 }
 
+/// The extent from the `q` to the `1 − q` quantile of the usable `values` (empty if none):
+/// a few extreme samples, e.g. of a run that blew up, do not set it.
+pub(super) fn quantile_extent(mut values: Vec<f64>, q: f64) -> Extent {
+    values.retain(|v| usable(*v));
+    if values.is_empty() {
+        return Extent::default();
+    }
+    values.sort_by(f64::total_cmp);
+    let last = values.len() - 1;
+    // In [0, last] for q in [0, 1]; the cast of a non-negative rounded value is exact.
+    let at = |p: f64| values[((p.clamp(0.0, 1.0) * last as f64).round() as usize).min(last)];
+    Extent { lo: at(q), hi: at(1.0 - q) }
+}
+
+/// The quantile trimmed off each end by [`robust_limits`]' settled extent.
+pub(super) const TRIM_QUANTILE: f64 = 0.005;
+
 /// Axis limits and whether they cut off part of the data.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Limits {
@@ -78,7 +100,8 @@ pub(super) struct Limits {
 }
 
 /// Limits from all the data (padded by 5 %) unless its span exceeds `ratio` times the span
-/// of the data after the settling time (taken as at least `floor`): then the settled extent,
+/// of the `settled` data (the data after the settling time, 0.5 to 99.5 % quantiles, see
+/// [`quantile_extent`]; its span taken as at least `floor`): then the settled extent,
 /// widened by half of that span on each side, and `clipped` is set.
 pub(super) fn robust_limits(all: &Extent, settled: &Extent, floor: f64, ratio: f64) -> Limits {
     let settled_span = settled.span().max(floor);
@@ -92,6 +115,74 @@ pub(super) fn robust_limits(all: &Extent, settled: &Extent, floor: f64, ratio: f
     }
     let (lo, hi) = all.padded(0.05);
     Limits { lo, hi, clipped: false }
+}
+
+/// Which of several extents (given by their spans, `None` when empty) are tame: within
+/// `ratio` times the smallest span (each taken as at least `floor`). A run that blew up is
+/// not tame next to one that did not. With no positive span, all non-empty ones are tame.
+pub(super) fn tame(spans: &[Option<f64>], floor: f64, ratio: f64) -> Vec<bool> {
+    let scale = spans
+        .iter()
+        .flatten()
+        .map(|s| s.max(floor))
+        .filter(|s| *s > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    spans.iter().map(|s| s.is_some_and(|s| !scale.is_finite() || s <= ratio * scale)).collect()
+}
+
+/// One run's values on one axis.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct RunExtent {
+    /// All usable values.
+    pub(super) all: Extent,
+    /// The values at `t ≥` the settling time, between the 0.5 % and 99.5 % quantiles.
+    pub(super) settled: Extent,
+}
+
+impl RunExtent {
+    /// The extents of the usable `(t, v)` points; `symmetric` counts `−v` too.
+    pub(super) fn of(points: &[(f64, f64)], t_settle: f64, symmetric: bool) -> Self {
+        let (mut all, mut settled) = (Extent::default(), Vec::new());
+        for &(t, v) in points.iter().filter(|(t, v)| usable(*t) && usable(*v)) {
+            all.add(v);
+            if t >= t_settle {
+                settled.push(v);
+            }
+            if symmetric {
+                all.add(-v);
+                if t >= t_settle {
+                    settled.push(-v);
+                }
+            }
+        }
+        Self { all, settled: quantile_extent(settled, TRIM_QUANTILE) }
+    }
+}
+
+/// Limits for one panel of several runs, and the extent of all their data: the
+/// [`robust_limits`] of all the data (and `include`) against the settled data of the
+/// [`tame`] runs (a run with nothing settled counts with all its data).
+pub(super) fn panel_limits(
+    runs: &[RunExtent],
+    include: Option<f64>,
+    floor: f64,
+    ratio: f64,
+) -> (Limits, Extent) {
+    let mut all = runs.iter().fold(Extent::default(), |acc, r| acc.union(&r.all));
+    let candidates: Vec<Extent> =
+        runs.iter().map(|r| if r.settled.is_empty() { r.all } else { r.settled }).collect();
+    let spans: Vec<Option<f64>> =
+        candidates.iter().map(|e| (!e.is_empty()).then(|| e.span())).collect();
+    let mut settled = candidates
+        .iter()
+        .zip(tame(&spans, floor, ratio))
+        .filter(|(_, tame)| *tame)
+        .fold(Extent::default(), |acc, (e, _)| acc.union(e));
+    if let Some(v) = include {
+        all.add(v);
+        settled.add(v);
+    }
+    (robust_limits(&all, &settled, floor, ratio), all)
 }
 
 /// How long a transient is allowed to last, s.
@@ -159,6 +250,29 @@ mod tests {
         assert!((l.hi - 0.2).abs() < 1e-12 && (l.lo + 0.2).abs() < 1e-12);
         let small = extent(&[-0.45, 0.45]);
         assert!(!robust_limits(&small, &extent(&[-0.02, 0.02]), 0.1, 20.0).clipped);
+    }
+
+    #[test]
+    fn quantiles_ignore_a_few_outliers() {
+        let mut v: Vec<f64> = (0..1000).map(|i| f64::from(i) / 1000.0).collect();
+        v.extend([1e9, 2e9, f64::NAN]);
+        let e = quantile_extent(v, 0.005);
+        let (lo, hi) = e.bounds().unwrap();
+        assert!(lo < 0.01 && hi < 1.0, "{lo} {hi}");
+        assert!(quantile_extent(vec![f64::NAN], 0.005).is_empty());
+    }
+
+    #[test]
+    fn a_run_that_blew_up_is_not_tame() {
+        assert_eq!(tame(&[Some(0.02), Some(1e6), None, Some(0.3)], 0.1, 20.0), [
+            true, false, false, true
+        ]);
+        assert_eq!(tame(&[Some(0.0), Some(0.0)], 0.0, 20.0), [true, true]);
+        let good = RunExtent::of(&[(0.0, 0.4), (10.0, 0.01), (20.0, -0.01)], 5.0, true);
+        let bad = RunExtent::of(&[(0.0, 0.4), (10.0, 1e6), (20.0, -1e6)], 5.0, true);
+        let (limits, all) = panel_limits(&[good, bad], None, 0.1, 20.0);
+        assert!(limits.clipped && limits.hi < 1.0, "{limits:?}");
+        assert_eq!(all.abs_max(), 1e6);
     }
 
     #[test]

@@ -37,5 +37,6 @@ pub(super) const AXIS_SIZE: f64 = 19.0;
 /// Panel captions.
 pub(super) const CAPTION_SIZE: f64 = 19.0;
 
-/// Line width of the data series, in pixels.
+/// Line width of the data series and reference lines, in pixels.
 pub(super) const LINE_WIDTH: u32 = 2;
+

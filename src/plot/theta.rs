@@ -4,18 +4,19 @@ use std::path::Path;
 
 use plotters::chart::ChartBuilder;
 use plotters::coord::Shift;
-use plotters::prelude::{DashedLineSeries, DrawingArea, DrawingBackend, LineSeries, WHITE};
+use plotters::prelude::{DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
 use super::PlotError;
-use super::clip::{Rect, clip_polyline};
-use super::errors::short;
 use super::font::FAMILY;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
-use super::range::{Extent, Limits, robust_limits, settle_time, time_range, usable};
+use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
 use super::render::{DrawFail, Figure, write_png_and_svg};
-use super::style::{self, AXIS_SIZE, CAPTION_SIZE, LINE_WIDTH, REFERENCE, TICK_SIZE};
+use super::series::draw_line;
+use super::mesh::draw_mesh;
+use super::numfmt::short;
+use super::style::{self, CAPTION_SIZE, LINE_WIDTH, REFERENCE};
 use crate::sim::Trajectory;
 
 /// A normalised panel's range is cut to the settled data when all the data spans more than
@@ -30,9 +31,11 @@ const SUBSCRIPTS: [&str; 6] = ["₁", "₂", "₃", "₄", "₅", "₆"];
 /// unnormalised (its caption says so).
 ///
 /// A normalised panel covers all the data and 1, unless the data spans more than 20 times
-/// as much as after the settling time (5 s, or a quarter of a shorter run; that span counted
-/// as at least 1): then the range is set from the settled data and a note under the title
-/// says so. Non-finite rows are skipped.
+/// as much as after the settling time (5 s, or a quarter of a shorter run; between each run's
+/// 0.5 % and 99.5 % quantiles, leaving out runs that blew up, with 1, and counted as at least
+/// 1): then the range is set from the settled data, the rest is clipped at the frame and a
+/// note under the title says so.
+/// Non-finite rows are skipped.
 ///
 /// # Errors
 ///
@@ -70,24 +73,16 @@ pub fn plot_theta_hat(
     let t_settle = settle_time(t0, t1);
     let mut clipped = Vec::new();
     let limits: [Limits; 6] = std::array::from_fn(|i| {
-        let (mut all, mut settled) = (Extent::default(), Extent::default());
-        for &(ti, v) in series[i].iter().flatten() {
-            if usable(ti) && usable(v) {
-                all.add(v);
-                if ti >= t_settle {
-                    settled.add(v);
-                }
-            }
-        }
+        let per_run: Vec<RunExtent> =
+            series[i].iter().map(|pts| RunExtent::of(pts, t_settle, false)).collect();
         if scale[i].is_none() {
+            let all = per_run.iter().fold(Extent::default(), |acc, r| acc.union(&r.all));
             let (lo, hi) = all.padded(0.05);
             return Limits { lo, hi, clipped: false };
         }
-        all.add(1.0);
-        settled.add(1.0);
-        let limits = robust_limits(&all, &settled, 1.0, CLIP_RATIO);
+        let (limits, _) = panel_limits(&per_run, Some(1.0), 1.0, CLIP_RATIO);
         if limits.clipped {
-            clipped.push(format!("θ̂{}", SUBSCRIPTS[i]));
+            clipped.push(format!("θ{}", SUBSCRIPTS[i]));
         }
         limits
     });
@@ -95,7 +90,7 @@ pub fn plot_theta_hat(
         Vec::new()
     } else {
         vec![format!(
-            "{}: y-range from the data at t ≥ {} s; earlier values are off-scale",
+            "{}: y-range from the data at t ≥ {} s; values outside it are off-scale",
             clipped.join(", "),
             short(t_settle)
         )]
@@ -103,8 +98,8 @@ pub fn plot_theta_hat(
     let captions = std::array::from_fn(|i| {
         let s = SUBSCRIPTS[i];
         match scale[i] {
-            Some(_) => format!("θ̂{s} / θ{s}"),
-            None => format!("θ̂{s} (θ{s} = {}: not normalised)", theta_true[i]),
+            Some(_) => format!("θ{s}: estimate / true value"),
+            None => format!("θ{s}: estimate (true value {}: not normalised)", theta_true[i]),
         }
     });
     let figure = Theta {
@@ -155,31 +150,14 @@ impl Figure for Theta<'_> {
                 .x_label_area_size(if bottom { 56 } else { 32 })
                 .y_label_area_size(62)
                 .build_cartesian_2d(t0..t1, lo..hi)?;
-            let mut mesh = chart.configure_mesh();
-            mesh.bold_line_style(style::GRID_BOLD)
-                .light_line_style(style::GRID_LIGHT)
-                .label_style((FAMILY, TICK_SIZE))
-                .axis_desc_style((FAMILY, AXIS_SIZE))
-                .x_labels(6)
-                .y_labels(6);
-            if bottom {
-                mesh.x_desc("t [s]");
-            }
-            mesh.draw()?;
-            if self.normalised[i] && (lo..=hi).contains(&1.0) {
-                chart.draw_series(DashedLineSeries::new(
-                    [(t0, 1.0), (t1, 1.0)],
-                    10,
-                    6,
-                    REFERENCE.stroke_width(LINE_WIDTH),
-                ))?;
-            }
-            let rect = Rect { x0: t0, x1: t1, y0: lo, y1: hi };
+            draw_mesh(&mut chart, (6, 6), (bottom.then_some("t [s]"), None))?;
             for (r, pts) in self.series[i].iter().enumerate() {
-                let color = style::run_color(r);
-                for piece in clip_polyline(pts, &rect) {
-                    chart.draw_series(LineSeries::new(piece, color.stroke_width(LINE_WIDTH)))?;
-                }
+                draw_line(&mut chart, pts, style::run_color(r).stroke_width(LINE_WIDTH), false)?;
+            }
+            // The true value on top (dashed, so the runs show through).
+            if self.normalised[i] {
+                let one = [(t0, 1.0), (t1, 1.0)];
+                draw_line(&mut chart, &one, REFERENCE.stroke_width(LINE_WIDTH), true)?;
             }
         }
         Ok(())

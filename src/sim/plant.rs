@@ -104,3 +104,14 @@ impl Plant<5, 2> for WmrPlant {
         Vector5::new(v * c, v * s, w, v_dot, w_dot)
     }
 }
+
+/// Any control-affine system `ẋ = f(x) + g(x) u` (e.g. [`pfaff_control::Reduced`]) as a plant,
+/// for robots other than the paper's WMR.
+#[derive(Debug, Clone, Copy)]
+pub struct AffinePlant<S>(pub S);
+
+impl<S: pfaff_model::ControlAffine<NX, NU>, const NX: usize, const NU: usize> Plant<NX, NU> for AffinePlant<S> {
+    fn derivative(&self, _t: f64, x: &nalgebra::SVector<f64, NX>, u: &nalgebra::SVector<f64, NU>) -> nalgebra::SVector<f64, NX> {
+        self.0.drift(x) + self.0.input_fields(x) * u
+    }
+}

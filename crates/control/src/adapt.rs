@@ -70,7 +70,7 @@ impl<const P: usize> Modification<P> {
             Self::LeakageToPrior { sigma, prior } if !nonneg(sigma) || !prior.iter().all(|p| p.is_finite()) => {
                 bad("sigma/prior", "sigma must be finite and >= 0, the prior finite")
             }
-            Self::SwitchingSigma { sigma0, threshold } if !(*sigma0 > 0.0 && sigma0.is_finite()) || !(*threshold > 0.0 && threshold.is_finite()) => {
+            Self::SwitchingSigma { sigma0, threshold } if !(*sigma0 > 0.0 && sigma0.is_finite() && *threshold > 0.0 && threshold.is_finite()) => {
                 bad("switching sigma", "sigma0 and the threshold M0 must be finite and > 0")
             }
             Self::E1 { nu } if !(*nu > 0.0 && nu.is_finite()) => bad("nu", "must be finite and > 0"),

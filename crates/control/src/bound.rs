@@ -50,7 +50,7 @@ pub fn ultimate_bound<const NY: usize, const P: usize>(
         return Err(bad("delta_bar/theta_norm", "must be finite and >= 0"));
     }
     let (g_min, g_max) = sym_eigen_range(gamma);
-    if !(g_min > 0.0) {
+    if g_min.is_nan() || g_min <= 0.0 {
         return Err(bad("Gamma", "must be positive definite"));
     }
     let (mut mu_q, mut p_min, mut p_max, mut c_norm) = (f64::INFINITY, f64::INFINITY, 0.0_f64, 0.0_f64);

@@ -44,7 +44,7 @@ impl<const K: usize, const P: usize> ControllerConfig<K, P> {
         {
             return Err(ControlError::InvalidGain { name: format!("u_max[{i}]"), reason: format!("{v} must be finite and > 0") });
         }
-        if !(self.max_condition > 1.0) {
+        if self.max_condition.is_nan() || self.max_condition <= 1.0 {
             return Err(ControlError::InvalidGain { name: "max_condition".into(), reason: format!("{} must be > 1", self.max_condition) });
         }
         Ok(())

@@ -19,6 +19,7 @@ mod bound;
 mod controller;
 mod error;
 mod gains;
+mod input_gains;
 mod lie;
 mod mechanical;
 mod reference;
@@ -29,6 +30,7 @@ pub use bound::{UltimateBound, ultimate_bound};
 pub use controller::{AdaptationError, AdaptiveController, ControlStep, ControllerConfig, certainty_equivalence};
 pub use error::ControlError;
 pub use gains::{Kyp, TrackingGains, solve_lyapunov};
+pub use input_gains::UnknownInputGains;
 pub use lie::{
     DecouplingDiagnostic, LieDerivatives, check_finite, decoupling_diagnostic, invert_decoupling,
     lie_derivatives, lie_derivatives_unchecked, lie_f_h_generic, lie_g_h, relative_degree,

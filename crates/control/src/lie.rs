@@ -113,9 +113,11 @@ where
     lgh
 }
 
-/// Vector relative degree at `x` (eq. 11): `[2; NY]` if `L_g h = 0` and every row of `D` is
-/// non-zero, or a [`ControlError::RelativeDegree`] naming the first channel that is not.
-/// Entries count as zero below `tol · (1 + |·|)` of the row.
+/// Vector relative degree at `x` (eq. 11): `[2; NY]` if `L_g h = 0`, every row of `D` is
+/// non-zero and `D` is nonsingular; otherwise a [`ControlError::RelativeDegree`] naming the
+/// first channel that is not (degree 1 where `L_g h_j ≠ 0`; "> 2" where row `j` of `D`
+/// vanishes or lies in the span of the other rows), so a rank-deficient `D` is never reported
+/// as relative degree 2. Entries count as zero below `tol` (relative to `σ_max(D)` for the rank).
 pub fn relative_degree<S, O, const NX: usize, const NU: usize, const NY: usize>(
     sys: &S,
     out: &O,
@@ -145,6 +147,27 @@ where
                 detail: format!("row {j} of D = L_g L_f h vanishes (max {drow:e}): degree > 2 or undefined"),
             });
         }
+    }
+    // Rank: remove one row at a time; the channel whose row is dependent on the others is named.
+    let d = nalgebra::DMatrix::from_column_slice(NY, NU, lie.decoupling.as_slice());
+    let sv = d.clone().singular_values();
+    let (smin, smax) = (sv.min(), sv.max());
+    if NY > 0 && (NY > NU || smin <= tol * smax) {
+        let channel = (0..NY)
+            .find(|&j| {
+                let others = d.clone().remove_row(j);
+                let r_full = d.rank(tol * smax);
+                others.rank(tol * smax) == r_full
+            })
+            .unwrap_or(NY - 1);
+        return Err(ControlError::RelativeDegree {
+            channel,
+            found: 3,
+            detail: format!(
+                "D = L_g L_f h is rank deficient (sigma_min/sigma_max = {:e}): row {channel} depends on the others, so the vector relative degree is not (2, …, 2)",
+                smin / smax
+            ),
+        });
     }
     Ok([2; NY])
 }
@@ -194,7 +217,7 @@ pub fn invert_decoupling<const K: usize>(
     };
     let inv = d.try_inverse().ok_or_else(singular)?;
     let condition = d.norm() * inv.norm();
-    if !(condition <= max_condition) {
+    if condition.is_nan() || condition > max_condition {
         return Err(singular());
     }
     Ok(inv)

@@ -116,11 +116,11 @@ where
         let (a2, y2) = acceleration_jacobian(model, &q, &v, &s.ua, &s.theta_hat);
         let scale = 1.0 + a1.amax().max(a2.amax()) + y1.amax();
         let jac = (y1 - y2).amax();
-        if !(jac <= tol * scale) {
+        if jac.is_nan() || jac > tol * scale {
             return Err(ControlError::RegressorCheck { sample: i, reason: "dv/dtheta differs between theta and theta_hat: the model is not affine in theta".into(), residual: jac });
         }
         let lin = (a1 - a2 - y1 * (s.theta - s.theta_hat)).amax();
-        if !(lin <= tol * scale) {
+        if lin.is_nan() || lin > tol * scale {
             return Err(ControlError::RegressorCheck { sample: i, reason: "vdot(theta) - vdot(theta_hat) != Y (theta - theta_hat)".into(), residual: lin });
         }
     }
@@ -152,7 +152,7 @@ where
         let rhs = w * (s.theta - s.theta_hat);
         let scale = 1.0 + l1.lie_f2_h.amax() + (l1.decoupling * s.ua).amax() + rhs.amax();
         let residual = (lhs - rhs).amax();
-        if !(residual <= tol * scale) {
+        if residual.is_nan() || residual > tol * scale {
             return Err(ControlError::RegressorCheck { sample: i, reason: "(Lf2h - Lf2h_hat) + (D - D_hat) ua != W (theta - theta_hat)".into(), residual });
         }
     }

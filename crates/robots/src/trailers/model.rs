@@ -18,32 +18,33 @@ use crate::trailers::{NTrailerParams, TractorLookAhead};
 /// mismatch fails to build at the first call of [`NTrailer::new`]). Use the aliases
 /// [`NTrailer1`](crate::trailers::NTrailer1) … [`NTrailer10`](crate::trailers::NTrailer10);
 /// the reduced state `x = [q; v]` has `NQ + 2` entries.
+///
+/// ```compile_fail,E0080
+/// // two trailers need q ∈ ℝ⁵: does not build
+/// let robot = pfaff_robots::trailers::NTrailer::<2, 4, 3>::typical();
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NTrailer<const NT: usize, const NQ: usize, const M: usize> {
     params: NTrailerParams<NT>,
 }
 
 impl<const NT: usize, const NQ: usize, const M: usize> NTrailer<NT, NQ, M> {
+    /// The compile-time size check `NQ = NT + 3`, `M = NT + 1`, evaluated by every constructor.
+    const SIZES: () = assert!(
+        NQ == NT + 3 && M == NT + 1,
+        "NTrailer<NT, NQ, M> needs NQ = NT + 3, M = NT + 1"
+    );
+
     /// A tractor-trailer system with validated parameters.
     pub fn new(params: NTrailerParams<NT>) -> Result<Self, ModelError> {
-        const {
-            assert!(
-                NQ == NT + 3 && M == NT + 1,
-                "NTrailer<NT, NQ, M> needs NQ = NT + 3, M = NT + 1"
-            )
-        };
+        let () = Self::SIZES;
         params.validate()?;
         Ok(Self { params })
     }
 
     /// The typical tractor with `NT` typical trailers ([`NTrailerParams::TYPICAL`]).
     pub fn typical() -> Self {
-        const {
-            assert!(
-                NQ == NT + 3 && M == NT + 1,
-                "NTrailer<NT, NQ, M> needs NQ = NT + 3, M = NT + 1"
-            )
-        };
+        let () = Self::SIZES;
         Self {
             params: NTrailerParams::TYPICAL,
         }

@@ -109,3 +109,75 @@ pub fn reduced_matrices(p: &crate::wmr::WmrParams, omega: f64) -> (Matrix2<f64>,
     let b2 = Matrix2::new(1.0, 1.0, b, -b) * (p.k1 / r);
     (m2, c2, b2)
 }
+
+/// Inputs of the closed-form control step that are not the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSettings {
+    /// `β₁`.
+    pub beta1: f64,
+    /// `β₂`.
+    pub beta2: f64,
+    /// `α`.
+    pub alpha: f64,
+    /// `diag(Γ)`.
+    pub gamma: Vector6<f64>,
+    /// `σ`.
+    pub sigma: f64,
+    /// `u_max`, V.
+    pub u_max: f64,
+    /// Floors on `θ̂₁`, `θ̂₃` (spec S-7.1).
+    pub floors: [f64; 2],
+    /// Controller period, s.
+    pub dt: f64,
+}
+
+/// What the closed-form control step returns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedStep {
+    /// `u_cmd` (eq. 14).
+    pub ua_cmd: Vector2<f64>,
+    /// `clip(u_cmd, ±u_max)`.
+    pub ua_sat: Vector2<f64>,
+    /// `W(x, u_sat)`.
+    pub w: SMatrix<f64, 2, 6>,
+    /// `ε = ė + α e`.
+    pub eps: Vector2<f64>,
+    /// `θ̂̇ = Γ (Wᵀ ε − σ θ̂)`.
+    pub theta_hat_dot: Vector6<f64>,
+    /// `θ̂` after the Euler update and the floors.
+    pub theta_hat_next: Vector6<f64>,
+}
+
+impl ClosedForm {
+    /// The whole control step of spec S-5/S-6 (steps 2–5, paper error `ε = ė + α e`) written
+    /// out by hand, for benchmarks and cross-checks: `a = (JS)⁻¹ (η − d/dt(JS) v) − n(θ̂)`,
+    /// `u_R = (a_v/θ̂₁ + a_ω/θ̂₃)/(2k₁)`, `u_L = (a_v/θ̂₁ − a_ω/θ̂₃)/(2k₁)`.
+    #[inline(always)]
+    pub fn control_step(
+        &self,
+        x: &State,
+        yr: &[Vector2<f64>; 3],
+        theta_hat: &Vector6<f64>,
+        st: &StepSettings,
+    ) -> ClosedStep {
+        let (s, c) = x[2].sin_cos();
+        let (v, w, l) = (x[3], x[4], self.l);
+        let e = Vector2::new(x[0] + l * c, x[1] + l * s) - yr[0];
+        let ed = Vector2::new(v * c - l * w * s, v * s + l * w * c) - yr[1];
+        let eta = yr[2] - ed * st.beta1 - e * st.beta2;
+        let r = eta - Vector2::new(-v * w * s - l * w * w * c, v * w * c - l * w * w * s);
+        let n = self.n(theta_hat, v, w);
+        let a_v = c * r[0] + s * r[1] - n[0];
+        let a_w = (-s * r[0] + c * r[1]) / l - n[1];
+        let (p, q) = (a_v / theta_hat[0], a_w / theta_hat[2]);
+        let ua_cmd = Vector2::new(p + q, p - q) / (2.0 * self.k1);
+        let ua_sat = ua_cmd.map(|u| u.clamp(-st.u_max, st.u_max));
+        let wm = self.regressor(x, &ua_sat);
+        let eps = ed + e * st.alpha;
+        let theta_hat_dot = st.gamma.component_mul(&(wm.transpose() * eps - theta_hat * st.sigma));
+        let mut theta_hat_next = theta_hat + theta_hat_dot * st.dt;
+        theta_hat_next[0] = theta_hat_next[0].max(st.floors[0]);
+        theta_hat_next[2] = theta_hat_next[2].max(st.floors[1]);
+        ClosedStep { ua_cmd, ua_sat, w: wm, eps, theta_hat_dot, theta_hat_next }
+    }
+}

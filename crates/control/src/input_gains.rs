@@ -1,0 +1,59 @@
+//! A [`ParameterizedModel`] for any reduced mechanical system whose per-channel input gains are
+//! unknown: `v̇ = a(q, v) + diag(θ) G(q) u` (beyond the paper).
+
+use nalgebra::{SMatrix, SVector};
+use pfaff_model::{Actuator, ParameterizedModel, PfaffianSystem, Scalar, linalg};
+
+use crate::reduced_matrices;
+
+/// The reduced dynamics (eqs. 5–8) of a [`PfaffianSystem`] with an [`Actuator`], with the
+/// effectiveness of each input channel unknown: `v̇ = −M₂⁻¹ C₂ v + diag(θ) M₂⁻¹ B₂ u`,
+/// `θ ∈ ℝᴷ` (true value `[1; K]`: e.g. an unknown battery voltage or motor constant).
+///
+/// Affine in `θ`, so [`crate::AdRegressor`] gives an exact `W = J S diag(M₂⁻¹ B₂ u)` and the
+/// paper's adaptive controller applies to any robot with no hand-written regressor.
+#[derive(Debug, Clone, Copy)]
+pub struct UnknownInputGains<'a, Sys, Act, const N: usize, const M: usize, const K: usize> {
+    /// The mechanical system.
+    pub system: &'a Sys,
+    /// Its actuators.
+    pub actuator: &'a Act,
+}
+
+impl<'a, Sys, Act, const N: usize, const M: usize, const K: usize> UnknownInputGains<'a, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    /// The model of `system` driven by `actuator`.
+    pub fn new(system: &'a Sys, actuator: &'a Act) -> Self {
+        Self { system, actuator }
+    }
+}
+
+impl<Sys, Act, const N: usize, const M: usize, const K: usize> ParameterizedModel<N, K, K>
+    for UnknownInputGains<'_, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    fn kinematics<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K> {
+        self.system.null_space_basis(q)
+    }
+
+    fn drift_acceleration<T: Scalar>(&self, _theta: &SVector<T, K>, q: &SVector<T, N>, v: &SVector<T, K>) -> SVector<T, K> {
+        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
+        match linalg::solve(&rm.m2, &(rm.c2 * v)) {
+            Some(a) => -a,
+            None => SVector::from_element(T::from(f64::NAN)),
+        }
+    }
+
+    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, K>, q: &SVector<T, N>) -> SMatrix<T, K, K> {
+        // M₂ and B₂ do not depend on v; evaluate the reduction at v = 0 (Ṡ then vanishes).
+        let v = SVector::<T, K>::zeros();
+        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, &v);
+        let g = linalg::solve(&rm.m2, &rm.b2).unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
+        SMatrix::from_fn(|i, j| theta[i] * g[(i, j)])
+    }
+}

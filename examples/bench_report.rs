@@ -1,0 +1,157 @@
+//! The benchmark report (issue 6): every speed goal measured in one run as ratios.
+//!
+//! `cargo run --release --example bench_report [-- --json] [-- --quick]`
+//!
+//! Prints a table (ns per call, ratios); the last line is
+//! `ratio_control_step_ad_over_closed=<x.xx>`. With `--json` the last line is one JSON object
+//! instead (read by bench/peers/run_all.py). The control step timed is the spec's case C state
+//! (`C_near_reference_unsaturated`), σ = 0.1, like the peers.
+
+use std::hint::black_box;
+
+use nalgebra::{SVector, Vector2, Vector5, Vector6};
+use pfaff::bench::{ns_per_call, paired};
+use pfaff::control::{
+    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, Reference, lie_derivatives_unchecked,
+};
+use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
+use pfaff::robots::trailers::NTrailerParams;
+use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};
+use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
+use pfaff::scenario::Scenario;
+use pfaff::sim::{ControllerKind, simulate};
+
+macro_rules! trailer_row {
+    ($rows:ident, $alias:ident, $nq:literal, $nx:literal, $pairs:expr, $ms:expr) => {{
+        let robot = pfaff::robots::trailers::$alias::new(NTrailerParams::TYPICAL).expect("typical trailer");
+        let out = robot.look_ahead(0.3);
+        let o = OnConfiguration(&out);
+        let red = Reduced::new(&robot, &DirectTorque);
+        let q = SVector::<f64, $nq>::from_fn(|i, _| if i < 2 { i as f64 } else { 0.1 * (i as f64 - 2.0) });
+        let x: SVector<f64, $nx> = join_state(&q, &Vector2::new(1.0, 0.2));
+        let ns = ns_per_call(|| { black_box(lie_derivatives_unchecked(&red, &o, black_box(&x))); }, $pairs, $ms);
+        $rows.push(($nq, ns));
+    }};
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let json = args.iter().any(|a| a == "--json");
+    let quick = args.iter().any(|a| a == "--quick");
+    let (pairs, ms) = if quick { (5, 10.0) } else { (15, 40.0) };
+
+    let p = WmrParams::PAPER;
+    let out = LookAhead::PAPER;
+    let model = WmrTheta::new(&p);
+    let closed = ClosedForm { k1: p.k1, k2: p.k2, l: out.l };
+    let theta = p.theta();
+    // Case C of the spec's reference file.
+    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
+    let t = 2.0;
+    let th_hat = theta.component_mul(&Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05));
+
+    // Model evaluation f, g.
+    let sys = AtTheta::<_, 3, 6>::new(&model, theta);
+    let (fg_ad, fg_cf, fg_ratio) = paired(
+        || {
+            let f: Vector5<f64> = sys.drift(black_box(&x));
+            let g = ControlAffine::<5, 2>::input_fields(&sys, black_box(&x));
+            black_box((f, g));
+        },
+        || {
+            black_box((closed.drift(black_box(&theta), black_box(&x)), closed.input_fields(black_box(&theta))));
+        },
+        pairs,
+        ms,
+    );
+    // L_f h + L_f²h + D.
+    let o = OnConfiguration(&out);
+    let (lie_ad, lie_cf, lie_ratio) = paired(
+        || {
+            let s = AtTheta::<_, 3, 6>::new(&model, *black_box(&theta));
+            black_box(lie_derivatives_unchecked(&s, &o, black_box(&x)));
+        },
+        || {
+            black_box(closed.lie(black_box(&theta), black_box(&x)));
+        },
+        pairs,
+        ms,
+    );
+    // The full control step (measurement → ua, W, θ̂ update).
+    let cfg = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true)?;
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, &out, AdRegressor::<_, _, 3>::new(&model, &out), cfg, th_hat)?;
+    let mut ctl_hw = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, &out, WmrRegressor::new(&p, &out), cfg, th_hat)?;
+    let settings = StepSettings {
+        beta1: 6.0,
+        beta2: 9.0,
+        alpha: 3.0,
+        gamma: Vector6::from(pfaff::paper::GAMMA_DIAG),
+        sigma: 0.1,
+        u_max: 24.0,
+        floors: [0.01, 0.01],
+        dt: 0.02,
+    };
+    let reference = Lissajous::TEXT;
+    let mut th_cf = th_hat;
+    let (step_ad, step_cf, step_ratio) = paired(
+        || {
+            let s = ctl.step(black_box(t), black_box(&x), &reference, 0.02);
+            black_box(&s);
+        },
+        || {
+            let r = reference.sample(black_box(t));
+            let s = closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings);
+            th_cf = black_box(s.theta_hat_next);
+        },
+        pairs,
+        ms,
+    );
+    let (step_hw, _, step_hw_ratio) = paired(
+        || {
+            black_box(&ctl_hw.step(black_box(t), black_box(&x), &reference, 0.02));
+        },
+        || {
+            let r = reference.sample(black_box(t));
+            th_cf = black_box(closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings).theta_hat_next);
+        },
+        pairs,
+        ms,
+    );
+    // One 140-s paper run (7000 Euler steps, noise, friction, saturation), no file output.
+    let scenario = Scenario::paper_text();
+    let run_ns = ns_per_call(|| { black_box(simulate(black_box(&scenario), ControllerKind::RobustAfl).map(|r| r.summary.rms_e1).ok()); }, pairs.min(9), ms * 5.0);
+    let steps = (scenario.t_end / scenario.dt).round();
+    // N-trailer: cost vs dimension.
+    let mut trailers: Vec<(usize, f64)> = Vec::new();
+    trailer_row!(trailers, NTrailer1, 4, 6, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer2, 5, 7, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer3, 6, 8, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer4, 7, 9, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer5, 8, 10, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer6, 9, 11, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer7, 10, 12, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer8, 11, 13, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer9, 12, 14, pairs.min(7), ms);
+    trailer_row!(trailers, NTrailer10, 13, 15, pairs.min(7), ms);
+
+    println!("pfaff benchmark report (medians of {pairs} interleaved batches; ratios per pair)");
+    println!("{:<46} {:>12} {:>12} {:>8}", "quantity", "AD [ns]", "closed [ns]", "ratio");
+    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "model f(x), g(x) (WMR)", fg_ad, fg_cf, fg_ratio);
+    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "L_f h + L_f^2 h + D (WMR)", lie_ad, lie_cf, lie_ratio);
+    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "control step, AD regressor (WMR)", step_ad, step_cf, step_ratio);
+    println!("{:<46} {:>12.1} {:>12} {:>8.2}", "control step, hand-written W (WMR)", step_hw, "", step_hw_ratio);
+    println!("{:<46} {:>12.1} {:>12} {:>8}", format!("one 140-s paper run ({steps} steps) [us]"), run_ns / 1e3, "", "");
+    println!("{:<46} {:>12.1} {:>12} {:>8}", "  per simulated step (all included)", run_ns / steps, "", "");
+    println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
+    for (n, ns) in &trailers {
+        println!("  n = {n:>2}: {ns:>10.1} ns  ({:.2} x n = 4)", ns / trailers[0].1);
+    }
+    if json {
+        println!(
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"paper_run_ns\": {run_ns:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+        );
+    } else {
+        println!("ratio_control_step_ad_over_closed={step_ratio:.2}");
+    }
+    Ok(())
+}

@@ -1,0 +1,149 @@
+//! The hot paths allocate nothing: one evaluation of `f`, `g`, `L_f h`, `L_f²h`, `D`
+//! (on the θ-parametrized WMR and on the generic reduction), one `AdaptiveController::step`,
+//! and one regressor evaluation (hand-written and AD).
+//!
+//! A counting global allocator wraps `System`; it counts only on the thread that opened a
+//! measurement and only while it is open (thread-local flag), so the test harness's own
+//! allocations on other threads, and everything outside the measured region, are not counted.
+//! Each measurement is preceded by one warm-up call.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+use nalgebra::{Vector2, Vector5};
+use pfaff::control::{
+    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, decoupling_diagnostic,
+    lie_derivatives,
+};
+use pfaff::model::{AtTheta, ControlAffine, OnConfiguration, Regressor};
+use pfaff::robots::wmr::{LookAhead, Wmr, WmrParams, WmrRegressor, WmrTheta};
+
+struct Counting;
+
+thread_local! {
+    static ACTIVE: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note() {
+    // `try_with`: never panic inside the allocator (e.g. during thread teardown).
+    let _ = ACTIVE.try_with(|a| {
+        if a.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the bookkeeping touches only
+// const-initialized thread-locals without destructors, which never allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Runs `f` once to warm up, then once more counting this thread's allocations.
+fn allocations<R>(mut f: impl FnMut() -> R) -> usize {
+    black_box(f());
+    COUNT.with(|c| c.set(0));
+    ACTIVE.with(|a| a.set(true));
+    let r = f();
+    ACTIVE.with(|a| a.set(false));
+    black_box(r);
+    COUNT.with(|c| c.get())
+}
+
+fn state() -> Vector5<f64> {
+    Vector5::new(1.0, 2.0, 0.3, 0.5, -0.2)
+}
+
+/// The counter works, so a 0 below means something.
+#[test]
+fn the_counter_sees_allocations() {
+    assert_eq!(allocations(|| Vec::<f64>::with_capacity(8)), 1);
+    assert!(allocations(|| vec![vec![1.0_f64; 3]; 2]) >= 3);
+    // The SVD diagnostic is documented to allocate.
+    let d = nalgebra::Matrix2::new(1.0, 2.0, 3.0, 4.0);
+    assert!(allocations(|| decoupling_diagnostic(&d)) > 0);
+    assert_eq!(allocations(|| 1 + 1), 0);
+}
+
+#[test]
+fn theta_model_evaluations_do_not_allocate() {
+    let model = WmrTheta::new(&WmrParams::PAPER);
+    let sys = AtTheta::<_, 3, 6>::new(&model, WmrParams::PAPER.theta());
+    let out = OnConfiguration(&LookAhead::PAPER);
+    let x = state();
+    assert_eq!(allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))), 0, "f");
+    assert_eq!(allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))), 0, "g");
+    assert_eq!(allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()), 0, "Lie");
+}
+
+#[test]
+fn generic_reduction_evaluations_do_not_allocate() {
+    let wmr = Wmr::paper();
+    let motor = wmr.params().motor().unwrap();
+    let sys = Reduced::new(&wmr, &motor);
+    let out = OnConfiguration(&LookAhead::PAPER);
+    let x = state();
+    assert_eq!(allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))), 0, "f");
+    assert_eq!(allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))), 0, "g");
+    assert_eq!(allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()), 0, "Lie");
+}
+
+#[test]
+fn controller_step_does_not_allocate() {
+    let p = WmrParams::PAPER;
+    let model = WmrTheta::new(&p);
+    let output = LookAhead::PAPER;
+    let reg = AdRegressor::<_, _, 3>::new(&model, &output);
+    let cfg = pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, true).unwrap();
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &output,
+        reg,
+        cfg,
+        pfaff::paper::theta_hat0(&p),
+    )
+    .unwrap();
+    let x = Vector5::new(2.5, 6.0, -std::f64::consts::FRAC_PI_6, 0.0, 0.0);
+    let mut t = 0.0;
+    let n = allocations(|| {
+        t += 0.02;
+        ctl.step(t, black_box(&x), &Lissajous::TEXT, 0.02).unwrap()
+    });
+    assert_eq!(n, 0, "AdaptiveController::step");
+}
+
+#[test]
+fn regressors_do_not_allocate() {
+    let p = WmrParams::PAPER;
+    let model = WmrTheta::new(&p);
+    let output = LookAhead::PAPER;
+    let ad = AdRegressor::<_, _, 3>::new(&model, &output);
+    let hand = WmrRegressor::new(&p, &output);
+    let (x, ua) = (state(), Vector2::new(3.0, -1.5));
+    let n_ad = allocations(|| Regressor::<5, 2, 2, 6>::regressor(&ad, black_box(&x), &ua));
+    assert_eq!(n_ad, 0, "AdRegressor");
+    assert_eq!(allocations(|| hand.regressor(black_box(&x), &ua)), 0, "WmrRegressor");
+}
