@@ -31,7 +31,11 @@ fn gamma() -> SMatrix<f64, 6, 6> {
 
 fn closed_form() -> ClosedForm {
     let p = WmrParams::PAPER;
-    ClosedForm { k1: p.k1, k2: p.k2, l: LookAhead::PAPER.l }
+    ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l: LookAhead::PAPER.l,
+    }
 }
 
 /// Seeded random states `x₀, y₀ ∈ [−20, 20]`, `φ ∈ [−π, π]`, `v, ω ∈ [−2, 2]`.
@@ -48,12 +52,20 @@ fn random_state(rng: &mut ChaCha8Rng) -> Vector5<f64> {
 
 /// `θ` with each entry in `[0.2, 3] ×` the paper's.
 fn random_theta(rng: &mut ChaCha8Rng) -> Vector6<f64> {
-    WmrParams::PAPER.theta().map(|t| t * rng.random_range(0.2..3.0))
+    WmrParams::PAPER
+        .theta()
+        .map(|t| t * rng.random_range(0.2..3.0))
 }
 
 fn case(name: &str) -> Value {
     let r = reference();
-    r["test_cases"].as_array().unwrap().iter().find(|c| c["name"] == name).unwrap().clone()
+    r["test_cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap()
+        .clone()
 }
 
 fn vec_of<const R: usize>(v: &Value) -> SVector<f64, R> {
@@ -99,7 +111,12 @@ fn true_theta_linearizes_exactly() {
         error: AdaptationError::Paper,
         max_condition: 1e12,
     };
-    let ctl = controller(&model, WmrRegressor::new(&p, &LookAhead::PAPER), cfg, p.theta());
+    let ctl = controller(
+        &model,
+        WmrRegressor::new(&p, &LookAhead::PAPER),
+        cfg,
+        p.theta(),
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     for _ in 0..64 {
         let x = random_state(&mut rng);
@@ -110,14 +127,25 @@ fn true_theta_linearizes_exactly() {
         let cf = closed_form().lie(&p.theta(), &x);
         let ydd = cf.lf2_h + cf.d * s.ua_cmd;
         let scale = 1.0 + s.eta.amax() + cf.lf2_h.amax();
-        assert!((ydd - s.eta).amax() <= 1e-12 * scale, "ydd {ydd} vs eta {}", s.eta);
+        assert!(
+            (ydd - s.eta).amax() <= 1e-12 * scale,
+            "ydd {ydd} vs eta {}",
+            s.eta
+        );
         // η of eq. (20) with y_r of eq. (51): x_g + R sin 2wt, y_g + R sin wt.
         let (xg, yg, r, w) = (10.0, 25.0, 7.5, 0.05);
         let yr = Vector2::new(xg + r * (2.0 * w * t).sin(), yg + r * (w * t).sin());
         let yr_d = Vector2::new(2.0 * r * w * (2.0 * w * t).cos(), r * w * (w * t).cos());
-        let yr_dd = Vector2::new(-4.0 * r * w * w * (2.0 * w * t).sin(), -r * w * w * (w * t).sin());
+        let yr_dd = Vector2::new(
+            -4.0 * r * w * w * (2.0 * w * t).sin(),
+            -r * w * w * (w * t).sin(),
+        );
         let eta = yr_dd + (yr_d - cf.lf_h) * 6.0 + (yr - cf.h) * 9.0;
-        assert!((eta - s.eta).amax() <= 1e-12 * scale, "eta {eta} vs {}", s.eta);
+        assert!(
+            (eta - s.eta).amax() <= 1e-12 * scale,
+            "eta {eta} vs {}",
+            s.eta
+        );
     }
 }
 
@@ -185,7 +213,10 @@ fn check_regressor_rejects_a_wrong_regressor_at_the_first_bad_sample() {
     samples[2].theta_hat[0] = 0.5 * samples[2].theta[0];
     let bad = FlippedColumn(WmrRegressor::new(&p, &LookAhead::PAPER));
     let err = check_regressor(&model, &LookAhead::PAPER, &bad, &samples, 1e-10).unwrap_err();
-    assert!(matches!(err, ControlError::RegressorCheck { sample: 2, residual, .. } if residual > 1e-3), "{err:?}");
+    assert!(
+        matches!(err, ControlError::RegressorCheck { sample: 2, residual, .. } if residual > 1e-3),
+        "{err:?}"
+    );
 }
 
 /// A WMR-shaped model whose input gain is `θ₁²` instead of `θ₁`: not affine in `θ`.
@@ -195,10 +226,19 @@ impl ParameterizedModel<3, 2, 6> for SquaredGain {
     fn kinematics<T: Scalar>(&self, q: &SVector<T, 3>) -> SMatrix<T, 3, 2> {
         self.0.kinematics(q)
     }
-    fn drift_acceleration<T: Scalar>(&self, theta: &SVector<T, 6>, q: &SVector<T, 3>, v: &SVector<T, 2>) -> SVector<T, 2> {
+    fn drift_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, 6>,
+        q: &SVector<T, 3>,
+        v: &SVector<T, 2>,
+    ) -> SVector<T, 2> {
         self.0.drift_acceleration(theta, q, v)
     }
-    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, 6>, _q: &SVector<T, 3>) -> SMatrix<T, 2, 2> {
+    fn input_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, 6>,
+        _q: &SVector<T, 3>,
+    ) -> SMatrix<T, 2, 2> {
         let k1 = T::from(self.0.k1);
         let (a, b) = (theta[0] * theta[0] * k1, theta[2] * k1);
         Matrix2::new(a, a, b, -b)
@@ -211,9 +251,13 @@ fn check_affine_in_theta_accepts_the_wmr_and_rejects_a_quadratic_model() {
     let mut samples = regressor_samples(24, 32);
     check_affine_in_theta::<_, 3, 2, 6, 5>(&WmrTheta::new(&p), &samples, 1e-10).unwrap();
     samples[0].ua = Vector2::new(10.0, 5.0);
-    let err = check_affine_in_theta::<_, 3, 2, 6, 5>(&SquaredGain(WmrTheta::new(&p)), &samples, 1e-10)
-        .unwrap_err();
-    assert!(matches!(err, ControlError::RegressorCheck { sample: 0, .. }), "{err:?}");
+    let err =
+        check_affine_in_theta::<_, 3, 2, 6, 5>(&SquaredGain(WmrTheta::new(&p)), &samples, 1e-10)
+            .unwrap_err();
+    assert!(
+        matches!(err, ControlError::RegressorCheck { sample: 0, .. }),
+        "{err:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -237,10 +281,18 @@ fn invalid_tracking_gains_are_rejected_by_name() {
         ((6.0, nan, 3.0), "beta2[0]"),
     ];
     for ((b1, b2, a), name) in cases {
-        assert_eq!(invalid_gain_name(TrackingGains::<2>::uniform(b1, b2, a)), name, "{b1} {b2} {a}");
+        assert_eq!(
+            invalid_gain_name(TrackingGains::<2>::uniform(b1, b2, a)),
+            name,
+            "{b1} {b2} {a}"
+        );
     }
     // The failing channel is named.
-    let g = TrackingGains::new(Vector2::new(6.0, 6.0), Vector2::new(9.0, 9.0), Vector2::new(3.0, 6.5));
+    let g = TrackingGains::new(
+        Vector2::new(6.0, 6.0),
+        Vector2::new(9.0, 9.0),
+        Vector2::new(3.0, 6.5),
+    );
     assert_eq!(invalid_gain_name(g), "alpha[1]");
     assert!(TrackingGains::<2>::uniform(6.0, 9.0, 5.999).is_ok());
 }
@@ -253,20 +305,54 @@ fn invalid_adaptation_gains_are_rejected_by_name() {
         other => panic!("expected InvalidGain, got {other:?}"),
     };
     let msg = reason(AdaptiveLaw::new(Matrix2::new(1.0, 0.5, 0.0, 1.0), none));
-    assert!(msg.starts_with("Gamma") && msg.contains("symmetric"), "{msg}");
-    for gamma in [Matrix2::new(1.0, 0.0, 0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, -2.0), Matrix2::new(1.0, 2.0, 2.0, 1.0)] {
+    assert!(
+        msg.starts_with("Gamma") && msg.contains("symmetric"),
+        "{msg}"
+    );
+    for gamma in [
+        Matrix2::new(1.0, 0.0, 0.0, 0.0),
+        Matrix2::new(1.0, 0.0, 0.0, -2.0),
+        Matrix2::new(1.0, 2.0, 2.0, 1.0),
+    ] {
         let msg = reason(AdaptiveLaw::new(gamma, none));
-        assert!(msg.starts_with("Gamma") && msg.contains("positive definite"), "{gamma}: {msg}");
+        assert!(
+            msg.starts_with("Gamma") && msg.contains("positive definite"),
+            "{gamma}: {msg}"
+        );
     }
-    assert!(reason(AdaptiveLaw::new(Matrix2::new(f64::NAN, 0.0, 0.0, 1.0), none)).starts_with("Gamma"));
+    assert!(
+        reason(AdaptiveLaw::new(
+            Matrix2::new(f64::NAN, 0.0, 0.0, 1.0),
+            none
+        ))
+        .starts_with("Gamma")
+    );
     let ok = Vector2::new(1.0, 1.0);
-    assert_eq!(invalid_gain_name(AdaptiveLaw::diagonal(ok, Modification::Sigma(Vector2::new(0.1, -0.1)))), "sigma");
-    assert_eq!(invalid_gain_name(AdaptiveLaw::diagonal(ok, Modification::E1 { nu: 0.0 })), "nu");
-    let sw = Modification::SwitchingSigma { sigma0: 0.1, threshold: 0.0 };
-    assert_eq!(invalid_gain_name(AdaptiveLaw::diagonal(ok, sw)), "switching sigma");
+    assert_eq!(
+        invalid_gain_name(AdaptiveLaw::diagonal(
+            ok,
+            Modification::Sigma(Vector2::new(0.1, -0.1))
+        )),
+        "sigma"
+    );
+    assert_eq!(
+        invalid_gain_name(AdaptiveLaw::diagonal(ok, Modification::E1 { nu: 0.0 })),
+        "nu"
+    );
+    let sw = Modification::SwitchingSigma {
+        sigma0: 0.1,
+        threshold: 0.0,
+    };
+    assert_eq!(
+        invalid_gain_name(AdaptiveLaw::diagonal(ok, sw)),
+        "switching sigma"
+    );
     let law = AdaptiveLaw::diagonal(ok, none).unwrap();
     assert_eq!(invalid_gain_name(law.with_dead_zone(-1.0)), "dead_zone");
-    assert_eq!(invalid_gain_name(law.with_normalization(0.0)), "normalization");
+    assert_eq!(
+        invalid_gain_name(law.with_normalization(0.0)),
+        "normalization"
+    );
     let bad_box = BoxProjection::new(Vector2::new(0.0, 2.0), Vector2::new(1.0, 1.0));
     assert_eq!(invalid_gain_name(bad_box), "projection[1]");
 }
@@ -275,7 +361,8 @@ fn invalid_adaptation_gains_are_rejected_by_name() {
 fn invalid_input_limits_are_rejected_by_name() {
     let p = WmrParams::PAPER;
     let model = WmrTheta::new(&p);
-    let base = pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, true).unwrap();
+    let base =
+        pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, true).unwrap();
     let cases = [
         (Vector2::new(24.0, 0.0), "u_max[1]"),
         (Vector2::new(-24.0, 24.0), "u_max[0]"),
@@ -283,7 +370,10 @@ fn invalid_input_limits_are_rejected_by_name() {
         (Vector2::new(24.0, f64::INFINITY), "u_max[1]"),
     ];
     for (u, name) in cases {
-        let cfg = ControllerConfig { u_max: Some(u), ..base };
+        let cfg = ControllerConfig {
+            u_max: Some(u),
+            ..base
+        };
         assert_eq!(invalid_gain_name(cfg.validate()), name);
         let ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
             &model,
@@ -294,7 +384,10 @@ fn invalid_input_limits_are_rejected_by_name() {
         );
         assert_eq!(invalid_gain_name(ctl.map(|_| ())), name);
     }
-    let cfg = ControllerConfig { max_condition: 1.0, ..base };
+    let cfg = ControllerConfig {
+        max_condition: 1.0,
+        ..base
+    };
     assert_eq!(invalid_gain_name(cfg.validate()), "max_condition");
 }
 
@@ -308,14 +401,22 @@ fn run_text_scenario(error: AdaptationError, projection: bool) -> (f64, f64, boo
     let p = WmrParams::PAPER;
     let model = WmrTheta::new(&p);
     let cfg = pfaff::paper::controller_config(0.1, error, projection).unwrap();
-    let mut ctl = controller(&model, WmrRegressor::new(&p, &LookAhead::PAPER), cfg, pfaff::paper::theta_hat0(&p));
+    let mut ctl = controller(
+        &model,
+        WmrRegressor::new(&p, &LookAhead::PAPER),
+        cfg,
+        pfaff::paper::theta_hat0(&p),
+    );
     let plant = WmrPlant::new(&p, Some(Friction::SPEC), Some(WheelDisturbance::SPEC));
     let mut x = Vector5::new(2.5, 6.0, -std::f64::consts::FRAC_PI_6, 0.0, 0.0);
     let (mut min1, mut min3, mut on_floor) = (f64::INFINITY, f64::INFINITY, false);
     for k in 0..300 {
         let t = k as f64 * DT;
         let Ok(s) = ctl.step(t, &x, &Lissajous::TEXT, DT) else {
-            assert!(!projection, "the projected controller must not fail (step {k})");
+            assert!(
+                !projection,
+                "the projected controller must not fail (step {k})"
+            );
             break;
         };
         let th = ctl.theta_hat();
@@ -330,11 +431,20 @@ fn run_text_scenario(error: AdaptationError, projection: bool) -> (f64, f64, boo
 fn projection_keeps_the_input_gain_estimates_above_their_floors() {
     for error in [AdaptationError::Paper, AdaptationError::SaturationAware] {
         let (min1, min3, on_floor) = run_text_scenario(error, true);
-        assert!(min1 >= 0.01 && min3 >= 0.01, "{error:?}: min theta_hat1 {min1}, theta_hat3 {min3}");
-        assert!(on_floor, "{error:?}: the floor of theta_hat3 was never active");
+        assert!(
+            min1 >= 0.01 && min3 >= 0.01,
+            "{error:?}: min theta_hat1 {min1}, theta_hat3 {min3}"
+        );
+        assert!(
+            on_floor,
+            "{error:?}: the floor of theta_hat3 was never active"
+        );
         // Without projection the same run drives θ̂₃ below the floor (through zero).
         let (_, min3, _) = run_text_scenario(error, false);
-        assert!(min3 < 0.01, "{error:?}: without projection min theta_hat3 = {min3}");
+        assert!(
+            min3 < 0.01,
+            "{error:?}: without projection min theta_hat3 = {min3}"
+        );
     }
 }
 
@@ -343,7 +453,10 @@ fn projection_keeps_the_input_gain_estimates_above_their_floors() {
 
 /// The closed form of spec S-3: `P = [[αβ₁ + β₂, α], [α, 1]]`, `Q = diag(2αβ₂, 2(β₁ − α))`.
 fn kyp_by_hand(b1: f64, b2: f64, a: f64) -> (Matrix2<f64>, Matrix2<f64>) {
-    (Matrix2::new(a * b1 + b2, a, a, 1.0), Matrix2::new(2.0 * a * b2, 0.0, 0.0, 2.0 * (b1 - a)))
+    (
+        Matrix2::new(a * b1 + b2, a, a, 1.0),
+        Matrix2::new(2.0 * a * b2, 0.0, 0.0, 2.0 * (b1 - a)),
+    )
 }
 
 /// `T(jω) = (jω + α) / ((jω)² + β₁ jω + β₂)` (eq. 23).
@@ -368,12 +481,18 @@ fn kyp_solution_equals_the_closed_form() {
         }
     }
     let r = reference();
-    let (p, q) = (mat_of::<2, 2>(&r["KYP"]["P"]), mat_of::<2, 2>(&r["KYP"]["Q"]));
+    let (p, q) = (
+        mat_of::<2, 2>(&r["KYP"]["P"]),
+        mat_of::<2, 2>(&r["KYP"]["Q"]),
+    );
     assert_eq!(p, Matrix2::new(27.0, 3.0, 3.0, 1.0));
     assert_eq!(q, Matrix2::new(54.0, 0.0, 0.0, 6.0));
     for j in 0..2 {
         let kyp = TrackingGains::<2>::paper().kyp(j).unwrap();
-        assert!((kyp.p - p).amax() < 1e-12 && (kyp.q - q).amax() < 1e-12, "{kyp:?}");
+        assert!(
+            (kyp.p - p).amax() < 1e-12 && (kyp.q - q).amax() < 1e-12,
+            "{kyp:?}"
+        );
     }
 }
 
@@ -398,11 +517,19 @@ fn transfer_function_is_strictly_positive_real() {
         let j = Complex::new(0.0, w);
         let (m11, m12, m21, m22) = (j - am[(0, 0)], -am[(0, 1)], -am[(1, 0)], j - am[(1, 1)]);
         let det = m11 * m22 - m12 * m21;
-        let z = [(bm[0] * m22 - m12 * bm[1]) / det, (m11 * bm[1] - m21 * bm[0]) / det];
+        let z = [
+            (bm[0] * m22 - m12 * bm[1]) / det,
+            (m11 * bm[1] - m21 * bm[0]) / det,
+        ];
         let cz = z[0] * cm[(0, 0)] + z[1] * cm[(0, 1)];
         assert!((cz - t).norm() <= 1e-12 * t.norm(), "C z {cz} vs T {t}");
         let zqz = (z[0].conj() * z[0] * q[(0, 0)] + z[1].conj() * z[1] * q[(1, 1)]).re;
-        assert!((0.5 * zqz - t.re).abs() <= 1e-12 * t.re, "{} vs {}", 0.5 * zqz, t.re);
+        assert!(
+            (0.5 * zqz - t.re).abs() <= 1e-12 * t.re,
+            "{} vs {}",
+            0.5 * zqz,
+            t.re
+        );
     }
     // The rejected boundary cases fail SPR for the reason the spec gives: α > β₁ makes
     // Re T < 0 at high frequency.
@@ -422,7 +549,10 @@ fn lyapunov_solution_satisfies_the_equation() {
         }
         let p = solve_lyapunov(&a, &q).unwrap();
         let residual = a.transpose() * p + p * a + q;
-        assert!(residual.amax() <= 1e-9 * (1.0 + p.amax() * a.amax()), "residual {residual}");
+        assert!(
+            residual.amax() <= 1e-9 * (1.0 + p.amax() * a.amax()),
+            "residual {residual}"
+        );
         assert_eq!(p, p.transpose());
     }
     // λ₁ + λ₂ = 0: no unique solution.
@@ -447,26 +577,50 @@ fn sigma_modification_matches_the_reference() {
         let eps = vec_of::<2>(&c["eps"]);
         let th = vec_of::<6>(&c["inputs"]["theta_hat"]);
         let rate = law.rate(&w, &eps, &th);
-        assert_close(name, rate.as_slice(), &numbers(&c["theta_hat_dot_sigma"]), 1e-12, 1e-15);
+        assert_close(
+            name,
+            rate.as_slice(),
+            &numbers(&c["theta_hat_dot_sigma"]),
+            1e-12,
+            1e-15,
+        );
         let by_hand = gamma * (w.transpose() * eps - th * sigma);
         assert_close(name, rate.as_slice(), by_hand.as_slice(), 1e-14, 0.0);
         let rate0 = law0.rate(&w, &eps, &th);
-        assert_close(name, rate0.as_slice(), &numbers(&c["theta_hat_dot_sigma0"]), 1e-12, 1e-15);
+        assert_close(
+            name,
+            rate0.as_slice(),
+            &numbers(&c["theta_hat_dot_sigma0"]),
+            1e-12,
+            1e-15,
+        );
     }
 }
 
 /// Case C's `W`, `ε`, `θ̂` (unsaturated, realistic magnitudes).
 fn case_c_data() -> (SMatrix<f64, 2, 6>, Vector2<f64>, Vector6<f64>) {
     let c = case("C_near_reference_unsaturated");
-    (mat_of(&c["W_at_ua_sat"]), vec_of(&c["eps"]), vec_of(&c["inputs"]["theta_hat"]))
+    (
+        mat_of(&c["W_at_ua_sat"]),
+        vec_of(&c["eps"]),
+        vec_of(&c["inputs"]["theta_hat"]),
+    )
 }
 
-fn rate_of(m: Modification<6>, w: &SMatrix<f64, 2, 6>, eps: &Vector2<f64>, th: &Vector6<f64>) -> Vector6<f64> {
+fn rate_of(
+    m: Modification<6>,
+    w: &SMatrix<f64, 2, 6>,
+    eps: &Vector2<f64>,
+    th: &Vector6<f64>,
+) -> Vector6<f64> {
     AdaptiveLaw::new(gamma(), m).unwrap().rate(w, eps, th)
 }
 
 fn assert_vec_close(what: &str, a: &Vector6<f64>, b: &Vector6<f64>) {
-    assert!((a - b).amax() <= 1e-14 * b.amax().max(1e-300), "{what}: {a} vs {b}");
+    assert!(
+        (a - b).amax() <= 1e-14 * b.amax().max(1e-300),
+        "{what}: {a} vs {b}"
+    );
 }
 
 #[test]
@@ -474,11 +628,28 @@ fn leakage_to_a_prior_generalizes_sigma_modification() {
     let (w, eps, th) = case_c_data();
     let s = Vector6::repeat(0.1);
     let sigma = rate_of(Modification::Sigma(s), &w, &eps, &th);
-    let zero_prior = rate_of(Modification::LeakageToPrior { sigma: s, prior: Vector6::zeros() }, &w, &eps, &th);
+    let zero_prior = rate_of(
+        Modification::LeakageToPrior {
+            sigma: s,
+            prior: Vector6::zeros(),
+        },
+        &w,
+        &eps,
+        &th,
+    );
     assert_vec_close("prior 0", &zero_prior, &sigma);
     let prior = WmrParams::PAPER.theta();
-    let got = rate_of(Modification::LeakageToPrior { sigma: s, prior }, &w, &eps, &th);
-    assert_vec_close("prior theta", &got, &(gamma() * (w.transpose() * eps - (th - prior) * 0.1)));
+    let got = rate_of(
+        Modification::LeakageToPrior { sigma: s, prior },
+        &w,
+        &eps,
+        &th,
+    );
+    assert_vec_close(
+        "prior theta",
+        &got,
+        &(gamma() * (w.transpose() * eps - (th - prior) * 0.1)),
+    );
 }
 
 #[test]
@@ -486,11 +657,29 @@ fn switching_sigma_is_off_below_m0_and_full_beyond_2_m0() {
     let (w, eps, th) = case_c_data();
     let (sigma0, n) = (0.3, th.norm());
     let plain = gamma() * (w.transpose() * eps);
-    let at = |m0: f64| rate_of(Modification::SwitchingSigma { sigma0, threshold: m0 }, &w, &eps, &th);
+    let at = |m0: f64| {
+        rate_of(
+            Modification::SwitchingSigma {
+                sigma0,
+                threshold: m0,
+            },
+            &w,
+            &eps,
+            &th,
+        )
+    };
     assert_vec_close("below M0", &at(2.0 * n), &plain);
-    assert_vec_close("beyond 2 M0", &at(n / 3.0), &(plain - gamma() * th * sigma0));
+    assert_vec_close(
+        "beyond 2 M0",
+        &at(n / 3.0),
+        &(plain - gamma() * th * sigma0),
+    );
     // In between, linear: ‖θ̂‖ = 1.5 M0 gives σ_s = σ₀ (1.5 − 1).
-    assert_vec_close("1.5 M0", &at(n / 1.5), &(plain - gamma() * th * (0.5 * sigma0)));
+    assert_vec_close(
+        "1.5 M0",
+        &at(n / 1.5),
+        &(plain - gamma() * th * (0.5 * sigma0)),
+    );
 }
 
 #[test]
@@ -498,7 +687,11 @@ fn e1_modification_scales_with_the_error_norm() {
     let (w, eps, th) = case_c_data();
     let nu = 0.7;
     let got = rate_of(Modification::E1 { nu }, &w, &eps, &th);
-    assert_vec_close("e1", &got, &(gamma() * (w.transpose() * eps - th * (nu * eps.norm()))));
+    assert_vec_close(
+        "e1",
+        &got,
+        &(gamma() * (w.transpose() * eps - th * (nu * eps.norm()))),
+    );
     // With W = 0 only the leakage remains: proportional to ‖ε‖.
     let w0 = SMatrix::<f64, 2, 6>::zeros();
     let r1 = rate_of(Modification::E1 { nu }, &w0, &eps, &th);
@@ -543,15 +736,32 @@ fn update_applies_the_projection_floors() {
 fn ultimate_bound_matches_a_hand_computation() {
     let (sigma, delta_bar, kappa) = (0.1, 2.0, 1.0);
     let theta_norm = WmrParams::PAPER.theta().norm();
-    let b = ultimate_bound(&TrackingGains::<2>::paper(), &gamma(), sigma, delta_bar, theta_norm, kappa).unwrap();
+    let b = ultimate_bound(
+        &TrackingGains::<2>::paper(),
+        &gamma(),
+        sigma,
+        delta_bar,
+        theta_norm,
+        kappa,
+    )
+    .unwrap();
     let (mu_q, nu1) = (6.0, 1.5);
     let (p_max, p_min) = (14.0 + 178f64.sqrt(), 14.0 - 178f64.sqrt());
     let nu2 = sigma * (1.0 - 1.0 / (2.0 * kappa * kappa));
-    let rho = delta_bar * delta_bar * 10.0 / mu_q + 0.5 * sigma * kappa * kappa * theta_norm * theta_norm;
+    let rho =
+        delta_bar * delta_bar * 10.0 / mu_q + 0.5 * sigma * kappa * kappa * theta_norm * theta_norm;
     let k = (2.0 * nu1 / p_max).min(2.0 * nu2 * 2e-4);
     let x_bound = (2.0 * rho / (k * p_min)).sqrt();
     let theta_bound = (2.0 * rho * 0.05 / k).sqrt();
-    let got = [b.mu_q, b.nu1, b.nu2, b.rho, b.k, b.x_bound, b.theta_tilde_bound];
+    let got = [
+        b.mu_q,
+        b.nu1,
+        b.nu2,
+        b.rho,
+        b.k,
+        b.x_bound,
+        b.theta_tilde_bound,
+    ];
     let want = [mu_q, nu1, nu2, rho, k, x_bound, theta_bound];
     assert_close("ultimate bound", &got, &want, 1e-12, 0.0);
 }
@@ -559,11 +769,23 @@ fn ultimate_bound_matches_a_hand_computation() {
 #[test]
 fn ultimate_bound_rejects_sigma_zero_and_bad_constants() {
     let g = TrackingGains::<2>::paper();
-    assert_eq!(invalid_gain_name(ultimate_bound(&g, &gamma(), 0.0, 1.0, 1.0, 1.0)), "sigma");
-    assert_eq!(invalid_gain_name(ultimate_bound(&g, &gamma(), 0.1, 1.0, 1.0, 0.7)), "kappa");
-    assert_eq!(invalid_gain_name(ultimate_bound(&g, &gamma(), 0.1, -1.0, 1.0, 1.0)), "delta_bar/theta_norm");
+    assert_eq!(
+        invalid_gain_name(ultimate_bound(&g, &gamma(), 0.0, 1.0, 1.0, 1.0)),
+        "sigma"
+    );
+    assert_eq!(
+        invalid_gain_name(ultimate_bound(&g, &gamma(), 0.1, 1.0, 1.0, 0.7)),
+        "kappa"
+    );
+    assert_eq!(
+        invalid_gain_name(ultimate_bound(&g, &gamma(), 0.1, -1.0, 1.0, 1.0)),
+        "delta_bar/theta_norm"
+    );
     let not_pd = SMatrix::<f64, 6, 6>::from_diagonal(&Vector6::new(1.0, 1.0, 0.0, 1.0, 1.0, 1.0));
-    assert_eq!(invalid_gain_name(ultimate_bound(&g, &not_pd, 0.1, 1.0, 1.0, 1.0)), "Gamma");
+    assert_eq!(
+        invalid_gain_name(ultimate_bound(&g, &not_pd, 0.1, 1.0, 1.0, 1.0)),
+        "Gamma"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -581,14 +803,24 @@ fn zeta_filter_is_inert_without_saturation() {
         let cfg = pfaff::paper::controller_config(0.1, error, true).unwrap();
         controller(&model, WmrRegressor::new(&p, &LookAhead::PAPER), cfg, th0)
     };
-    let (mut aware, mut paper) = (mk(AdaptationError::SaturationAware), mk(AdaptationError::Paper));
+    let (mut aware, mut paper) = (
+        mk(AdaptationError::SaturationAware),
+        mk(AdaptationError::Paper),
+    );
     let plant = WmrPlant::new(&p, None, None);
     let mut x = vec_of::<5>(&c["inputs"]["x"]);
     for k in 0..100 {
         let t = 2.0 + k as f64 * DT;
-        let (sa, sp) = (aware.step(t, &x, &Lissajous::TEXT, DT).unwrap(), paper.step(t, &x, &Lissajous::TEXT, DT).unwrap());
+        let (sa, sp) = (
+            aware.step(t, &x, &Lissajous::TEXT, DT).unwrap(),
+            paper.step(t, &x, &Lissajous::TEXT, DT).unwrap(),
+        );
         assert_eq!(sa.ua_sat, sa.ua_cmd, "step {k} saturated");
-        assert_eq!(aware.zeta(), (&Vector2::zeros(), &Vector2::zeros()), "step {k}");
+        assert_eq!(
+            aware.zeta(),
+            (&Vector2::zeros(), &Vector2::zeros()),
+            "step {k}"
+        );
         assert_eq!(sa.eps, sp.eps, "step {k}");
         assert_eq!(sa.eps, sa.e_dot + sa.e * 3.0, "step {k}");
         assert_eq!(aware.theta_hat(), paper.theta_hat(), "step {k}");
@@ -605,21 +837,55 @@ fn zeta_filter_integrates_the_saturation_mismatch() {
     let model = WmrTheta::new(&p);
     let c = case("B_initial_state");
     let x = vec_of::<5>(&c["inputs"]["x"]);
-    let cfg = pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, false).unwrap();
-    let mut ctl = controller(&model, WmrRegressor::new(&p, &LookAhead::PAPER), cfg, pfaff::paper::theta_hat0(&p));
+    let cfg =
+        pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, false).unwrap();
+    let mut ctl = controller(
+        &model,
+        WmrRegressor::new(&p, &LookAhead::PAPER),
+        cfg,
+        pfaff::paper::theta_hat0(&p),
+    );
     let s = ctl.step(0.0, &x, &Lissajous::TEXT, DT).unwrap();
-    let (d_hat, ua_sat, ua_cmd) = (mat_of::<2, 2>(&c["D_hat"]), vec_of::<2>(&c["ua_sat"]), vec_of::<2>(&c["ua_cmd"]));
+    let (d_hat, ua_sat, ua_cmd) = (
+        mat_of::<2, 2>(&c["D_hat"]),
+        vec_of::<2>(&c["ua_sat"]),
+        vec_of::<2>(&c["ua_cmd"]),
+    );
     assert_ne!(s.ua_sat, s.ua_cmd, "case B must saturate");
     let want = d_hat * (ua_sat - ua_cmd) * DT;
     let (zeta, zeta_dot) = ctl.zeta();
     assert_eq!(*zeta, Vector2::zeros());
-    assert_close("zeta_dot", zeta_dot.as_slice(), want.as_slice(), 1e-12, 1e-12);
+    assert_close(
+        "zeta_dot",
+        zeta_dot.as_slice(),
+        want.as_slice(),
+        1e-12,
+        1e-12,
+    );
     // Before the filter has state, the sat-aware ε equals the paper's (JSON eps).
-    assert_close("eps step 1", s.eps.as_slice(), &numbers(&c["eps"]), 1e-12, 1e-13);
+    assert_close(
+        "eps step 1",
+        s.eps.as_slice(),
+        &numbers(&c["eps"]),
+        1e-12,
+        1e-13,
+    );
     let zeta_dot1 = *zeta_dot;
     let s2 = ctl.step(0.0, &x, &Lissajous::TEXT, DT).unwrap();
     let (e, e_dot) = (vec_of::<2>(&c["e"]), vec_of::<2>(&c["e_dot"]));
     let eps2 = (e_dot - zeta_dot1) + e * 3.0;
-    assert_close("eps step 2", s2.eps.as_slice(), eps2.as_slice(), 1e-12, 1e-12);
-    assert_close("zeta step 2", ctl.zeta().0.as_slice(), (zeta_dot1 * DT).as_slice(), 1e-15, 0.0);
+    assert_close(
+        "eps step 2",
+        s2.eps.as_slice(),
+        eps2.as_slice(),
+        1e-12,
+        1e-12,
+    );
+    assert_close(
+        "zeta step 2",
+        ctl.zeta().0.as_slice(),
+        (zeta_dot1 * DT).as_slice(),
+        1e-15,
+        0.0,
+    );
 }

@@ -34,7 +34,9 @@ fn close<const R: usize, const C: usize>(
     if diff <= bound {
         Ok(())
     } else {
-        Err(TestCaseError::fail(format!("{what}: |diff| {diff:e} > {bound:e}\n got {a}\n want {b}")))
+        Err(TestCaseError::fail(format!(
+            "{what}: |diff| {diff:e} > {bound:e}\n got {a}\n want {b}"
+        )))
     }
 }
 
@@ -54,11 +56,21 @@ fn fd<const M: usize>(
 
 fn closed_form(l: f64) -> ClosedForm {
     let p = WmrParams::PAPER;
-    ClosedForm { k1: p.k1, k2: p.k2, l }
+    ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l,
+    }
 }
 
 fn state() -> impl Strategy<Value = Vector5<f64>> {
-    (-20.0..20.0f64, -20.0..20.0f64, -std::f64::consts::PI..std::f64::consts::PI, -2.0..2.0f64, -2.0..2.0f64)
+    (
+        -20.0..20.0f64,
+        -20.0..20.0f64,
+        -std::f64::consts::PI..std::f64::consts::PI,
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+    )
         .prop_map(|(x0, y0, phi, v, w)| Vector5::new(x0, y0, phi, v, w))
 }
 
@@ -69,7 +81,11 @@ fn theta() -> impl Strategy<Value = Vector6<f64>> {
 }
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 128, failure_persistence: None, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: 128,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
 }
 
 /// AD against closed form (1e-12) and against FD (1e-6) for one control-affine system.
@@ -103,7 +119,12 @@ fn check_against_closed_form_and_fd<S: ControlAffine<5, 2>>(
     close("L_f^2 h vs FD", &ad.lie_f2_h, &fd(lf_h, x, &f), 1e-6)?;
     for k in 0..2 {
         let col = ad.decoupling.column(k).into_owned();
-        close(&format!("D[:, {k}] vs FD"), &col, &fd(lf_h, x, &g.column(k).into_owned()), 1e-6)?;
+        close(
+            &format!("D[:, {k}] vs FD"),
+            &col,
+            &fd(lf_h, x, &g.column(k).into_owned()),
+            1e-6,
+        )?;
     }
     Ok(())
 }
@@ -169,6 +190,9 @@ proptest! {
             matches!(err, ControlError::SingularDecoupling { which: "D", limit, .. } if limit == 1e12),
             "{err:?}"
         );
+        // ... so the vector relative degree is not (2, 2) there (spec S-5).
+        let rd = relative_degree(&sys, &OnConfiguration(&axle), &x, 1e-9);
+        prop_assert!(matches!(rd, Err(ControlError::RelativeDegree { found: 3, .. })), "{rd:?}");
         // At the paper's L the same state is fine, and the inverse is one.
         let d = lie_derivatives(&sys, &OnConfiguration(&LookAhead::PAPER), &x).unwrap().decoupling;
         let inv = invert_decoupling(&d, "D", 1e12).unwrap();
@@ -184,7 +208,13 @@ fn det_d_of_the_paper() {
     let motor = wmr.params().motor().unwrap();
     let sys = Reduced::new(&wmr, &motor);
     let x = Vector5::new(1.0, 2.0, 0.3, 0.5, -0.2);
-    let d = lie_derivatives(&sys, &OnConfiguration(&LookAhead::PAPER), &x).unwrap().decoupling;
+    let d = lie_derivatives(&sys, &OnConfiguration(&LookAhead::PAPER), &x)
+        .unwrap()
+        .decoupling;
     let want = -0.45485055474394925;
-    assert!((d.determinant() - want).abs() <= 1e-13, "{}", d.determinant());
+    assert!(
+        (d.determinant() - want).abs() <= 1e-13,
+        "{}",
+        d.determinant()
+    );
 }

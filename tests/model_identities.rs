@@ -19,8 +19,14 @@ const SAMPLES: usize = 64;
 
 /// The paper's robot with `kappa = 0` and with `kappa = 1`.
 fn robots() -> [(&'static str, Wmr); 2] {
-    let spin = WmrParams { wheel_spin: WheelSpin::Included, ..WmrParams::PAPER };
-    [("kappa=0", Wmr::paper()), ("kappa=1", Wmr::new(spin).unwrap())]
+    let spin = WmrParams {
+        wheel_spin: WheelSpin::Included,
+        ..WmrParams::PAPER
+    };
+    [
+        ("kappa=0", Wmr::paper()),
+        ("kappa=1", Wmr::new(spin).unwrap()),
+    ]
 }
 
 /// Seeded random `(q, q̇, v)`: `x₀, y₀ ∈ [−20, 20]`, `φ ∈ [−π, π]`, `q̇, v ∈ [−2, 2]`.
@@ -50,7 +56,10 @@ fn assert_close<const R: usize, const C: usize>(
 ) {
     let diff = (a - b).amax();
     let bound = tol * b.amax().max(1.0);
-    assert!(diff <= bound, "{what}: |diff| {diff:e} > {bound:e}\n got {a}\n want {b}");
+    assert!(
+        diff <= bound,
+        "{what}: |diff| {diff:e} > {bound:e}\n got {a}\n want {b}"
+    );
 }
 
 /// `S(q) = [[c, 0], [s, 0], [0, 1]]` (eq. 47), written out.
@@ -122,7 +131,8 @@ fn orthonormal_null_space_spans_the_same_space_as_s() {
         let n: SMatrix<f64, 3, 2> = orthonormal_null_space(&a, 1e-12).unwrap();
         let p_n = n * n.transpose();
         let p_s = s * (s.transpose() * s).try_inverse().unwrap() * s.transpose();
-        let p_a = Matrix3::identity() - a.transpose() * (a * a.transpose()).try_inverse().unwrap() * a;
+        let p_a =
+            Matrix3::identity() - a.transpose() * (a * a.transpose()).try_inverse().unwrap() * a;
         assert_close("N N^T vs S projector", &p_n, &p_s, 1e-12);
         assert_close("N N^T vs I - A^+ A", &p_n, &p_a, 1e-12);
         assert_close("N^T N", &(n.transpose() * n), &Matrix2::identity(), 1e-12);
@@ -151,7 +161,11 @@ fn m_dot_minus_two_c_is_skew_symmetric() {
             let m_dot = fd(|z| wmr.inertia_matrix(z), &q, &qd);
             let n = m_dot - wmr.coriolis_matrix(&q, &qd) * 2.0;
             let scale = 1.0 + m_dot.amax();
-            assert!((n + n.transpose()).amax() <= 1e-7 * scale, "{name}: N + N^T = {}", n + n.transpose());
+            assert!(
+                (n + n.transpose()).amax() <= 1e-7 * scale,
+                "{name}: N + N^T = {}",
+                n + n.transpose()
+            );
             // Sanity: Ṁ itself is not zero (the FD is doing something).
             assert!(m_dot.amax() > 1e-3 * qd[2].abs(), "{name}: Mdot = {m_dot}");
         }
@@ -186,7 +200,10 @@ fn quadratic_form_of_m_is_the_kinetic_energy() {
             for (which, qd) in [("S v", qd), ("arbitrary", qd_any)] {
                 let t = kinetic_energy(&p, &q, &qd);
                 let quad = 0.5 * (qd.transpose() * m * qd)[0];
-                assert!((quad - t).abs() <= 1e-12 * t.abs().max(1.0), "{name} {which}: {quad} vs {t}");
+                assert!(
+                    (quad - t).abs() <= 1e-12 * t.abs().max(1.0),
+                    "{name} {which}: {quad} vs {t}"
+                );
             }
         }
     }
@@ -204,20 +221,37 @@ fn reduced_matrices_are_those_of_eq_48() {
         let m_bar = m + 2.0 * kappa * p.i_w / (p.r * p.r);
         let i_bar = i + 2.0 * kappa * p.b * p.b * p.i_w / (p.r * p.r);
         // The spec's numbers: kappa = 0: 38, 19.995; kappa = 1: 38.4444… = 38 + 4/9, 20.245.
-        let (m_num, i_num) = if kappa == 1.0 { (38.0 + 4.0 / 9.0, 20.245) } else { (38.0, 19.995) };
-        assert!((m_bar - m_num).abs() < 1e-12 && (i_bar - i_num).abs() < 1e-12, "{name}");
+        let (m_num, i_num) = if kappa == 1.0 {
+            (38.0 + 4.0 / 9.0, 20.245)
+        } else {
+            (38.0, 19.995)
+        };
+        assert!(
+            (m_bar - m_num).abs() < 1e-12 && (i_bar - i_num).abs() < 1e-12,
+            "{name}"
+        );
         let motor = p.motor().unwrap();
         for (q, _, v) in samples(7) {
             let rm = reduced_matrices(&wmr, &motor, &q, &v);
             let w = v[1];
             let (r, b, k1, k2, mcd) = (p.r, p.b, p.k1, p.k2, p.m_c * p.d);
             let m2 = Matrix2::new(m_bar, 0.0, 0.0, i_bar);
-            let c2 = Matrix2::new(2.0 * k2 / (r * r), -mcd * w, mcd * w, 2.0 * b * b * k2 / (r * r));
+            let c2 = Matrix2::new(
+                2.0 * k2 / (r * r),
+                -mcd * w,
+                mcd * w,
+                2.0 * b * b * k2 / (r * r),
+            );
             let b2 = Matrix2::new(1.0, 1.0, b, -b) * (k1 / r);
             assert_close(&format!("{name} M2"), &rm.m2, &m2, 1e-12);
             assert_close(&format!("{name} C2"), &rm.c2, &c2, 1e-12);
             assert_close(&format!("{name} B2"), &rm.b2, &b2, 1e-12);
-            assert_close(&format!("{name} B1"), &rm.b1, &(Matrix2::new(1.0, 1.0, b, -b) / r), 1e-12);
+            assert_close(
+                &format!("{name} B1"),
+                &rm.b1,
+                &(Matrix2::new(1.0, 1.0, b, -b) / r),
+                1e-12,
+            );
         }
     }
 }
@@ -234,7 +268,12 @@ fn christoffel_coriolis_of_m_is_the_hand_written_c() {
         let want = Matrix3::new(0.0, 0.0, -k * c, 0.0, 0.0, -k * s, 0.0, 0.0, 0.0);
         let got = christoffel_coriolis(|z: &SVector<Dual64, 3>| wmr.inertia_matrix(z), &q, &qd);
         assert_close("christoffel", &got, &want, 1e-13);
-        assert_close("coriolis_matrix", &wmr.coriolis_matrix(&q, &qd), &want, 1e-13);
+        assert_close(
+            "coriolis_matrix",
+            &wmr.coriolis_matrix(&q, &qd),
+            &want,
+            1e-13,
+        );
     }
 }
 
@@ -260,7 +299,14 @@ fn theta_model_at_true_theta_equals_the_reduction() {
 }
 
 /// `M`, `C`, `B`, `A`, `S` and `h` at one scalar type, as real parts.
-type RealParts = (Matrix3<f64>, Matrix3<f64>, SMatrix<f64, 3, 2>, SMatrix<f64, 1, 3>, SMatrix<f64, 3, 2>, Vector2<f64>);
+type RealParts = (
+    Matrix3<f64>,
+    Matrix3<f64>,
+    SMatrix<f64, 3, 2>,
+    SMatrix<f64, 1, 3>,
+    SMatrix<f64, 3, 2>,
+    Vector2<f64>,
+);
 
 fn real_parts<T: Scalar>(wmr: &Wmr, q: &SVector<T, 3>, qd: &SVector<T, 3>) -> RealParts {
     (
@@ -273,9 +319,16 @@ fn real_parts<T: Scalar>(wmr: &Wmr, q: &SVector<T, 3>, qd: &SVector<T, 3>) -> Re
     )
 }
 
-fn assert_same<const R: usize, const C: usize>(what: &str, a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) {
+fn assert_same<const R: usize, const C: usize>(
+    what: &str,
+    a: &SMatrix<f64, R, C>,
+    b: &SMatrix<f64, R, C>,
+) {
     for (x, y) in a.iter().zip(b.iter()) {
-        assert!(x == y || (x - y).abs() <= 1e-15 * y.abs().max(1.0), "{what}: {a} vs {b}");
+        assert!(
+            x == y || (x - y).abs() <= 1e-15 * y.abs().max(1.0),
+            "{what}: {a} vs {b}"
+        );
     }
 }
 
@@ -299,22 +352,48 @@ fn f64_and_dual_scalars_agree() {
 
             let q1 = q.zip_map(&qd, Dual64::new);
             let qd1 = qd.map(|x| Dual64::new(x, 0.5));
-            assert_same_parts(&format!("{name} Dual64"), &real_parts(&wmr, &q1, &qd1), &want);
+            assert_same_parts(
+                &format!("{name} Dual64"),
+                &real_parts(&wmr, &q1, &qd1),
+                &want,
+            );
             let m_dot = fd(|z| wmr.inertia_matrix(z), &q, &qd);
-            assert_close(&format!("{name} eps(M)"), &wmr.inertia_matrix(&q1).map(|d| d.eps), &m_dot, 1e-7);
+            assert_close(
+                &format!("{name} eps(M)"),
+                &wmr.inertia_matrix(&q1).map(|d| d.eps),
+                &m_dot,
+                1e-7,
+            );
 
-            let q3 = SVector::<DualSVec64<3>, 3>::from_fn(|i, _| DualSVec64::from_re(q[i]).derivative(i));
+            let q3 = SVector::<DualSVec64<3>, 3>::from_fn(|i, _| {
+                DualSVec64::from_re(q[i]).derivative(i)
+            });
             let qd3 = qd.map(DualSVec64::<3>::from_re);
-            assert_same_parts(&format!("{name} DualSVec64<3>"), &real_parts(&wmr, &q3, &qd3), &want);
+            assert_same_parts(
+                &format!("{name} DualSVec64<3>"),
+                &real_parts(&wmr, &q3, &qd3),
+                &want,
+            );
             let h3 = LookAhead::PAPER.output(&q3);
-            let jac = SMatrix::<f64, 2, 3>::from_fn(|i, j| h3[i].eps.unwrap_generic(nalgebra::U3, nalgebra::U1)[j]);
+            let jac = SMatrix::<f64, 2, 3>::from_fn(|i, j| {
+                h3[i].eps.unwrap_generic(nalgebra::U3, nalgebra::U1)[j]
+            });
             let (s, c) = q[2].sin_cos();
             let l = LookAhead::PAPER.l;
-            assert_close(&format!("{name} J"), &jac, &SMatrix::<f64, 2, 3>::new(1.0, 0.0, -l * s, 0.0, 1.0, l * c), 1e-15);
+            assert_close(
+                &format!("{name} J"),
+                &jac,
+                &SMatrix::<f64, 2, 3>::new(1.0, 0.0, -l * s, 0.0, 1.0, l * c),
+                1e-15,
+            );
 
             let q2 = q.map(|x| Dual::new(Dual64::new(x, 1.0), Dual64::new(0.25, -0.5)));
             let qd2 = qd.map(|x| Dual::new(Dual64::new(x, 0.3), Dual64::new(-0.7, 0.1)));
-            assert_same_parts(&format!("{name} Dual<Dual64>"), &real_parts(&wmr, &q2, &qd2), &want);
+            assert_same_parts(
+                &format!("{name} Dual<Dual64>"),
+                &real_parts(&wmr, &q2, &qd2),
+                &want,
+            );
         }
     }
 }

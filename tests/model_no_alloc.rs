@@ -94,9 +94,21 @@ fn theta_model_evaluations_do_not_allocate() {
     let sys = AtTheta::<_, 3, 6>::new(&model, WmrParams::PAPER.theta());
     let out = OnConfiguration(&LookAhead::PAPER);
     let x = state();
-    assert_eq!(allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))), 0, "f");
-    assert_eq!(allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))), 0, "g");
-    assert_eq!(allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()), 0, "Lie");
+    assert_eq!(
+        allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))),
+        0,
+        "f"
+    );
+    assert_eq!(
+        allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))),
+        0,
+        "g"
+    );
+    assert_eq!(
+        allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()),
+        0,
+        "Lie"
+    );
 }
 
 #[test]
@@ -106,9 +118,21 @@ fn generic_reduction_evaluations_do_not_allocate() {
     let sys = Reduced::new(&wmr, &motor);
     let out = OnConfiguration(&LookAhead::PAPER);
     let x = state();
-    assert_eq!(allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))), 0, "f");
-    assert_eq!(allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))), 0, "g");
-    assert_eq!(allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()), 0, "Lie");
+    assert_eq!(
+        allocations(|| ControlAffine::<5, 2>::drift(&sys, black_box(&x))),
+        0,
+        "f"
+    );
+    assert_eq!(
+        allocations(|| ControlAffine::<5, 2>::input_fields(&sys, black_box(&x))),
+        0,
+        "g"
+    );
+    assert_eq!(
+        allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()),
+        0,
+        "Lie"
+    );
 }
 
 #[test]
@@ -145,5 +169,9 @@ fn regressors_do_not_allocate() {
     let (x, ua) = (state(), Vector2::new(3.0, -1.5));
     let n_ad = allocations(|| Regressor::<5, 2, 2, 6>::regressor(&ad, black_box(&x), &ua));
     assert_eq!(n_ad, 0, "AdRegressor");
-    assert_eq!(allocations(|| hand.regressor(black_box(&x), &ua)), 0, "WmrRegressor");
+    assert_eq!(
+        allocations(|| hand.regressor(black_box(&x), &ua)),
+        0,
+        "WmrRegressor"
+    );
 }

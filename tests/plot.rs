@@ -14,7 +14,8 @@ fn temp_dir(name: &str) -> PathBuf {
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!("pfaff-plot-{name}-{}-{nanos}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("pfaff-plot-{name}-{}-{nanos}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -55,13 +56,25 @@ fn run(e0: [f64; 2], tau: f64, wiggle: f64, t_end: f64) -> Trajectory {
 }
 
 fn reference_path(t_end: f64) -> Vec<[f64; 2]> {
-    (0..=1000).map(|k| reference(t_end * f64::from(k) / 1000.0)).collect()
+    (0..=1000)
+        .map(|k| reference(t_end * f64::from(k) / 1000.0))
+        .collect()
 }
 
 fn png_dimensions(path: &Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap();
-    assert!(bytes.len() > 10_000, "{}: only {} bytes", path.display(), bytes.len());
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}: not a PNG", path.display());
+    assert!(
+        bytes.len() > 10_000,
+        "{}: only {} bytes",
+        path.display(),
+        bytes.len()
+    );
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{}: not a PNG",
+        path.display()
+    );
     assert_eq!(&bytes[12..16], b"IHDR");
     let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
     (be(16), be(20))
@@ -69,9 +82,18 @@ fn png_dimensions(path: &Path) -> (u32, u32) {
 
 fn svg_text(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
-    assert!(text.len() > 2_000, "{}: only {} bytes", path.display(), text.len());
+    assert!(
+        text.len() > 2_000,
+        "{}: only {} bytes",
+        path.display(),
+        text.len()
+    );
     assert!(text.contains("<svg"), "{}: no <svg element", path.display());
-    assert!(text.trim_end().ends_with("</svg>"), "{}: not closed", path.display());
+    assert!(
+        text.trim_end().ends_with("</svg>"),
+        "{}: not closed",
+        path.display()
+    );
     text
 }
 
@@ -88,7 +110,10 @@ fn check_outputs(base: &Path, labels: &[&str]) -> String {
 }
 
 fn two_runs(e0: [f64; 2]) -> (Trajectory, Trajectory) {
-    (run(e0, 2.0, 0.02, 140.0), run([0.6 * e0[0], 0.6 * e0[1]], 1.0, 0.01, 140.0))
+    (
+        run(e0, 2.0, 0.02, 140.0),
+        run([0.6 * e0[0], 0.6 * e0[1]], 1.0, 0.01, 140.0),
+    )
 }
 
 #[test]
@@ -96,9 +121,17 @@ fn paths_figure_is_written() {
     let dir = temp_dir("paths");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("fig2_paths");
-    plot_paths(&base, "Fig. 2: x–y paths", &reference_path(140.0), &[(NAMES[0], &a), (NAMES[1], &b)])
-        .unwrap();
-    check_outputs(&base, &["reference", NAMES[0], NAMES[1], "start", "x [m]", "y [m]"]);
+    plot_paths(
+        &base,
+        "Fig. 2: x–y paths",
+        &reference_path(140.0),
+        &[(NAMES[0], &a), (NAMES[1], &b)],
+    )
+    .unwrap();
+    check_outputs(
+        &base,
+        &["reference", NAMES[0], NAMES[1], "start", "x [m]", "y [m]"],
+    );
 }
 
 #[test]
@@ -123,9 +156,17 @@ fn errors_figure_is_written() {
     let dir = temp_dir("errors");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("fig3_errors");
-    plot_errors(&base, "Fig. 3: tracking errors", &[(NAMES[0], &a), (NAMES[1], &b)]).unwrap();
+    plot_errors(
+        &base,
+        "Fig. 3: tracking errors",
+        &[(NAMES[0], &a), (NAMES[1], &b)],
+    )
+    .unwrap();
     let svg = check_outputs(&base, &[NAMES[0], NAMES[1], "t [s]", "e1 [m]", "e2 [m]"]);
-    assert!(!svg.contains("off-scale"), "a 0.45 m start must not be clipped");
+    assert!(
+        !svg.contains("off-scale"),
+        "a 0.45 m start must not be clipped"
+    );
 }
 
 #[test]
@@ -143,7 +184,13 @@ fn theta_figure_is_written() {
     let dir = temp_dir("theta");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("theta_hat");
-    plot_theta_hat(&base, "Parameter estimates θ(t): estimate / true value", &[(NAMES[0], &a), (NAMES[1], &b)], &THETA).unwrap();
+    plot_theta_hat(
+        &base,
+        "Parameter estimates θ(t): estimate / true value",
+        &[(NAMES[0], &a), (NAMES[1], &b)],
+        &THETA,
+    )
+    .unwrap();
     check_outputs(&base, &[NAMES[0], NAMES[1], "true value", "t [s]"]);
 }
 
@@ -171,7 +218,12 @@ fn empty_input_is_a_typed_error() {
     };
     let is_no_data = |r: Result<(), PlotError>| matches!(r, Err(PlotError::NoData { .. }));
     for runs in [&[][..], &[("empty", &empty)][..], &[("all NaN", &nan)][..]] {
-        assert!(is_no_data(plot_paths(&base, "t", &reference_path(10.0), runs)));
+        assert!(is_no_data(plot_paths(
+            &base,
+            "t",
+            &reference_path(10.0),
+            runs
+        )));
         assert!(is_no_data(plot_errors(&base, "t", runs)));
         assert!(is_no_data(plot_theta_hat(&base, "t", runs, &THETA)));
     }
@@ -194,7 +246,11 @@ fn non_finite_rows_do_not_panic() {
     let mut diverged = run([0.2, 0.2], 1.0, 0.0, 140.0);
     for k in 500..diverged.len() {
         let grow = 1e6 * (k as f64 - 500.0);
-        diverged.e[k] = if k < 600 { [grow, -grow] } else { [f64::NAN; 2] };
+        diverged.e[k] = if k < 600 {
+            [grow, -grow]
+        } else {
+            [f64::NAN; 2]
+        };
         diverged.theta_hat[k] = [if k < 600 { grow } else { f64::NAN }; 6];
     }
     let runs = [(NAMES[0], &a), (NAMES[1], &b), ("diverged", &diverged)];
@@ -241,4 +297,3 @@ fn an_unwritable_path_names_the_file() {
     let err = plot_errors(&blocker.join("fig"), "t", &[("a", &a)]).unwrap_err();
     assert!(err.to_string().contains("not-a-dir"), "{err}");
 }
-

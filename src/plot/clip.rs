@@ -28,7 +28,12 @@ impl Rect {
 fn clip_segment(a: (f64, f64), b: (f64, f64), r: &Rect) -> Option<(f64, f64)> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, q) in [(-dx, a.0 - r.x0), (dx, r.x1 - a.0), (-dy, a.1 - r.y0), (dy, r.y1 - a.1)] {
+    for (p, q) in [
+        (-dx, a.0 - r.x0),
+        (dx, r.x1 - a.0),
+        (-dy, a.1 - r.y0),
+        (dy, r.y1 - a.1),
+    ] {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -111,7 +116,12 @@ pub(super) fn clip_polyline(points: &[(f64, f64)], rect: &Rect) -> Vec<Vec<(f64,
 mod tests {
     use super::*;
 
-    const R: Rect = Rect { x0: 0.0, x1: 10.0, y0: -1.0, y1: 1.0 };
+    const R: Rect = Rect {
+        x0: 0.0,
+        x1: 10.0,
+        y0: -1.0,
+        y1: 1.0,
+    };
 
     #[test]
     fn inside_is_kept_whole() {
@@ -140,7 +150,13 @@ mod tests {
 
     #[test]
     fn non_finite_points_break_the_line() {
-        let pts = [(0.0, 0.0), (1.0, 0.1), (2.0, f64::NAN), (3.0, 0.0), (4.0, f64::INFINITY)];
+        let pts = [
+            (0.0, 0.0),
+            (1.0, 0.1),
+            (2.0, f64::NAN),
+            (3.0, 0.0),
+            (4.0, f64::INFINITY),
+        ];
         let out = clip_polyline(&pts, &R);
         assert_eq!(out, vec![vec![(0.0, 0.0), (1.0, 0.1)]]);
     }

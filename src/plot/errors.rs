@@ -10,11 +10,11 @@ use plotters::style::Color;
 use super::PlotError;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
-use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
-use super::render::{DrawFail, Figure, write_png_and_svg};
-use super::series::draw_line;
 use super::mesh::draw_mesh;
 use super::numfmt::short;
+use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
+use super::render::{DrawFail, Figure, Target, write_png_and_svg};
+use super::series::draw_line;
 use super::style::{self, LINE_WIDTH};
 use crate::sim::Trajectory;
 
@@ -46,12 +46,17 @@ pub fn plot_errors(
     title: &str,
     runs: &[(&str, &Trajectory)],
 ) -> Result<(), PlotError> {
-    let no_data = |what: &str| PlotError::NoData { path: out_base.to_path_buf(), what: what.into() };
+    let no_data = |what: &str| PlotError::NoData {
+        path: out_base.to_path_buf(),
+        what: what.into(),
+    };
     if runs.is_empty() {
         return Err(no_data("no runs"));
     }
     let series: [Vec<Vec<(f64, f64)>>; 2] = [0, 1].map(|k| {
-        runs.iter().map(|(_, tr)| tr.t.iter().zip(&tr.e).map(|(&t, e)| (t, e[k])).collect()).collect()
+        runs.iter()
+            .map(|(_, tr)| tr.t.iter().zip(&tr.e).map(|(&t, e)| (t, e[k])).collect())
+            .collect()
     });
     let mut t = Extent::default();
     for (ti, v) in series.iter().flatten().flatten() {
@@ -65,8 +70,10 @@ pub fn plot_errors(
     let t_settle = settle_time(t0, t1);
     let mut notes = Vec::new();
     let limits = [0, 1].map(|k| {
-        let per_run: Vec<RunExtent> =
-            series[k].iter().map(|pts| RunExtent::of(pts, t_settle, true)).collect();
+        let per_run: Vec<RunExtent> = series[k]
+            .iter()
+            .map(|pts| RunExtent::of(pts, t_settle, true))
+            .collect();
         let (limits, all) = panel_limits(&per_run, None, 2.0 * FLOOR_M, CLIP_RATIO);
         if limits.clipped {
             notes.push(format!(
@@ -101,16 +108,29 @@ struct Errors<'a> {
 }
 
 impl Figure for Errors<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawFail> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> Result<(), DrawFail> {
         root.fill(&WHITE)?;
         let entries: Vec<Entry> = self
             .names
             .iter()
             .enumerate()
-            .map(|(i, n)| Entry { label: (*n).into(), swatch: Swatch::Line(style::run_color(i)) })
+            .map(|(i, n)| Entry {
+                label: (*n).into(),
+                swatch: Swatch::Line(style::run_color(i)),
+            })
             .collect();
-        let body =
-            header::draw(root, &Header { title: self.title, notes: &self.notes, legend: &entries })?;
+        let body = header::draw(
+            root,
+            &Header {
+                title: self.title,
+                notes: &self.notes,
+                legend: &entries,
+            },
+        )?;
         let panels = body.split_evenly((2, 1));
         for (k, panel) in panels.iter().enumerate() {
             let Limits { lo, hi, .. } = self.limits[k];
@@ -125,9 +145,21 @@ impl Figure for Errors<'_> {
             let y_desc = format!("e{} [m]", k + 1);
             let x_desc = bottom.then_some("t [s]");
             draw_mesh(&mut chart, (10, 7), (x_desc, Some(&y_desc)))?;
-            draw_line(&mut chart, &[(t0, 0.0), (t1, 0.0)], BLACK.mix(0.5).stroke_width(1), false)?;
+            draw_line(
+                &mut chart,
+                target,
+                &[(t0, 0.0), (t1, 0.0)],
+                BLACK.mix(0.5).stroke_width(1),
+                false,
+            )?;
             for (i, pts) in self.series[k].iter().enumerate() {
-                draw_line(&mut chart, pts, style::run_color(i).stroke_width(LINE_WIDTH), false)?;
+                draw_line(
+                    &mut chart,
+                    target,
+                    pts,
+                    style::run_color(i).stroke_width(LINE_WIDTH),
+                    false,
+                )?;
             }
         }
         Ok(())

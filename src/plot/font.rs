@@ -5,8 +5,10 @@ use std::sync::OnceLock;
 use plotters::style::{FontStyle, register_font};
 
 /// DejaVu Sans (see `assets/DejaVuSans-LICENSE.txt`).
-const DEJAVU_SANS: &[u8] =
-    include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/DejaVuSans.ttf"));
+const DEJAVU_SANS: &[u8] = include_bytes!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/assets/DejaVuSans.ttf"
+));
 
 /// The font family every text of the figures uses.
 pub(super) const FAMILY: &str = "sans-serif";

@@ -44,8 +44,15 @@ pub(super) fn draw<DB: DrawingBackend>(
     let (head, body) = root.split_vertically(height);
     let centred = Pos::new(HPos::Center, VPos::Top);
     let title = (FAMILY, TITLE_SIZE).into_font().color(&BLACK).pos(centred);
-    head.draw(&Text::new(header.title.to_owned(), (w / 2, TOP_PAD), &title))?;
-    let note = (FAMILY, NOTE_SIZE).into_font().color(&RGBColor(70, 70, 70).to_rgba()).pos(centred);
+    head.draw(&Text::new(
+        header.title.to_owned(),
+        (w / 2, TOP_PAD),
+        &title,
+    ))?;
+    let note = (FAMILY, NOTE_SIZE)
+        .into_font()
+        .color(&RGBColor(70, 70, 70).to_rgba())
+        .pos(centred);
     for (i, text) in header.notes.iter().enumerate() {
         let y = TOP_PAD + TITLE_H + to_i32(i) * NOTE_H;
         head.draw(&Text::new(text.clone(), (w / 2, y), &note))?;

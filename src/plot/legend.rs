@@ -40,7 +40,10 @@ const ENTRY_GAP: i32 = 34;
 pub(super) const ROW_H: i32 = 30;
 
 fn text_style() -> TextStyle<'static> {
-    (FAMILY, LEGEND_SIZE).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center))
+    (FAMILY, LEGEND_SIZE)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center))
 }
 
 /// Rows of `(entry index, x offset in the row)` and each row's width, no wider than `width`
@@ -108,7 +111,11 @@ pub(super) fn draw<DB: DrawingBackend>(
                     area.draw(&Circle::new((x + SWATCH_W / 2, y), 6, c.stroke_width(2)))?;
                 }
             }
-            area.draw(&Text::new(entry.label.clone(), (x + SWATCH_W + SWATCH_GAP, y), &style))?;
+            area.draw(&Text::new(
+                entry.label.clone(),
+                (x + SWATCH_W + SWATCH_GAP, y),
+                &style,
+            ))?;
         }
     }
     Ok(())

@@ -3,8 +3,16 @@
 /// `s` without trailing zeros after a decimal point (and without a bare trailing point);
 /// `"-0"` becomes `"0"`.
 fn trim(s: String) -> String {
-    let t = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
-    if t == "-0" { "0".to_owned() } else { t.to_owned() }
+    let t = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    if t == "-0" {
+        "0".to_owned()
+    } else {
+        t.to_owned()
+    }
 }
 
 /// `v` in scientific notation with at most 3 decimals in the mantissa (`1.5e9`).
@@ -18,7 +26,11 @@ fn sci(v: f64) -> String {
 
 /// `x` with at most 3 decimals and no trailing zeros (scientific from 10⁵ on).
 pub(super) fn short(x: f64) -> String {
-    if x.abs() >= 1e5 { sci(x) } else { trim(format!("{x:.3}")) }
+    if x.abs() >= 1e5 {
+        sci(x)
+    } else {
+        trim(format!("{x:.3}"))
+    }
 }
 
 /// A tick label for `v` on an axis spanning `span` with at most `max_labels` labels: one

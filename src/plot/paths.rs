@@ -8,15 +8,15 @@ use plotters::element::Circle;
 use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
+use super::PlotError;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
+use super::mesh::draw_mesh;
 use super::numfmt::short;
 use super::range::{Extent, TRIM_QUANTILE, equal_aspect, quantile_extent, tame, usable};
-use super::render::{DrawFail, Figure, write_png_and_svg};
+use super::render::{DrawFail, Figure, Target, write_png_and_svg};
 use super::series::draw_line;
-use super::mesh::draw_mesh;
 use super::style::{self, LINE_WIDTH, REFERENCE};
-use super::PlotError;
 use crate::sim::Trajectory;
 
 /// Draws the x–y plane (Fig. 2) into `<out_base>.png` and `<out_base>.svg`: the `reference`
@@ -39,13 +39,22 @@ pub fn plot_paths(
     reference: &[[f64; 2]],
     runs: &[(&str, &Trajectory)],
 ) -> Result<(), PlotError> {
-    let no_data = |what: &str| PlotError::NoData { path: out_base.to_path_buf(), what: what.into() };
+    let no_data = |what: &str| PlotError::NoData {
+        path: out_base.to_path_buf(),
+        what: what.into(),
+    };
     if runs.is_empty() {
         return Err(no_data("no runs"));
     }
     let outputs: Vec<Vec<(f64, f64)>> = runs
         .iter()
-        .map(|(_, tr)| tr.yr.iter().zip(&tr.e).map(|(r, e)| (r[0] + e[0], r[1] + e[1])).collect())
+        .map(|(_, tr)| {
+            tr.yr
+                .iter()
+                .zip(&tr.e)
+                .map(|(r, e)| (r[0] + e[0], r[1] + e[1]))
+                .collect()
+        })
         .collect();
     let reference: Vec<(f64, f64)> = reference.iter().map(|p| (p[0], p[1])).collect();
     if !outputs.iter().flatten().any(|p| is_usable(*p)) {
@@ -114,12 +123,18 @@ fn plot_bounds(
     let union2 = |a: (Extent, Extent), b: &(Extent, Extent)| (a.0.union(&b.0), a.1.union(&b.1));
 
     let reference_extent = extent2(reference, false);
-    let all = outputs.iter().map(|o| extent2(o, false)).fold(reference_extent, |a, b| union2(a, &b));
+    let all = outputs
+        .iter()
+        .map(|o| extent2(o, false))
+        .fold(reference_extent, |a, b| union2(a, &b));
     let cores: Vec<(Extent, Extent)> = outputs.iter().map(|o| extent2(o, true)).collect();
     let spans: Vec<Option<f64>> = cores.iter().map(span2).collect();
     let mask = match span2(&reference_extent).filter(|s| *s > 0.0) {
         // The reference sets the scale.
-        Some(scale) => spans.iter().map(|s| s.is_some_and(|s| s <= CLIP_RATIO * scale)).collect(),
+        Some(scale) => spans
+            .iter()
+            .map(|s| s.is_some_and(|s| s <= CLIP_RATIO * scale))
+            .collect(),
         None => tame(&spans, 0.0, CLIP_RATIO),
     };
     let core = cores
@@ -143,25 +158,48 @@ fn chart_builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut builder = ChartBuilder::on(area);
-    builder.margin(10).margin_right(30).x_label_area_size(60).y_label_area_size(85);
+    builder
+        .margin(10)
+        .margin_right(30)
+        .x_label_area_size(60)
+        .y_label_area_size(85);
     builder
 }
 
 impl Figure for Paths<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawFail> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> Result<(), DrawFail> {
         root.fill(&WHITE)?;
         let has_reference = first_usable(&self.reference).is_some();
         let mut entries = Vec::new();
         if has_reference {
-            entries.push(Entry { label: "reference".into(), swatch: Swatch::Dashed(REFERENCE) });
+            entries.push(Entry {
+                label: "reference".into(),
+                swatch: Swatch::Dashed(REFERENCE),
+            });
         }
         for (i, name) in self.names.iter().enumerate() {
-            entries.push(Entry { label: (*name).into(), swatch: Swatch::Line(style::run_color(i)) });
+            entries.push(Entry {
+                label: (*name).into(),
+                swatch: Swatch::Line(style::run_color(i)),
+            });
         }
-        entries.push(Entry { label: "start".into(), swatch: Swatch::Marker(BLACK) });
+        entries.push(Entry {
+            label: "start".into(),
+            swatch: Swatch::Marker(BLACK),
+        });
         let notes: Vec<String> = self.note.iter().cloned().collect();
-        let body =
-            header::draw(root, &Header { title: self.title, notes: &notes, legend: &entries })?;
+        let body = header::draw(
+            root,
+            &Header {
+                title: self.title,
+                notes: &notes,
+                legend: &entries,
+            },
+        )?;
 
         // Same metres per pixel on both axes: measure the plotting area, then widen a range.
         let (x0, x1) = self.bounds.0.bounds().unwrap_or((-1.0, 1.0));
@@ -176,17 +214,38 @@ impl Figure for Paths<'_> {
         let (xr, yr) = equal_aspect(xr, yr, px);
         let mut chart = chart_builder(&body).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         let labels = |n: u32| usize::try_from(n / 90).unwrap_or(10).max(3);
-        draw_mesh(&mut chart, (labels(px.0), labels(px.1)), (Some("x [m]"), Some("y [m]")))?;
+        draw_mesh(
+            &mut chart,
+            (labels(px.0), labels(px.1)),
+            (Some("x [m]"), Some("y [m]")),
+        )?;
         for (i, pts) in self.outputs.iter().enumerate() {
-            draw_line(&mut chart, pts, style::run_color(i).stroke_width(LINE_WIDTH), false)?;
+            draw_line(
+                &mut chart,
+                target,
+                pts,
+                style::run_color(i).stroke_width(LINE_WIDTH),
+                false,
+            )?;
         }
         // The reference on top of the runs (dashed, so they show through), then the starts.
-        draw_line(&mut chart, &self.reference, REFERENCE.stroke_width(LINE_WIDTH), true)?;
-        if let Some(p) = first_usable(&self.reference) {
-            chart.draw_series(std::iter::once(Circle::new(p, 7, REFERENCE.stroke_width(2))))?;
+        draw_line(
+            &mut chart,
+            target,
+            &self.reference,
+            REFERENCE.stroke_width(LINE_WIDTH),
+            true,
+        )?;
+        let inside = |p: &(f64, f64)| (xr.0..=xr.1).contains(&p.0) && (yr.0..=yr.1).contains(&p.1);
+        if let Some(p) = first_usable(&self.reference).filter(inside) {
+            chart.draw_series(std::iter::once(Circle::new(
+                p,
+                7,
+                REFERENCE.stroke_width(2),
+            )))?;
         }
         for (i, pts) in self.outputs.iter().enumerate() {
-            if let Some(p) = first_usable(pts) {
+            if let Some(p) = first_usable(pts).filter(inside) {
                 let color = style::run_color(i);
                 chart.draw_series([
                     Circle::new(p, 6, color.filled()),

@@ -17,7 +17,10 @@ pub(super) struct Extent {
 
 impl Default for Extent {
     fn default() -> Self {
-        Self { lo: f64::INFINITY, hi: f64::NEG_INFINITY }
+        Self {
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
     }
 }
 
@@ -52,7 +55,10 @@ impl Extent {
 
     /// The extent of both.
     pub(super) fn union(&self, other: &Self) -> Self {
-        Self { lo: self.lo.min(other.lo), hi: self.hi.max(other.hi) }
+        Self {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
     }
 
     /// The bounds widened by `frac` of the span on each side; a constant (or empty) extent
@@ -82,7 +88,10 @@ pub(super) fn quantile_extent(mut values: Vec<f64>, q: f64) -> Extent {
     let last = values.len() - 1;
     // In [0, last] for q in [0, 1]; the cast of a non-negative rounded value is exact.
     let at = |p: f64| values[((p.clamp(0.0, 1.0) * last as f64).round() as usize).min(last)];
-    Extent { lo: at(q), hi: at(1.0 - q) }
+    Extent {
+        lo: at(q),
+        hi: at(1.0 - q),
+    }
 }
 
 /// The quantile trimmed off each end by [`robust_limits`]' settled extent.
@@ -111,10 +120,18 @@ pub(super) fn robust_limits(all: &Extent, settled: &Extent, floor: f64, ratio: f
         let pad = 0.5 * settled_span;
         let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
         let half = half.max(0.5 * floor);
-        return Limits { lo: mid - half - pad, hi: mid + half + pad, clipped: true };
+        return Limits {
+            lo: mid - half - pad,
+            hi: mid + half + pad,
+            clipped: true,
+        };
     }
     let (lo, hi) = all.padded(0.05);
-    Limits { lo, hi, clipped: false }
+    Limits {
+        lo,
+        hi,
+        clipped: false,
+    }
 }
 
 /// Which of several extents (given by their spans, `None` when empty) are tame: within
@@ -127,7 +144,10 @@ pub(super) fn tame(spans: &[Option<f64>], floor: f64, ratio: f64) -> Vec<bool> {
         .map(|s| s.max(floor))
         .filter(|s| *s > 0.0)
         .fold(f64::INFINITY, f64::min);
-    spans.iter().map(|s| s.is_some_and(|s| !scale.is_finite() || s <= ratio * scale)).collect()
+    spans
+        .iter()
+        .map(|s| s.is_some_and(|s| !scale.is_finite() || s <= ratio * scale))
+        .collect()
 }
 
 /// One run's values on one axis.
@@ -155,7 +175,10 @@ impl RunExtent {
                 }
             }
         }
-        Self { all, settled: quantile_extent(settled, TRIM_QUANTILE) }
+        Self {
+            all,
+            settled: quantile_extent(settled, TRIM_QUANTILE),
+        }
     }
 }
 
@@ -168,11 +191,23 @@ pub(super) fn panel_limits(
     floor: f64,
     ratio: f64,
 ) -> (Limits, Extent) {
-    let mut all = runs.iter().fold(Extent::default(), |acc, r| acc.union(&r.all));
-    let candidates: Vec<Extent> =
-        runs.iter().map(|r| if r.settled.is_empty() { r.all } else { r.settled }).collect();
-    let spans: Vec<Option<f64>> =
-        candidates.iter().map(|e| (!e.is_empty()).then(|| e.span())).collect();
+    let mut all = runs
+        .iter()
+        .fold(Extent::default(), |acc, r| acc.union(&r.all));
+    let candidates: Vec<Extent> = runs
+        .iter()
+        .map(|r| {
+            if r.settled.is_empty() {
+                r.all
+            } else {
+                r.settled
+            }
+        })
+        .collect();
+    let spans: Vec<Option<f64>> = candidates
+        .iter()
+        .map(|e| (!e.is_empty()).then(|| e.span()))
+        .collect();
     let mut settled = candidates
         .iter()
         .zip(tame(&spans, floor, ratio))
@@ -213,7 +248,11 @@ pub(super) fn equal_aspect(
 /// The time span of usable `t` values, widened to ±0.5 s around a single instant.
 pub(super) fn time_range(t: &Extent) -> Option<(f64, f64)> {
     let (lo, hi) = t.bounds()?;
-    Some(if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) })
+    Some(if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, hi + 0.5)
+    })
 }
 
 #[cfg(test)]
@@ -264,9 +303,10 @@ mod tests {
 
     #[test]
     fn a_run_that_blew_up_is_not_tame() {
-        assert_eq!(tame(&[Some(0.02), Some(1e6), None, Some(0.3)], 0.1, 20.0), [
-            true, false, false, true
-        ]);
+        assert_eq!(
+            tame(&[Some(0.02), Some(1e6), None, Some(0.3)], 0.1, 20.0),
+            [true, false, false, true]
+        );
         assert_eq!(tame(&[Some(0.0), Some(0.0)], 0.0, 20.0), [true, true]);
         let good = RunExtent::of(&[(0.0, 0.4), (10.0, 0.01), (20.0, -0.01)], 5.0, true);
         let bad = RunExtent::of(&[(0.0, 0.4), (10.0, 1e6), (20.0, -1e6)], 5.0, true);

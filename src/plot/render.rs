@@ -19,10 +19,23 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawF
     }
 }
 
+/// Which file is being drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Target {
+    /// The bitmap: wide polylines are drawn segment by segment (see [`super::series`]).
+    Png,
+    /// The vector file.
+    Svg,
+}
+
 /// A figure that can be drawn on any backend.
 pub(super) trait Figure {
     /// Draws the whole figure on `root` (of [`FIGURE_SIZE`]).
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawFail>;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> Result<(), DrawFail>;
 }
 
 /// `<base>.<ext>`: the extension is appended, not substituted.
@@ -37,10 +50,15 @@ fn with_ext(base: &Path, ext: &str) -> PathBuf {
 pub(super) fn write_png_and_svg(out_base: &Path, fig: &impl Figure) -> Result<(), PlotError> {
     let png = with_ext(out_base, "png");
     let svg = with_ext(out_base, "svg");
-    font::ensure_registered().map_err(|reason| PlotError::Font { path: png.clone(), reason })?;
+    font::ensure_registered().map_err(|reason| PlotError::Font {
+        path: png.clone(),
+        reason,
+    })?;
     if let Some(dir) = png.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|source| PlotError::Io { path: png.clone(), source })?;
+        std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+            path: png.clone(),
+            source,
+        })?;
     }
     let draw_err = |path: &Path| {
         let path = path.to_path_buf();
@@ -48,12 +66,12 @@ pub(super) fn write_png_and_svg(out_base: &Path, fig: &impl Figure) -> Result<()
     };
     {
         let root = BitMapBackend::new(&png, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root).map_err(draw_err(&png))?;
+        fig.draw(&root, Target::Png).map_err(draw_err(&png))?;
         root.present().map_err(|e| draw_err(&png)(e.into()))?;
     }
     {
         let root = SVGBackend::new(&svg, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root).map_err(draw_err(&svg))?;
+        fig.draw(&root, Target::Svg).map_err(draw_err(&svg))?;
         root.present().map_err(|e| draw_err(&svg)(e.into()))?;
     }
     Ok(())

@@ -1,15 +1,16 @@
 //! Data lines: clipped to the plotting area, thinned to whole-pixel steps, then drawn.
 //!
-//! Thinning matters for the PNG: plotters draws a wide polyline segment by segment, and
-//! thousands of sub-pixel segments come out with gaps and hairlines. It also keeps the SVG
-//! small.
+//! plotters' bitmap backend fills a wide polyline as one outline polygon, which leaves holes
+//! wherever the line zigzags (noisy data); in the PNG each segment is therefore drawn on its
+//! own. Thinning keeps that cheap and the SVG small.
 
+use plotters::element::PathElement;
 use plotters::prelude::{DashedLineSeries, DrawingBackend, LineSeries};
 use plotters::style::ShapeStyle;
 
 use super::clip::{Rect, clip_polyline};
 use super::mesh::Chart;
-use super::render::DrawFail;
+use super::render::{DrawFail, Target};
 
 /// Points closer than this to the last kept one (in pixels) are dropped.
 const MIN_STEP_PX: f64 = 2.0;
@@ -32,21 +33,35 @@ pub(super) fn thin(points: &[(f64, f64)], scale: (f64, f64), min_px: f64) -> Vec
 }
 
 /// Draws the polyline through `points` on `chart`: broken at unusable points, clipped to the
-/// chart's ranges, thinned, solid or dashed.
+/// chart's ranges, thinned, solid or dashed (dashes are for straight or smooth lines).
 pub(super) fn draw_line<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
+    target: Target,
     points: &[(f64, f64)],
     style: ShapeStyle,
     dashed: bool,
 ) -> Result<(), DrawFail> {
     let (xr, yr) = (chart.x_range(), chart.y_range());
-    let rect = Rect { x0: xr.start, x1: xr.end, y0: yr.start, y1: yr.end };
+    let rect = Rect {
+        x0: xr.start,
+        x1: xr.end,
+        y0: yr.start,
+        y1: yr.end,
+    };
     let (w, h) = chart.plotting_area().dim_in_pixel();
-    let scale = (f64::from(w) / (xr.end - xr.start), f64::from(h) / (yr.end - yr.start));
+    let scale = (
+        f64::from(w) / (xr.end - xr.start),
+        f64::from(h) / (yr.end - yr.start),
+    );
     for piece in clip_polyline(points, &rect) {
         let piece = thin(&piece, scale, MIN_STEP_PX);
         if dashed {
             chart.draw_series(DashedLineSeries::new(piece, 10, 6, style))?;
+        } else if target == Target::Png && style.stroke_width > 1 {
+            let segments = piece
+                .windows(2)
+                .map(|w| PathElement::new(w.to_vec(), style));
+            chart.draw_series(segments)?;
         } else {
             chart.draw_series(LineSeries::new(piece, style))?;
         }

@@ -39,4 +39,3 @@ pub(super) const CAPTION_SIZE: f64 = 19.0;
 
 /// Line width of the data series and reference lines, in pixels.
 pub(super) const LINE_WIDTH: u32 = 2;
-

@@ -11,11 +11,11 @@ use super::PlotError;
 use super::font::FAMILY;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
-use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
-use super::render::{DrawFail, Figure, write_png_and_svg};
-use super::series::draw_line;
 use super::mesh::draw_mesh;
 use super::numfmt::short;
+use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_range, usable};
+use super::render::{DrawFail, Figure, Target, write_png_and_svg};
+use super::series::draw_line;
 use super::style::{self, CAPTION_SIZE, LINE_WIDTH, REFERENCE};
 use crate::sim::Trajectory;
 
@@ -48,7 +48,10 @@ pub fn plot_theta_hat(
     runs: &[(&str, &Trajectory)],
     theta_true: &[f64; 6],
 ) -> Result<(), PlotError> {
-    let no_data = |what: &str| PlotError::NoData { path: out_base.to_path_buf(), what: what.into() };
+    let no_data = |what: &str| PlotError::NoData {
+        path: out_base.to_path_buf(),
+        what: what.into(),
+    };
     if runs.is_empty() {
         return Err(no_data("no runs"));
     }
@@ -57,7 +60,10 @@ pub fn plot_theta_hat(
         runs.iter()
             .map(|(_, tr)| {
                 let th = scale[i].unwrap_or(1.0);
-                tr.t.iter().zip(&tr.theta_hat).map(|(&t, h)| (t, h[i] / th)).collect()
+                tr.t.iter()
+                    .zip(&tr.theta_hat)
+                    .map(|(&t, h)| (t, h[i] / th))
+                    .collect()
             })
             .collect()
     });
@@ -73,12 +79,20 @@ pub fn plot_theta_hat(
     let t_settle = settle_time(t0, t1);
     let mut clipped = Vec::new();
     let limits: [Limits; 6] = std::array::from_fn(|i| {
-        let per_run: Vec<RunExtent> =
-            series[i].iter().map(|pts| RunExtent::of(pts, t_settle, false)).collect();
+        let per_run: Vec<RunExtent> = series[i]
+            .iter()
+            .map(|pts| RunExtent::of(pts, t_settle, false))
+            .collect();
         if scale[i].is_none() {
-            let all = per_run.iter().fold(Extent::default(), |acc, r| acc.union(&r.all));
+            let all = per_run
+                .iter()
+                .fold(Extent::default(), |acc, r| acc.union(&r.all));
             let (lo, hi) = all.padded(0.05);
-            return Limits { lo, hi, clipped: false };
+            return Limits {
+                lo,
+                hi,
+                clipped: false,
+            };
         }
         let (limits, _) = panel_limits(&per_run, Some(1.0), 1.0, CLIP_RATIO);
         if limits.clipped {
@@ -99,7 +113,10 @@ pub fn plot_theta_hat(
         let s = SUBSCRIPTS[i];
         match scale[i] {
             Some(_) => format!("θ{s}: estimate / true value"),
-            None => format!("θ{s}: estimate (true value {}: not normalised)", theta_true[i]),
+            None => format!(
+                "θ{s}: estimate (true value {}: not normalised)",
+                theta_true[i]
+            ),
         }
     });
     let figure = Theta {
@@ -128,17 +145,33 @@ struct Theta<'a> {
 }
 
 impl Figure for Theta<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawFail> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> Result<(), DrawFail> {
         root.fill(&WHITE)?;
         let mut entries: Vec<Entry> = self
             .names
             .iter()
             .enumerate()
-            .map(|(i, n)| Entry { label: (*n).into(), swatch: Swatch::Line(style::run_color(i)) })
+            .map(|(i, n)| Entry {
+                label: (*n).into(),
+                swatch: Swatch::Line(style::run_color(i)),
+            })
             .collect();
-        entries.push(Entry { label: "true value (= 1)".into(), swatch: Swatch::Dashed(REFERENCE) });
-        let body =
-            header::draw(root, &Header { title: self.title, notes: &self.notes, legend: &entries })?;
+        entries.push(Entry {
+            label: "true value (= 1)".into(),
+            swatch: Swatch::Dashed(REFERENCE),
+        });
+        let body = header::draw(
+            root,
+            &Header {
+                title: self.title,
+                notes: &self.notes,
+                legend: &entries,
+            },
+        )?;
         let (t0, t1) = self.t;
         for (i, panel) in body.split_evenly((2, 3)).iter().enumerate() {
             let Limits { lo, hi, .. } = self.limits[i];
@@ -152,12 +185,24 @@ impl Figure for Theta<'_> {
                 .build_cartesian_2d(t0..t1, lo..hi)?;
             draw_mesh(&mut chart, (6, 6), (bottom.then_some("t [s]"), None))?;
             for (r, pts) in self.series[i].iter().enumerate() {
-                draw_line(&mut chart, pts, style::run_color(r).stroke_width(LINE_WIDTH), false)?;
+                draw_line(
+                    &mut chart,
+                    target,
+                    pts,
+                    style::run_color(r).stroke_width(LINE_WIDTH),
+                    false,
+                )?;
             }
             // The true value on top (dashed, so the runs show through).
             if self.normalised[i] {
                 let one = [(t0, 1.0), (t1, 1.0)];
-                draw_line(&mut chart, &one, REFERENCE.stroke_width(LINE_WIDTH), true)?;
+                draw_line(
+                    &mut chart,
+                    target,
+                    &one,
+                    REFERENCE.stroke_width(LINE_WIDTH),
+                    true,
+                )?;
             }
         }
         Ok(())

@@ -20,9 +20,19 @@ pub(crate) fn numbers(v: &Value) -> Vec<f64> {
 
 /// `|a − b| ≤ rel · |b| + abs` entry by entry, with a message naming the key.
 pub(crate) fn assert_close(key: &str, got: &[f64], want: &[f64], rel: f64, abs: f64) {
-    assert_eq!(got.len(), want.len(), "{key}: length {} vs {}", got.len(), want.len());
+    assert_eq!(
+        got.len(),
+        want.len(),
+        "{key}: length {} vs {}",
+        got.len(),
+        want.len()
+    );
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
         let tol = rel * w.abs() + abs;
-        assert!((g - w).abs() <= tol, "{key}[{i}]: got {g:e}, want {w:e}, |diff| {:e} > {tol:e}", (g - w).abs());
+        assert!(
+            (g - w).abs() <= tol,
+            "{key}[{i}]: got {g:e}, want {w:e}, |diff| {:e} > {tol:e}",
+            (g - w).abs()
+        );
     }
 }

@@ -113,10 +113,18 @@ impl<const P: usize> BoxProjection<P> {
         Self::new(lower, SVector::repeat(f64::INFINITY))
     }
 
-    /// Clamps `θ̂` into the box.
+    /// Clamps `θ̂` into the box. A NaN entry stays NaN (it is not replaced by a bound).
     #[inline(always)]
     pub fn apply(&self, theta_hat: &SVector<f64, P>) -> SVector<f64, P> {
-        theta_hat.zip_zip_map(&self.lower, &self.upper, |t, lo, hi| t.max(lo).min(hi))
+        theta_hat.zip_zip_map(&self.lower, &self.upper, |t, lo, hi| {
+            if t < lo {
+                lo
+            } else if t > hi {
+                hi
+            } else {
+                t
+            }
+        })
     }
 
     /// The lower bounds.

@@ -49,6 +49,9 @@ pub fn ultimate_bound<const NY: usize, const P: usize>(
     if !(delta_bar >= 0.0 && theta_norm >= 0.0 && delta_bar.is_finite() && theta_norm.is_finite()) {
         return Err(bad("delta_bar/theta_norm", "must be finite and >= 0"));
     }
+    if gamma.iter().any(|g| !g.is_finite()) {
+        return Err(bad("Gamma", "has a non-finite entry"));
+    }
     let (g_min, g_max) = sym_eigen_range(gamma);
     if g_min.is_nan() || g_min <= 0.0 {
         return Err(bad("Gamma", "must be positive definite"));

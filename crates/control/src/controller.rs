@@ -178,6 +178,9 @@ where
             AdaptationError::SaturationAware => (e_dot - self.zeta_dot) + alpha.component_mul(&(e - self.zeta)),
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
+        if !theta_hat_dot.iter().chain(w.iter()).all(|v| v.is_finite()) {
+            return Err(ControlError::NonFinite { what: "adaptation rate theta_hat_dot (or W)" });
+        }
         Ok(ControlStep { reference: r, lie_hat, e, e_dot, eta, ua_cmd, ua_sat, w, eps, theta_hat_dot })
     }
 

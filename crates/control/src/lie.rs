@@ -186,8 +186,13 @@ pub struct DecouplingDiagnostic {
 }
 
 /// Smallest/largest singular value, condition number and determinant of `D` (a diagnostic,
-/// not for the control loop: it allocates for the SVD).
+/// not for the control loop: it allocates for the SVD). A `D` with a non-finite entry gives
+/// NaN in every field.
 pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> DecouplingDiagnostic {
+    if d.iter().any(|v| !v.is_finite()) {
+        let nan = f64::NAN;
+        return DecouplingDiagnostic { sigma_min: nan, sigma_max: nan, condition: nan, determinant: nan };
+    }
     let d = nalgebra::DMatrix::from_column_slice(K, K, d.as_slice());
     let sv = d.clone().singular_values();
     let sigma_min = sv.min();
@@ -196,16 +201,22 @@ pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> Decoupli
     DecouplingDiagnostic { sigma_min, sigma_max, condition, determinant: d.determinant() }
 }
 
-/// `D⁻¹`, or [`ControlError::SingularDecoupling`] if `D` is not invertible or its Frobenius
-/// condition estimate `‖D‖_F ‖D⁻¹‖_F` (an upper bound of the 2-norm condition number, cheap
-/// and allocation-free for the control loop) exceeds `max_condition`. `which` names the matrix
-/// in the error (`"D"`, `"D_hat"`).
+/// `D⁻¹`, or a typed error: [`ControlError::NonFinite`] if `D` has a non-finite entry,
+/// [`ControlError::SingularDecoupling`] if `D` is not invertible or its Frobenius condition
+/// estimate `‖D‖_F ‖D⁻¹‖_F` (an upper bound of the 2-norm condition number, cheap and
+/// allocation-free for the control loop) exceeds `max_condition`. `D` is scaled by its largest
+/// entry before inverting, so a well-conditioned but tiny (or huge) `D` is not mistaken for a
+/// singular one. `which` names the matrix in the error (`"D"`, `"D_hat"`).
 #[inline]
 pub fn invert_decoupling<const K: usize>(
     d: &SMatrix<f64, K, K>,
     which: &'static str,
     max_condition: f64,
 ) -> Result<SMatrix<f64, K, K>, ControlError> {
+    let scale = d.amax();
+    if !scale.is_finite() {
+        return Err(ControlError::NonFinite { what: which });
+    }
     let singular = || {
         let diag = decoupling_diagnostic(d);
         ControlError::SingularDecoupling {
@@ -215,12 +226,17 @@ pub fn invert_decoupling<const K: usize>(
             limit: max_condition,
         }
     };
-    let inv = d.try_inverse().ok_or_else(singular)?;
-    let condition = d.norm() * inv.norm();
-    if condition.is_nan() || condition > max_condition {
+    if scale == 0.0 {
         return Err(singular());
     }
-    Ok(inv)
+    let unit = d / scale;
+    let inv_unit = unit.try_inverse().ok_or_else(singular)?;
+    // cond_F² = ‖D‖²_F ‖D⁻¹‖²_F (scale-free), compared squared to avoid two square roots.
+    let cond_sq = unit.norm_squared() * inv_unit.norm_squared();
+    if cond_sq.is_nan() || cond_sq > max_condition * max_condition {
+        return Err(singular());
+    }
+    Ok(inv_unit / scale)
 }
 
 /// [`lie_derivatives`] without the finiteness checks (the hot path of a caller that has
