@@ -12,7 +12,8 @@ use std::hint::black_box;
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff::bench::{ns_per_call, paired};
 use pfaff::control::{
-    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, Reference, lie_derivatives_unchecked,
+    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, Reference,
+    lie_derivatives_mechanical, lie_derivatives_unchecked,
 };
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
 use pfaff::robots::trailers::NTrailerParams;
@@ -23,13 +24,26 @@ use pfaff::sim::{ControllerKind, simulate};
 
 macro_rules! trailer_row {
     ($rows:ident, $alias:ident, $nq:literal, $nx:literal, $pairs:expr, $ms:expr) => {{
-        let robot = pfaff::robots::trailers::$alias::new(NTrailerParams::TYPICAL).expect("typical trailer");
+        let robot =
+            pfaff::robots::trailers::$alias::new(NTrailerParams::TYPICAL).expect("typical trailer");
         let out = robot.look_ahead(0.3);
         let o = OnConfiguration(&out);
         let red = Reduced::new(&robot, &DirectTorque);
-        let q = SVector::<f64, $nq>::from_fn(|i, _| if i < 2 { i as f64 } else { 0.1 * (i as f64 - 2.0) });
+        let q = SVector::<f64, $nq>::from_fn(|i, _| {
+            if i < 2 {
+                i as f64
+            } else {
+                0.1 * (i as f64 - 2.0)
+            }
+        });
         let x: SVector<f64, $nx> = join_state(&q, &Vector2::new(1.0, 0.2));
-        let ns = ns_per_call(|| { black_box(lie_derivatives_unchecked(&red, &o, black_box(&x))); }, $pairs, $ms);
+        let ns = ns_per_call(
+            || {
+                black_box(lie_derivatives_unchecked(&red, &o, black_box(&x)));
+            },
+            $pairs,
+            $ms,
+        );
         $rows.push(($nq, ns));
     }};
 }
@@ -43,7 +57,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let p = WmrParams::PAPER;
     let out = LookAhead::PAPER;
     let model = WmrTheta::new(&p);
-    let closed = ClosedForm { k1: p.k1, k2: p.k2, l: out.l };
+    let closed = ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l: out.l,
+    };
     let theta = p.theta();
     // Case C of the spec's reference file.
     let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
@@ -59,7 +77,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             black_box((f, g));
         },
         || {
-            black_box((closed.drift(black_box(&theta), black_box(&x)), closed.input_fields(black_box(&theta))));
+            black_box((
+                closed.drift(black_box(&theta), black_box(&x)),
+                closed.input_fields(black_box(&theta)),
+            ));
         },
         pairs,
         ms,
@@ -77,10 +98,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pairs,
         ms,
     );
+    let (lie_mech, _, lie_mech_ratio) = paired(
+        || {
+            let q = x.fixed_rows::<3>(0).into_owned();
+            let v = x.fixed_rows::<2>(3).into_owned();
+            black_box(lie_derivatives_mechanical::<_, _, 3, 2, 6, 2>(
+                &model,
+                black_box(&theta),
+                &out,
+                &q,
+                &v,
+            ));
+        },
+        || {
+            black_box(closed.lie(black_box(&theta), black_box(&x)));
+        },
+        pairs,
+        ms,
+    );
     // The full control step (measurement → ua, W, θ̂ update).
     let cfg = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true)?;
-    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, &out, AdRegressor::<_, _, 3>::new(&model, &out), cfg, th_hat)?;
-    let mut ctl_hw = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, &out, WmrRegressor::new(&p, &out), cfg, th_hat)?;
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
+        AdRegressor::<_, _, 3>::new(&model, &out),
+        cfg,
+        th_hat,
+    )?;
+    let mut ctl_hw = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
+        WmrRegressor::new(&p, &out),
+        cfg,
+        th_hat,
+    )?;
     let settings = StepSettings {
         beta1: 6.0,
         beta2: 9.0,
@@ -100,7 +151,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || {
             let r = reference.sample(black_box(t));
-            let s = closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings);
+            let s =
+                closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings);
             th_cf = black_box(s.theta_hat_next);
         },
         pairs,
@@ -112,14 +164,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || {
             let r = reference.sample(black_box(t));
-            th_cf = black_box(closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings).theta_hat_next);
+            th_cf = black_box(
+                closed
+                    .control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings)
+                    .theta_hat_next,
+            );
         },
         pairs,
         ms,
     );
     // One 140-s paper run (7000 Euler steps, noise, friction, saturation), no file output.
     let scenario = Scenario::paper_text();
-    let run_ns = ns_per_call(|| { black_box(simulate(black_box(&scenario), ControllerKind::RobustAfl).map(|r| r.summary.rms_e1).ok()); }, pairs.min(9), ms * 5.0);
+    let run_ns = ns_per_call(
+        || {
+            black_box(
+                simulate(black_box(&scenario), ControllerKind::RobustAfl)
+                    .map(|r| r.summary.rms_e1)
+                    .ok(),
+            );
+        },
+        pairs.min(9),
+        ms * 5.0,
+    );
     let steps = (scenario.t_end / scenario.dt).round();
     // N-trailer: cost vs dimension.
     let mut trailers: Vec<(usize, f64)> = Vec::new();
@@ -135,20 +201,54 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     trailer_row!(trailers, NTrailer10, 13, 15, pairs.min(7), ms);
 
     println!("pfaff benchmark report (medians of {pairs} interleaved batches; ratios per pair)");
-    println!("{:<46} {:>12} {:>12} {:>8}", "quantity", "AD [ns]", "closed [ns]", "ratio");
-    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "model f(x), g(x) (WMR)", fg_ad, fg_cf, fg_ratio);
-    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "L_f h + L_f^2 h + D (WMR)", lie_ad, lie_cf, lie_ratio);
-    println!("{:<46} {:>12.1} {:>12.1} {:>8.2}", "control step, AD regressor (WMR)", step_ad, step_cf, step_ratio);
-    println!("{:<46} {:>12.1} {:>12} {:>8.2}", "control step, hand-written W (WMR)", step_hw, "", step_hw_ratio);
-    println!("{:<46} {:>12.1} {:>12} {:>8}", format!("one 140-s paper run ({steps} steps) [us]"), run_ns / 1e3, "", "");
-    println!("{:<46} {:>12.1} {:>12} {:>8}", "  per simulated step (all included)", run_ns / steps, "", "");
+    println!(
+        "{:<46} {:>12} {:>12} {:>8}",
+        "quantity", "AD [ns]", "closed [ns]", "ratio"
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "model f(x), g(x) (WMR)", fg_ad, fg_cf, fg_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "L_f h + L_f^2 h + D, general engine (WMR)", lie_ad, lie_cf, lie_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "L_f h + L_f^2 h + D, mechanical engine (WMR)", lie_mech, lie_cf, lie_mech_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "control step, AD regressor (WMR)", step_ad, step_cf, step_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8.2}",
+        "control step, hand-written W (WMR)", step_hw, "", step_hw_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8}",
+        format!("one 140-s paper run ({steps} steps) [us]"),
+        run_ns / 1e3,
+        "",
+        ""
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8}",
+        "  per simulated step (all included)",
+        run_ns / steps,
+        "",
+        ""
+    );
     println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
     for (n, ns) in &trailers {
-        println!("  n = {n:>2}: {ns:>10.1} ns  ({:.2} x n = 4)", ns / trailers[0].1);
+        println!(
+            "  n = {n:>2}: {ns:>10.1} ns  ({:.2} x n = 4)",
+            ns / trailers[0].1
+        );
     }
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"paper_run_ns\": {run_ns:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
         );
     } else {
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");

@@ -9,8 +9,8 @@
 
 use nalgebra::{Matrix2, Vector2, Vector4, Vector6};
 use pfaff::control::{
-    AdRegressor, AdaptationError, AdaptiveController, AdaptiveLaw, BoxProjection, ControllerConfig, Lissajous,
-    Modification, Reduced, TrackingGains, UnknownInputGains,
+    AdRegressor, AdaptationError, AdaptiveController, AdaptiveLaw, BoxProjection, ControllerConfig,
+    Lissajous, Modification, Reduced, TrackingGains, UnknownInputGains,
 };
 use pfaff::model::{DcMotor, OutputMap, join_state};
 use pfaff::robots::car::{Car, SteeredLookAhead};
@@ -31,13 +31,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         error: AdaptationError::SaturationAware,
         max_condition: 1e10,
     };
-    let mut ctl = AdaptiveController::<_, _, _, 4, 2, 2, 6>::new(&model, &output, regressor, config, Vector2::new(0.5, 0.5))?;
+    let mut ctl = AdaptiveController::<_, _, _, 4, 2, 2, 6>::new(
+        &model,
+        &output,
+        regressor,
+        config,
+        Vector2::new(0.5, 0.5),
+    )?;
     // The true plant: the reduced car with its true (unit) input gains.
     let plant = AffinePlant(Reduced::new(&car, &motor));
-    let reference = Lissajous { xg: 0.0, yg: 0.0, r: 3.0, wr: 0.1 };
+    let reference = Lissajous {
+        xg: 0.0,
+        yg: 0.0,
+        r: 3.0,
+        wr: 0.1,
+    };
 
     let (dt, t_end) = (0.01, 80.0);
-    let mut x: Vector6<f64> = join_state(&Vector4::new(-0.6, -0.3, 0.4, 0.0), &Vector2::new(0.0, 0.0));
+    let mut x: Vector6<f64> =
+        join_state(&Vector4::new(-0.6, -0.3, 0.4, 0.0), &Vector2::new(0.0, 0.0));
     let mut worst_late = 0.0_f64;
     let mut effort_late = 0.0_f64;
     let n = (t_end / dt) as usize;
@@ -46,7 +58,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let step = ctl.step(t, &x, &reference, dt)?;
         let e = output.output(&x.fixed_rows::<4>(0).into_owned()) - step.reference.y;
         if k % 1000 == 0 {
-            println!("t = {t:5.1} s  |e| = {:.5} m  theta_hat = [{:.3}, {:.3}]  u = [{:.2}, {:.2}]", e.norm(), ctl.theta_hat()[0], ctl.theta_hat()[1], step.ua_sat[0], step.ua_sat[1]);
+            println!(
+                "t = {t:5.1} s  |e| = {:.5} m  theta_hat = [{:.3}, {:.3}]  u = [{:.2}, {:.2}]",
+                e.norm(),
+                ctl.theta_hat()[0],
+                ctl.theta_hat()[1],
+                step.ua_sat[0],
+                step.ua_sat[1]
+            );
         }
         if t >= 60.0 {
             worst_late = worst_late.max(e.norm());
@@ -55,12 +74,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         x = Integrator::Rk4.advance(&plant, t, &x, &step.ua_sat, dt, 2);
         assert!(x.iter().all(|v| v.is_finite()), "state blew up at t = {t}");
     }
-    println!("max |e| over t >= 60 s: {worst_late:.2e} m; theta_hat = {:?}", ctl.theta_hat().as_slice());
-    assert!(worst_late < 1e-2, "tracking error {worst_late} m after 60 s");
-    assert!(effort_late > 0.1, "the motors must work against back-EMF damping: {effort_late}");
+    println!(
+        "max |e| over t >= 60 s: {worst_late:.2e} m; theta_hat = {:?}",
+        ctl.theta_hat().as_slice()
+    );
+    assert!(
+        worst_late < 1e-2,
+        "tracking error {worst_late} m after 60 s"
+    );
+    assert!(
+        effort_late > 0.1,
+        "the motors must work against back-EMF damping: {effort_late}"
+    );
     // The estimates moved from 0.5 towards the true gains 1.
-    assert!(ctl.theta_hat()[0] > 0.6, "theta_hat = {:?}", ctl.theta_hat());
-    assert!(x[3].abs() < std::f64::consts::FRAC_PI_2, "steering stays in S(q)'s domain");
+    assert!(
+        ctl.theta_hat()[0] > 0.6,
+        "theta_hat = {:?}",
+        ctl.theta_hat()
+    );
+    assert!(
+        x[3].abs() < std::f64::consts::FRAC_PI_2,
+        "steering stays in S(q)'s domain"
+    );
     println!("ok");
     Ok(())
 }

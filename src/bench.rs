@@ -13,7 +13,12 @@ pub fn ns_per_call(mut f: impl FnMut(), batches: usize, target_ms: f64) -> f64 {
 }
 
 /// The median over `pairs` interleaved batch pairs of `(ns(a), ns(b), ns(a)/ns(b))`.
-pub fn paired(mut a: impl FnMut(), mut b: impl FnMut(), pairs: usize, target_ms: f64) -> (f64, f64, f64) {
+pub fn paired(
+    mut a: impl FnMut(),
+    mut b: impl FnMut(),
+    pairs: usize,
+    target_ms: f64,
+) -> (f64, f64, f64) {
     let (ia, ib) = (calibrate(&mut a, target_ms), calibrate(&mut b, target_ms));
     let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..pairs {

@@ -132,7 +132,10 @@ pub fn control_report<R: pfaff_control::Reference<2>>(
     use pfaff_model::Regressor;
     use pfaff_robots::wmr::WmrThetaP5;
     if !t.is_finite() {
-        return Err(crate::Error::InvalidArgument { what: "t".into(), reason: format!("{t} is not finite") });
+        return Err(crate::Error::InvalidArgument {
+            what: "t".into(),
+            reason: format!("{t} is not finite"),
+        });
     }
     let p = wmr.params();
     let model = WmrTheta::new(p);
@@ -157,7 +160,8 @@ pub fn control_report<R: pfaff_control::Reference<2>>(
         max_condition: crate::paper::MAX_CONDITION,
     };
     let th5 = theta_hat.fixed_rows::<5>(0).into_owned();
-    let s5 = AdaptiveController::<_, _, _, 3, 2, 5, 5>::new(&p5, output, reg5, cfg5, th5)?.evaluate(t, x, reference)?;
+    let s5 = AdaptiveController::<_, _, _, 3, 2, 5, 5>::new(&p5, output, reg5, cfg5, th5)?
+        .evaluate(t, x, reference)?;
     Ok(ControlReport {
         e: vector(&s0.e),
         e_dot: vector(&s0.e_dot),

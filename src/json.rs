@@ -4,7 +4,9 @@ use nalgebra::{SMatrix, SVector};
 
 /// A matrix as an array of rows.
 pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
-    (0..R).map(|i| (0..C).map(|j| m[(i, j)]).collect()).collect()
+    (0..R)
+        .map(|i| (0..C).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 /// A vector as an array.

@@ -2,7 +2,8 @@
 
 use nalgebra::{SVector, Vector2, Vector6};
 use pfaff_control::{
-    AdaptationError, AdaptiveLaw, BoxProjection, ControlError, ControllerConfig, Modification, TrackingGains,
+    AdaptationError, AdaptiveLaw, BoxProjection, ControlError, ControllerConfig, Modification,
+    TrackingGains,
 };
 use pfaff_robots::wmr::WmrParams;
 
@@ -21,7 +22,9 @@ pub const MAX_CONDITION: f64 = 1e12;
 
 /// `θ̂(0)` for a robot (spec S-6).
 pub fn theta_hat0(params: &WmrParams) -> Vector6<f64> {
-    params.theta().component_mul(&Vector6::from(THETA_HAT0_FACTORS))
+    params
+        .theta()
+        .component_mul(&Vector6::from(THETA_HAT0_FACTORS))
 }
 
 /// The controller settings of spec S-6 with leakage `sigma` (0: the paper's comparison law),
@@ -31,7 +34,11 @@ pub fn controller_config(
     error: AdaptationError,
     projection: bool,
 ) -> Result<ControllerConfig<2, 6>, ControlError> {
-    let modification = if sigma == 0.0 { Modification::None } else { Modification::sigma(sigma) };
+    let modification = if sigma == 0.0 {
+        Modification::None
+    } else {
+        Modification::sigma(sigma)
+    };
     let mut law = AdaptiveLaw::diagonal(SVector::from(GAMMA_DIAG), modification)?;
     if projection {
         law = law.with_projection(BoxProjection::floors(&THETA_FLOORS)?);

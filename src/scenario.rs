@@ -73,7 +73,12 @@ pub struct ReferenceSpec {
 
 impl Default for ReferenceSpec {
     fn default() -> Self {
-        Self { xg: 10.0, yg: 25.0, r: 7.5, wr: 0.05 }
+        Self {
+            xg: 10.0,
+            yg: 25.0,
+            r: 7.5,
+            wr: 0.05,
+        }
     }
 }
 
@@ -93,7 +98,12 @@ pub struct FrictionSpec {
 
 impl Default for FrictionSpec {
     fn default() -> Self {
-        Self { enabled: true, viscous: 0.9, coulomb: 0.75, smoothing: 0.1 }
+        Self {
+            enabled: true,
+            viscous: 0.9,
+            coulomb: 0.75,
+            smoothing: 0.1,
+        }
     }
 }
 
@@ -111,7 +121,11 @@ pub struct DisturbanceSpec {
 
 impl Default for DisturbanceSpec {
     fn default() -> Self {
-        Self { enabled: true, amplitude: 10.0, frequency: 3.0 }
+        Self {
+            enabled: true,
+            amplitude: 10.0,
+            frequency: 3.0,
+        }
     }
 }
 
@@ -129,7 +143,11 @@ pub struct NoiseSpec {
 
 impl Default for NoiseSpec {
     fn default() -> Self {
-        Self { enabled: true, std: [0.01, 0.01, 0.005, 0.01, 0.01], seed: 1 }
+        Self {
+            enabled: true,
+            std: [0.01, 0.01, 0.005, 0.01, 0.01],
+            seed: 1,
+        }
     }
 }
 
@@ -270,7 +288,16 @@ impl Scenario {
 
     /// `paper-figure`: the figure-consistent `(2.5, 5.5, 2.5)`.
     pub fn paper_figure() -> Self {
-        Self { name: "paper-figure".into(), reference: ReferenceSpec { xg: 2.5, yg: 5.5, r: 2.5, wr: 0.05 }, ..Self::default() }
+        Self {
+            name: "paper-figure".into(),
+            reference: ReferenceSpec {
+                xg: 2.5,
+                yg: 5.5,
+                r: 2.5,
+                wr: 0.05,
+            },
+            ..Self::default()
+        }
     }
 
     /// A built-in name or a path to a `.toml` file.
@@ -278,18 +305,28 @@ impl Scenario {
         match name_or_path {
             "paper-text" => Ok(Self::paper_text()),
             "paper-figure" => Ok(Self::paper_figure()),
-            other if other.ends_with(".toml") || Path::new(other).exists() => Self::from_file(Path::new(other)),
-            other => Err(ScenarioError::Unknown { name: other.into(), known: BUILT_IN.to_vec() }),
+            other if other.ends_with(".toml") || Path::new(other).exists() => {
+                Self::from_file(Path::new(other))
+            }
+            other => Err(ScenarioError::Unknown {
+                name: other.into(),
+                known: BUILT_IN.to_vec(),
+            }),
         }
     }
 
     /// Reads and validates a TOML file. A file without `name` is named after its stem.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         let mut s = Self::from_toml(&text, &path.display().to_string())?;
         if !text.lines().any(|l| l.trim_start().starts_with("name")) {
-            s.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scenario".into());
+            s.name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into());
         }
         if let Some(u) = &s.urdf
             && u.is_relative()
@@ -302,18 +339,37 @@ impl Scenario {
 
     /// Parses and validates TOML text; `source_name` names it in errors.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        let s: Self = toml::from_str(text)
-            .map_err(|e| ScenarioError::Toml { source_name: source_name.into(), message: e.to_string() })?;
+        let s: Self = toml::from_str(text).map_err(|e| ScenarioError::Toml {
+            source_name: source_name.into(),
+            message: e.to_string(),
+        })?;
         s.validate()?;
         Ok(s)
     }
 
     /// Checks every value; the error names the field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let bad = |field: &str, reason: String| Err(ScenarioError::Invalid { field: field.into(), reason });
-        let pos = |field: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { bad(field, format!("{v} must be finite and > 0")) };
+        let bad = |field: &str, reason: String| {
+            Err(ScenarioError::Invalid {
+                field: field.into(),
+                reason,
+            })
+        };
+        let pos = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                bad(field, format!("{v} must be finite and > 0"))
+            }
+        };
         if self.name.is_empty() || self.name.contains(['/', '\\']) {
-            return bad("name", format!("{:?} must be non-empty and contain no path separators", self.name));
+            return bad(
+                "name",
+                format!(
+                    "{:?} must be non-empty and contain no path separators",
+                    self.name
+                ),
+            );
         }
         pos("t_end", self.t_end)?;
         pos("dt", self.dt)?;
@@ -329,7 +385,10 @@ impl Scenario {
             }
         }
         pos("look_ahead", self.look_ahead)?;
-        self.robot.validate().map_err(|e| ScenarioError::Invalid { field: "robot".into(), reason: e.to_string() })?;
+        self.robot.validate().map_err(|e| ScenarioError::Invalid {
+            field: "robot".into(),
+            reason: e.to_string(),
+        })?;
         let r = &self.reference;
         for (f, v) in [("reference.xg", r.xg), ("reference.yg", r.yg)] {
             if !v.is_finite() {
@@ -340,7 +399,10 @@ impl Scenario {
         pos("reference.wr", r.wr)?;
         if self.friction.enabled {
             let f = &self.friction;
-            for (name, v) in [("friction.viscous", f.viscous), ("friction.coulomb", f.coulomb)] {
+            for (name, v) in [
+                ("friction.viscous", f.viscous),
+                ("friction.coulomb", f.coulomb),
+            ] {
                 if !(v.is_finite() && v >= 0.0) {
                     return bad(name, format!("{v} must be finite and >= 0"));
                 }
@@ -350,30 +412,48 @@ impl Scenario {
         if self.disturbance.enabled {
             let d = &self.disturbance;
             if !(d.amplitude.is_finite() && d.frequency.is_finite()) {
-                return bad("disturbance", "amplitude and frequency must be finite".into());
+                return bad(
+                    "disturbance",
+                    "amplitude and frequency must be finite".into(),
+                );
             }
         }
         for (i, v) in self.noise.std.iter().enumerate() {
             if !(v.is_finite() && *v >= 0.0) {
-                return bad(&format!("noise.std[{i}]"), format!("{v} must be finite and >= 0"));
+                return bad(
+                    &format!("noise.std[{i}]"),
+                    format!("{v} must be finite and >= 0"),
+                );
             }
         }
         let c = &self.controller;
         pos("controller.beta1", c.beta1)?;
         pos("controller.beta2", c.beta2)?;
         if !(c.alpha > 0.0 && c.alpha < c.beta1) {
-            return bad("controller.alpha", format!("{}: T(s) is SPR iff 0 < alpha < beta1 = {}", c.alpha, c.beta1));
+            return bad(
+                "controller.alpha",
+                format!(
+                    "{}: T(s) is SPR iff 0 < alpha < beta1 = {}",
+                    c.alpha, c.beta1
+                ),
+            );
         }
         for (i, g) in c.gamma.iter().enumerate() {
             pos(&format!("controller.gamma[{i}]"), *g)?;
         }
         if !(c.sigma.is_finite() && c.sigma >= 0.0) {
-            return bad("controller.sigma", format!("{} must be finite and >= 0", c.sigma));
+            return bad(
+                "controller.sigma",
+                format!("{} must be finite and >= 0", c.sigma),
+            );
         }
         pos("controller.u_max", c.u_max)?;
         for (i, f) in c.theta_hat0_factors.iter().enumerate() {
             if !f.is_finite() {
-                return bad(&format!("controller.theta_hat0_factors[{i}]"), format!("{f} is not finite"));
+                return bad(
+                    &format!("controller.theta_hat0_factors[{i}]"),
+                    format!("{f} is not finite"),
+                );
             }
         }
         for (i, f) in c.theta_floors.iter().enumerate() {

@@ -25,7 +25,11 @@ fn settings(sigma: f64) -> StepSettings {
 #[test]
 fn closed_form_step_matches_reference() {
     let p = WmrParams::PAPER;
-    let cf = ClosedForm { k1: p.k1, k2: p.k2, l: 0.1 };
+    let cf = ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l: 0.1,
+    };
     for case in reference()["test_cases"].as_array().unwrap() {
         let name = case["name"].as_str().unwrap();
         let inp = &case["inputs"];
@@ -37,11 +41,41 @@ fn closed_form_step_matches_reference() {
             Vector2::from_vec(numbers(&inp["yr_ddot"])),
         ];
         let s = cf.control_step(&x, &yr, &th, &settings(0.1));
-        assert_close(&format!("{name}.ua_cmd"), s.ua_cmd.as_slice(), &numbers(&case["ua_cmd"]), 1e-12, 1e-13);
-        assert_close(&format!("{name}.ua_sat"), s.ua_sat.as_slice(), &numbers(&case["ua_sat"]), 1e-12, 1e-13);
-        assert_close(&format!("{name}.W"), s.w.transpose().as_slice(), &numbers(&case["W_at_ua_sat"]), 1e-12, 1e-13);
-        assert_close(&format!("{name}.eps"), s.eps.as_slice(), &numbers(&case["eps"]), 1e-12, 1e-13);
-        assert_close(&format!("{name}.thd"), s.theta_hat_dot.as_slice(), &numbers(&case["theta_hat_dot_sigma"]), 1e-12, 1e-13);
+        assert_close(
+            &format!("{name}.ua_cmd"),
+            s.ua_cmd.as_slice(),
+            &numbers(&case["ua_cmd"]),
+            1e-12,
+            1e-13,
+        );
+        assert_close(
+            &format!("{name}.ua_sat"),
+            s.ua_sat.as_slice(),
+            &numbers(&case["ua_sat"]),
+            1e-12,
+            1e-13,
+        );
+        assert_close(
+            &format!("{name}.W"),
+            s.w.transpose().as_slice(),
+            &numbers(&case["W_at_ua_sat"]),
+            1e-12,
+            1e-13,
+        );
+        assert_close(
+            &format!("{name}.eps"),
+            s.eps.as_slice(),
+            &numbers(&case["eps"]),
+            1e-12,
+            1e-13,
+        );
+        assert_close(
+            &format!("{name}.thd"),
+            s.theta_hat_dot.as_slice(),
+            &numbers(&case["theta_hat_dot_sigma"]),
+            1e-12,
+            1e-13,
+        );
     }
 }
 
@@ -50,7 +84,11 @@ fn closed_form_step_equals_generic_step_on_random_states() {
     use rand::{RngExt, SeedableRng};
     let p = WmrParams::PAPER;
     let out = LookAhead::PAPER;
-    let cf = ClosedForm { k1: p.k1, k2: p.k2, l: out.l };
+    let cf = ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l: out.l,
+    };
     let model = WmrTheta::new(&p);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
     for _ in 0..200 {
@@ -62,13 +100,38 @@ fn closed_form_step_equals_generic_step_on_random_states() {
         let th = p.theta().map(|t| t * rng.random_range(0.3..3.0));
         let t = rng.random_range(0.0..140.0);
         let cfg = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true).unwrap();
-        let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, &out, AdRegressor::<_, _, 3>::new(&model, &out), cfg, th).unwrap();
+        let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+            &model,
+            &out,
+            AdRegressor::<_, _, 3>::new(&model, &out),
+            cfg,
+            th,
+        )
+        .unwrap();
         let step = ctl.step(t, &x, &Lissajous::TEXT, 0.02).unwrap();
         let r = Lissajous::TEXT.sample(t);
         let c = cf.control_step(&x, &[r.y, r.y_dot, r.y_ddot], &th, &settings(0.1));
-        assert_close("ua_cmd", step.ua_cmd.as_slice(), c.ua_cmd.as_slice(), 1e-10, 1e-10);
+        assert_close(
+            "ua_cmd",
+            step.ua_cmd.as_slice(),
+            c.ua_cmd.as_slice(),
+            1e-10,
+            1e-10,
+        );
         assert_close("W", step.w.as_slice(), c.w.as_slice(), 1e-12, 1e-12);
-        assert_close("theta_hat_dot", step.theta_hat_dot.as_slice(), c.theta_hat_dot.as_slice(), 1e-10, 1e-12);
-        assert_close("theta_hat_next", ctl.theta_hat().as_slice(), c.theta_hat_next.as_slice(), 1e-10, 1e-12);
+        assert_close(
+            "theta_hat_dot",
+            step.theta_hat_dot.as_slice(),
+            c.theta_hat_dot.as_slice(),
+            1e-10,
+            1e-12,
+        );
+        assert_close(
+            "theta_hat_next",
+            ctl.theta_hat().as_slice(),
+            c.theta_hat_next.as_slice(),
+            1e-10,
+            1e-12,
+        );
     }
 }

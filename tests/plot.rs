@@ -9,15 +9,34 @@ use pfaff::sim::Trajectory;
 const THETA: [f64; 6] = [2.0, 0.8, 0.06, 0.02, 0.5, 0.3];
 const NAMES: [&str; 2] = ["P5 unmodified", "P6 sat-aware"];
 
-/// A fresh directory under the system temp dir.
-fn temp_dir(name: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let dir =
-        std::env::temp_dir().join(format!("pfaff-plot-{name}-{}-{nanos}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh directory under the system temp dir, removed when the test passes (kept when it
+/// fails, or always with `PFAFF_KEEP_PLOTS` set, to look at the figures).
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let dir =
+            std::env::temp_dir().join(format!("pfaff-plot-{name}-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() || std::env::var_os("PFAFF_KEEP_PLOTS").is_some() {
+            eprintln!("figures kept in {}", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
 }
 
 /// The paper's figure-of-eight reference (eq. 51) with the figure-consistent set-up.
@@ -118,7 +137,7 @@ fn two_runs(e0: [f64; 2]) -> (Trajectory, Trajectory) {
 
 #[test]
 fn paths_figure_is_written() {
-    let dir = temp_dir("paths");
+    let dir = TempDir::new("paths");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("fig2_paths");
     plot_paths(
@@ -136,7 +155,7 @@ fn paths_figure_is_written() {
 
 #[test]
 fn a_circle_path_is_written() {
-    let dir = temp_dir("circle");
+    let dir = TempDir::new("circle");
     let mut tr = Trajectory::default();
     for k in 0..=400 {
         let t = f64::from(k) * 0.05;
@@ -153,7 +172,7 @@ fn a_circle_path_is_written() {
 
 #[test]
 fn errors_figure_is_written() {
-    let dir = temp_dir("errors");
+    let dir = TempDir::new("errors");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("fig3_errors");
     plot_errors(
@@ -171,7 +190,7 @@ fn errors_figure_is_written() {
 
 #[test]
 fn a_large_initial_error_is_clipped_and_said() {
-    let dir = temp_dir("errors-text");
+    let dir = TempDir::new("errors-text");
     let (a, b) = two_runs([-7.41, -19.05]);
     let base = dir.join("fig3_text");
     plot_errors(&base, "text set-up", &[(NAMES[0], &a), (NAMES[1], &b)]).unwrap();
@@ -181,7 +200,7 @@ fn a_large_initial_error_is_clipped_and_said() {
 
 #[test]
 fn theta_figure_is_written() {
-    let dir = temp_dir("theta");
+    let dir = TempDir::new("theta");
     let (a, b) = two_runs([0.087, 0.45]);
     let base = dir.join("theta_hat");
     plot_theta_hat(
@@ -196,7 +215,7 @@ fn theta_figure_is_written() {
 
 #[test]
 fn a_zero_true_parameter_is_plotted_unnormalised() {
-    let dir = temp_dir("theta-zero");
+    let dir = TempDir::new("theta-zero");
     let (a, _) = two_runs([0.087, 0.45]);
     let mut theta = THETA;
     theta[5] = 0.0;
@@ -207,7 +226,7 @@ fn a_zero_true_parameter_is_plotted_unnormalised() {
 
 #[test]
 fn empty_input_is_a_typed_error() {
-    let dir = temp_dir("empty");
+    let dir = TempDir::new("empty");
     let base = dir.join("empty");
     let empty = Trajectory::default();
     let nan = {
@@ -234,7 +253,7 @@ fn empty_input_is_a_typed_error() {
 
 #[test]
 fn non_finite_rows_do_not_panic() {
-    let dir = temp_dir("nan");
+    let dir = TempDir::new("nan");
     let (mut a, b) = two_runs([0.087, 0.45]);
     for k in (1000..1200).chain(3000..3010) {
         a.e[k] = [f64::NAN, f64::INFINITY];
@@ -265,7 +284,7 @@ fn non_finite_rows_do_not_panic() {
 
 #[test]
 fn constant_and_zero_data_get_a_range() {
-    let dir = temp_dir("const");
+    let dir = TempDir::new("const");
     let mut tr = run([0.0, 0.0], 1.0, 0.0, 10.0);
     tr.theta_hat.iter_mut().for_each(|h| *h = THETA);
     let single = {
@@ -290,7 +309,7 @@ fn constant_and_zero_data_get_a_range() {
 
 #[test]
 fn an_unwritable_path_names_the_file() {
-    let dir = temp_dir("unwritable");
+    let dir = TempDir::new("unwritable");
     let blocker = dir.join("not-a-dir");
     std::fs::write(&blocker, b"x").unwrap();
     let (a, _) = two_runs([0.1, 0.1]);

@@ -31,10 +31,24 @@ fn control_quantities_match_reference_at_all_cases() {
         let x = Vector5::from_vec(numbers(&case["inputs"]["x"]));
         let th = Vector6::from_vec(numbers(&case["inputs"]["theta_hat"]));
         let t = case["inputs"]["t"].as_f64().unwrap();
-        let report = control_report(&Wmr::paper(), &LookAhead::PAPER, &x, &th, t, &Lissajous::TEXT).unwrap();
+        let report = control_report(
+            &Wmr::paper(),
+            &LookAhead::PAPER,
+            &x,
+            &th,
+            t,
+            &Lissajous::TEXT,
+        )
+        .unwrap();
         let got = serde_json::to_value(&report).unwrap();
         for key in KEYS {
-            assert_close(&format!("{name}.{key}"), &numbers(&got[key]), &numbers(&case[key]), 1e-12, 1e-13);
+            assert_close(
+                &format!("{name}.{key}"),
+                &numbers(&got[key]),
+                &numbers(&case[key]),
+                1e-12,
+                1e-13,
+            );
         }
     }
 }

@@ -74,10 +74,19 @@ pub fn run(args: &EvalArgs) -> Result<(), Error> {
     let output = LookAhead::PAPER;
     let report = EvalReport {
         model: model_report(&wmr, &output, &x, &theta_hat)?,
-        control: control_report(&wmr, &output, &x, &theta_hat, args.t, &args.reference.lissajous())?,
+        control: control_report(
+            &wmr,
+            &output,
+            &x,
+            &theta_hat,
+            args.t,
+            &args.reference.lissajous(),
+        )?,
     };
-    let text = serde_json::to_string_pretty(&report)
-        .map_err(|e| Error::InvalidArgument { what: "report".into(), reason: e.to_string() })?;
+    let text = serde_json::to_string_pretty(&report).map_err(|e| Error::InvalidArgument {
+        what: "report".into(),
+        reason: e.to_string(),
+    })?;
     println!("{text}");
     Ok(())
 }

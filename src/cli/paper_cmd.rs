@@ -50,7 +50,11 @@ pub fn run_experiment(paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
         .map(|(scenario, controller)| {
             let result = simulate(&scenario, controller);
             progress.bar().inc(1);
-            Ok(PaperRun { scenario, controller, result: result? })
+            Ok(PaperRun {
+                scenario,
+                controller,
+                result: result?,
+            })
         })
         .collect();
     progress.finish();
@@ -60,21 +64,47 @@ pub fn run_experiment(paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
 /// Writes every run's folder and the figures into `out`.
 pub fn write_experiment(out: &Path, runs: &[PaperRun]) -> Result<(), Error> {
     for r in runs {
-        write_run(&out.join(&r.scenario.name).join(r.controller.name()), &r.result)?;
+        write_run(
+            &out.join(&r.scenario.name).join(r.controller.name()),
+            &r.result,
+        )?;
     }
-    let theta = runs.first().map(|r| crate::sim::scenario_params(&r.scenario)).transpose()?.map(|p| p.theta());
+    let theta = runs
+        .first()
+        .map(|r| crate::sim::scenario_params(&r.scenario))
+        .transpose()?
+        .map(|p| p.theta());
     for name in ["paper-text", "paper-figure"] {
         let group: Vec<&PaperRun> = runs.iter().filter(|r| r.scenario.name == name).collect();
         let Some(first) = group.first() else { continue };
-        let labelled: Vec<(&str, &crate::sim::Trajectory)> =
-            group.iter().map(|r| (r.controller.name(), &r.result.trajectory)).collect();
+        let labelled: Vec<(&str, &crate::sim::Trajectory)> = group
+            .iter()
+            .map(|r| (r.controller.name(), &r.result.trajectory))
+            .collect();
         let reference: Vec<[f64; 2]> = first.result.trajectory.yr.clone();
-        let title = format!("{name}: (xg, yg, R) = ({}, {}, {})", first.scenario.reference.xg, first.scenario.reference.yg, first.scenario.reference.r);
-        crate::plot::plot_paths(&out.join(format!("fig2_{name}")), &format!("Fig. 2 — {title}"), &reference, &labelled)?;
-        crate::plot::plot_errors(&out.join(format!("fig3_{name}")), &format!("Fig. 3 — {title}"), &labelled)?;
+        let title = format!(
+            "{name}: (xg, yg, R) = ({}, {}, {})",
+            first.scenario.reference.xg, first.scenario.reference.yg, first.scenario.reference.r
+        );
+        crate::plot::plot_paths(
+            &out.join(format!("fig2_{name}")),
+            &format!("Fig. 2 — {title}"),
+            &reference,
+            &labelled,
+        )?;
+        crate::plot::plot_errors(
+            &out.join(format!("fig3_{name}")),
+            &format!("Fig. 3 — {title}"),
+            &labelled,
+        )?;
         if let Some(th) = &theta {
             let th: [f64; 6] = (*th).into();
-            crate::plot::plot_theta_hat(&out.join(format!("theta_hat_{name}")), &format!("theta_hat(t) / theta — {title}"), &labelled, &th)?;
+            crate::plot::plot_theta_hat(
+                &out.join(format!("theta_hat_{name}")),
+                &format!("theta_hat(t) / theta — {title}"),
+                &labelled,
+                &th,
+            )?;
         }
     }
     Ok(())
@@ -111,9 +141,16 @@ pub fn run(args: &PaperArgs) -> Result<(), Error> {
     print!("{}", comparison_table(&runs));
     for r in &runs {
         if let Some(f) = &r.result.failure {
-            println!("{} / {} stopped early: {f}", r.scenario.name, r.controller.name());
+            println!(
+                "{} / {} stopped early: {f}",
+                r.scenario.name,
+                r.controller.name()
+            );
         }
     }
-    println!("wrote {} (per-run folders, fig2_*, fig3_*, theta_hat_* as PNG and SVG)", args.out.display());
+    println!(
+        "wrote {} (per-run folders, fig2_*, fig3_*, theta_hat_* as PNG and SVG)",
+        args.out.display()
+    );
     Ok(())
 }

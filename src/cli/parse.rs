@@ -4,17 +4,29 @@ use crate::Error;
 
 /// Parses exactly `n` comma-separated finite numbers for the argument `what`.
 pub fn parse_vector(what: &str, text: &str, n: usize) -> Result<Vec<f64>, Error> {
-    let bad = |reason: String| Error::InvalidArgument { what: what.to_string(), reason };
+    let bad = |reason: String| Error::InvalidArgument {
+        what: what.to_string(),
+        reason,
+    };
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != n {
-        return Err(bad(format!("expected {n} comma-separated numbers, got {} in {text:?}", parts.len())));
+        return Err(bad(format!(
+            "expected {n} comma-separated numbers, got {} in {text:?}",
+            parts.len()
+        )));
     }
     parts
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let v: f64 = p.parse().map_err(|_| bad(format!("entry {} ({p:?}) is not a number", i + 1)))?;
-            if v.is_finite() { Ok(v) } else { Err(bad(format!("entry {} ({p}) is not finite", i + 1))) }
+            let v: f64 = p
+                .parse()
+                .map_err(|_| bad(format!("entry {} ({p:?}) is not a number", i + 1)))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(format!("entry {} ({p}) is not finite", i + 1)))
+            }
         })
         .collect()
 }
@@ -25,8 +37,16 @@ mod tests {
 
     #[test]
     fn accepts_and_rejects() {
-        assert_eq!(parse_vector("s", "1, -2.5,3e-1", 3).unwrap(), vec![1.0, -2.5, 0.3]);
-        for (text, needle) in [("1,2", "expected 3"), ("1,x,3", "entry 2"), ("1,2,inf", "not finite"), ("1,NaN,3", "not finite")] {
+        assert_eq!(
+            parse_vector("s", "1, -2.5,3e-1", 3).unwrap(),
+            vec![1.0, -2.5, 0.3]
+        );
+        for (text, needle) in [
+            ("1,2", "expected 3"),
+            ("1,x,3", "entry 2"),
+            ("1,2,inf", "not finite"),
+            ("1,NaN,3", "not finite"),
+        ] {
             let msg = parse_vector("s", text, 3).unwrap_err().to_string();
             assert!(msg.contains(needle), "{text}: {msg}");
         }

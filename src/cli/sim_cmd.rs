@@ -104,7 +104,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), Error> {
     let s = args.scenario.scenario()?;
     let kind = args.scenario.controller;
     let result = simulate(&s, kind)?;
-    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out/simulate").join(&s.name).join(kind.name()));
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out/simulate")
+            .join(&s.name)
+            .join(kind.name())
+    });
     write_run(&dir, &result)?;
     let m = &result.summary;
     println!(

@@ -55,7 +55,12 @@ pub fn metrics(s: &Summary) -> Vec<(String, f64)> {
         ("max_e2".into(), s.max_e2),
         ("rms_e_last40".into(), s.rms_e_last40),
     ];
-    m.extend(s.theta_hat_final.iter().enumerate().map(|(i, v)| (format!("theta_hat_final{}", i + 1), *v)));
+    m.extend(
+        s.theta_hat_final
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("theta_hat_final{}", i + 1), *v)),
+    );
     m.push(("theta_hat_norm_final".into(), s.theta_hat_norm_final));
     m.push(("saturation_fraction".into(), s.saturation_fraction));
     m.push(("diverged".into(), if s.diverged { 1.0 } else { 0.0 }));
@@ -64,16 +69,26 @@ pub fn metrics(s: &Summary) -> Vec<(String, f64)> {
 
 /// Aggregates per-seed summaries metric by metric.
 pub fn aggregate(rows: &[(u64, Summary)]) -> Vec<Aggregate> {
-    let Some((_, first)) = rows.first() else { return Vec::new() };
+    let Some((_, first)) = rows.first() else {
+        return Vec::new();
+    };
     let names: Vec<String> = metrics(first).into_iter().map(|(n, _)| n).collect();
     names
         .iter()
         .enumerate()
         .map(|(i, name)| {
-            let vals: Vec<f64> = rows.iter().map(|(_, s)| metrics(s)[i].1).filter(|v| v.is_finite()).collect();
+            let vals: Vec<f64> = rows
+                .iter()
+                .map(|(_, s)| metrics(s)[i].1)
+                .filter(|v| v.is_finite())
+                .collect();
             let n = vals.len();
             let mean = vals.iter().sum::<f64>() / n as f64;
-            let var = if n > 1 { vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64 } else { 0.0 };
+            let var = if n > 1 {
+                vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+            } else {
+                0.0
+            };
             Aggregate {
                 metric: name.clone(),
                 mean,
@@ -89,15 +104,24 @@ pub fn aggregate(rows: &[(u64, Summary)]) -> Vec<Aggregate> {
 /// Runs `pfaff sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), Error> {
     if args.seed_count == 0 {
-        return Err(Error::InvalidArgument { what: "--seed-count".into(), reason: "must be >= 1".into() });
+        return Err(Error::InvalidArgument {
+            what: "--seed-count".into(),
+            reason: "must be >= 1".into(),
+        });
     }
-    let end = args.seed_start.checked_add(args.seed_count).ok_or_else(|| Error::InvalidArgument {
-        what: "--seed-start/--seed-count".into(),
-        reason: "the seed range overflows u64".into(),
-    })?;
+    let end = args
+        .seed_start
+        .checked_add(args.seed_count)
+        .ok_or_else(|| Error::InvalidArgument {
+            what: "--seed-start/--seed-count".into(),
+            reason: "the seed range overflows u64".into(),
+        })?;
     let base = args.scenario.scenario()?;
     if !base.noise.enabled {
-        return Err(Error::InvalidArgument { what: "--no-noise".into(), reason: "a sweep over noise seeds needs noise on".into() });
+        return Err(Error::InvalidArgument {
+            what: "--no-noise".into(),
+            reason: "a sweep over noise seeds needs noise on".into(),
+        });
     }
     let kind = args.scenario.controller;
     let started = std::time::Instant::now();
@@ -112,10 +136,20 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         .collect();
     let rows = rows?;
     let wall = started.elapsed().as_secs_f64();
-    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out/sweep").join(&base.name).join(kind.name()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::Io { path: dir.display().to_string(), message: e.to_string() })?;
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out/sweep")
+            .join(&base.name)
+            .join(kind.name())
+    });
+    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
     let csv_path = dir.join(format!("seeds_{}_{}.csv", args.seed_start, end - 1));
-    let io = |p: &std::path::Path, e: &dyn std::fmt::Display| Error::Io { path: p.display().to_string(), message: e.to_string() };
+    let io = |p: &std::path::Path, e: &dyn std::fmt::Display| Error::Io {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    };
     let mut w = csv::Writer::from_path(&csv_path).map_err(|e| io(&csv_path, &e))?;
     let mut header = vec!["seed".to_string()];
     header.extend(metrics(&rows[0].1).into_iter().map(|(n, _)| n));
@@ -130,10 +164,24 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let agg_path = dir.join(format!("aggregate_{}_{}.json", args.seed_start, end - 1));
     let text = serde_json::to_string_pretty(&agg).map_err(|e| io(&agg_path, &e))?;
     std::fs::write(&agg_path, text).map_err(|e| io(&agg_path, &e))?;
-    println!("{} / {}: {} seeds [{}, {}] in {:.2} s", base.name, kind.name(), rows.len(), args.seed_start, end - 1, wall);
-    println!("{:<22} {:>14} {:>12} {:>14} {:>14}", "metric", "mean", "std", "min", "max");
+    println!(
+        "{} / {}: {} seeds [{}, {}] in {:.2} s",
+        base.name,
+        kind.name(),
+        rows.len(),
+        args.seed_start,
+        end - 1,
+        wall
+    );
+    println!(
+        "{:<22} {:>14} {:>12} {:>14} {:>14}",
+        "metric", "mean", "std", "min", "max"
+    );
     for a in &agg {
-        println!("{:<22} {:>14.6} {:>12.6} {:>14.6} {:>14.6}", a.metric, a.mean, a.std, a.min, a.max);
+        println!(
+            "{:<22} {:>14.6} {:>12.6} {:>14.6} {:>14.6}",
+            a.metric, a.mean, a.std, a.min, a.max
+        );
     }
     println!("wrote {} and {}", csv_path.display(), agg_path.display());
     Ok(())

@@ -37,8 +37,10 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
     let wmr = load_wmr_urdf(&args.file, &opts)?;
     let summary = wmr.summary();
     if args.json {
-        let text = serde_json::to_string_pretty(&summary)
-            .map_err(|e| Error::InvalidArgument { what: "summary".into(), reason: e.to_string() })?;
+        let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::InvalidArgument {
+            what: "summary".into(),
+            reason: e.to_string(),
+        })?;
         println!("{text}");
     } else {
         println!("{}", args.file.display());
@@ -56,7 +58,10 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         ] {
             println!("  {name:<31} {v:>14.8} {unit}");
         }
-        println!("  wheel joints (right, left)      {}, {}", wmr.wheel_joints[0], wmr.wheel_joints[1]);
+        println!(
+            "  wheel joints (right, left)      {}, {}",
+            wmr.wheel_joints[0], wmr.wheel_joints[1]
+        );
     }
     Ok(())
 }

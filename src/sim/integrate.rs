@@ -82,12 +82,29 @@ mod tests {
     #[test]
     fn orders_of_accuracy() {
         let exact = 1.0 + (2.0 - 1.0) * (-1.0f64).exp();
-        let run = |ig: Integrator, n: usize| ig.advance(&Decay, 0.0, &Vector1::new(2.0), &Vector1::new(1.0), 1.0, n)[0];
-        let (e1, e2) = ((run(Integrator::Euler, 100) - exact).abs(), (run(Integrator::Euler, 200) - exact).abs());
-        assert!((e1 / e2 - 2.0).abs() < 0.05, "Euler first order: {}", e1 / e2);
-        let (r1, r2) = ((run(Integrator::Rk4, 10) - exact).abs(), (run(Integrator::Rk4, 20) - exact).abs());
-        assert!((r1 / r2 - 16.0).abs() < 1.0, "RK4 fourth order: {}", r1 / r2);
-        let sin1 = Integrator::Rk4.advance(&Clock, 0.0, &Vector2::zeros(), &Vector1::zeros(), 1.0, 50)[0];
+        let run = |ig: Integrator, n: usize| {
+            ig.advance(&Decay, 0.0, &Vector1::new(2.0), &Vector1::new(1.0), 1.0, n)[0]
+        };
+        let (e1, e2) = (
+            (run(Integrator::Euler, 100) - exact).abs(),
+            (run(Integrator::Euler, 200) - exact).abs(),
+        );
+        assert!(
+            (e1 / e2 - 2.0).abs() < 0.05,
+            "Euler first order: {}",
+            e1 / e2
+        );
+        let (r1, r2) = (
+            (run(Integrator::Rk4, 10) - exact).abs(),
+            (run(Integrator::Rk4, 20) - exact).abs(),
+        );
+        assert!(
+            (r1 / r2 - 16.0).abs() < 1.0,
+            "RK4 fourth order: {}",
+            r1 / r2
+        );
+        let sin1 =
+            Integrator::Rk4.advance(&Clock, 0.0, &Vector2::zeros(), &Vector1::zeros(), 1.0, 50)[0];
         assert!((sin1 - 1.0f64.sin()).abs() < 1e-9);
     }
 }

@@ -15,5 +15,7 @@ pub use noise::MeasurementNoise;
 pub use output::{csv_header, write_run, write_trajectory};
 pub use plant::{AffinePlant, Friction, Plant, WheelDisturbance, WmrPlant};
 pub use record::Trajectory;
-pub use run::{ControllerKind, DIVERGENCE_LIMIT, RunResult, controller_config, scenario_params, simulate};
+pub use run::{
+    ControllerKind, DIVERGENCE_LIMIT, RunResult, controller_config, scenario_params, simulate,
+};
 pub use summary::{LAST_WINDOW, STEADY_FROM, Summary};

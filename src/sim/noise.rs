@@ -16,7 +16,10 @@ pub struct MeasurementNoise<const NX: usize> {
 impl<const NX: usize> MeasurementNoise<NX> {
     /// Noise with standard deviations `std` and seed `seed`.
     pub fn new(std: SVector<f64, NX>, seed: u64) -> Self {
-        Self { std, rng: ChaCha8Rng::seed_from_u64(seed) }
+        Self {
+            std,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
     }
 
     /// `x + n`, `n_i ~ N(0, std_i²)`.

@@ -7,13 +7,20 @@ use crate::Error;
 use crate::sim::{RunResult, Trajectory};
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io { path: path.display().to_string(), message: e.to_string() }
+    Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// The CSV header: `t,x0,y0,phi,v,omega,yr1,yr2,e1,e2,uR,uL,theta_hat1,...,theta_hat6`.
 pub fn csv_header() -> Vec<String> {
-    let mut h: Vec<String> =
-        ["t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL"].iter().map(|s| s.to_string()).collect();
+    let mut h: Vec<String> = [
+        "t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     h.extend((1..=6).map(|i| format!("theta_hat{i}")));
     h
 }

@@ -7,8 +7,12 @@ use pfaff_robots::wmr::WmrParams;
 /// A plant `ẋ = F(t, x, u)` advanced by the integrators.
 pub trait Plant<const NX: usize, const NU: usize> {
     /// `ẋ` at time `t`, state `x` and (held) input `u`.
-    fn derivative(&self, t: f64, x: &nalgebra::SVector<f64, NX>, u: &nalgebra::SVector<f64, NU>)
-    -> nalgebra::SVector<f64, NX>;
+    fn derivative(
+        &self,
+        t: f64,
+        x: &nalgebra::SVector<f64, NX>,
+        u: &nalgebra::SVector<f64, NU>,
+    ) -> nalgebra::SVector<f64, NX>;
 }
 
 /// Per-wheel shaft friction `F_i = c_v ω_i + c_c tanh(ω_i / ε_s)` (spec S-6), N m, with shaft
@@ -25,7 +29,11 @@ pub struct Friction {
 
 impl Friction {
     /// The spec's law: `0.9 ω + 0.75 tanh(ω / 0.1)`.
-    pub const SPEC: Self = Self { viscous: 0.9, coulomb: 0.75, smoothing: 0.1 };
+    pub const SPEC: Self = Self {
+        viscous: 0.9,
+        coulomb: 0.75,
+        smoothing: 0.1,
+    };
 
     /// `F(ω)` for one shaft.
     #[inline(always)]
@@ -46,7 +54,10 @@ pub struct WheelDisturbance {
 
 impl WheelDisturbance {
     /// The spec's `10 sin 3t` on both wheels.
-    pub const SPEC: Self = Self { amplitude: 10.0, frequency: 3.0 };
+    pub const SPEC: Self = Self {
+        amplitude: 10.0,
+        frequency: 3.0,
+    };
 }
 
 /// The WMR plant of spec S-4, with the true `θ`:
@@ -72,8 +83,20 @@ pub struct WmrPlant {
 
 impl WmrPlant {
     /// The plant of a robot, with optional friction and disturbance.
-    pub fn new(params: &WmrParams, friction: Option<Friction>, disturbance: Option<WheelDisturbance>) -> Self {
-        Self { theta: params.theta(), k1: params.k1, k2: params.k2, r: params.r, b: params.b, friction, disturbance }
+    pub fn new(
+        params: &WmrParams,
+        friction: Option<Friction>,
+        disturbance: Option<WheelDisturbance>,
+    ) -> Self {
+        Self {
+            theta: params.theta(),
+            k1: params.k1,
+            k2: params.k2,
+            r: params.r,
+            b: params.b,
+            friction,
+            disturbance,
+        }
     }
 
     /// The wheel-level torques `q = F(X v) + τ_d` (N m) at time `t`.
@@ -82,7 +105,10 @@ impl WmrPlant {
         let mut q = Vector2::zeros();
         if let Some(f) = &self.friction {
             // X v = (1/r) [v + b ω, v − b ω]
-            q += Vector2::new(f.torque((v + self.b * w) / self.r), f.torque((v - self.b * w) / self.r));
+            q += Vector2::new(
+                f.torque((v + self.b * w) / self.r),
+                f.torque((v - self.b * w) / self.r),
+            );
         }
         if let Some(d) = &self.disturbance {
             q += Vector2::repeat(d.amplitude * (d.frequency * t).sin());
@@ -98,9 +124,13 @@ impl Plant<5, 2> for WmrPlant {
         let (v, w) = (x[3], x[4]);
         let th = &self.theta;
         let q = self.wheel_loads(t, v, w);
-        let v_dot = self.k1 * th[0] * (u[0] + u[1]) + th[1] * w * w - 2.0 * self.k2 * th[3] * v - th[0] * (q[0] + q[1]);
-        let w_dot =
-            self.k1 * th[2] * (u[0] - u[1]) - 2.0 * self.k2 * th[4] * w - th[5] * v * w - th[2] * (q[0] - q[1]);
+        let v_dot = self.k1 * th[0] * (u[0] + u[1]) + th[1] * w * w
+            - 2.0 * self.k2 * th[3] * v
+            - th[0] * (q[0] + q[1]);
+        let w_dot = self.k1 * th[2] * (u[0] - u[1])
+            - 2.0 * self.k2 * th[4] * w
+            - th[5] * v * w
+            - th[2] * (q[0] - q[1]);
         Vector5::new(v * c, v * s, w, v_dot, w_dot)
     }
 }
@@ -110,8 +140,15 @@ impl Plant<5, 2> for WmrPlant {
 #[derive(Debug, Clone, Copy)]
 pub struct AffinePlant<S>(pub S);
 
-impl<S: pfaff_model::ControlAffine<NX, NU>, const NX: usize, const NU: usize> Plant<NX, NU> for AffinePlant<S> {
-    fn derivative(&self, _t: f64, x: &nalgebra::SVector<f64, NX>, u: &nalgebra::SVector<f64, NU>) -> nalgebra::SVector<f64, NX> {
+impl<S: pfaff_model::ControlAffine<NX, NU>, const NX: usize, const NU: usize> Plant<NX, NU>
+    for AffinePlant<S>
+{
+    fn derivative(
+        &self,
+        _t: f64,
+        x: &nalgebra::SVector<f64, NX>,
+        u: &nalgebra::SVector<f64, NU>,
+    ) -> nalgebra::SVector<f64, NX> {
         self.0.drift(x) + self.0.input_fields(x) * u
     }
 }

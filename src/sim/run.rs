@@ -2,7 +2,9 @@
 //! measure → control → `W` at the applied input → error → `θ̂` update and projection → plant.
 
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
-use pfaff_control::{AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous};
+use pfaff_control::{
+    AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous,
+};
 use pfaff_model::{OutputMap, Regressor};
 use pfaff_robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
 use serde::Serialize;
@@ -55,7 +57,10 @@ pub fn scenario_params(s: &Scenario) -> Result<WmrParams, Error> {
 }
 
 /// The controller settings of a scenario for one of the two controllers.
-pub fn controller_config(s: &Scenario, kind: ControllerKind) -> Result<ControllerConfig<2, 6>, Error> {
+pub fn controller_config(
+    s: &Scenario,
+    kind: ControllerKind,
+) -> Result<ControllerConfig<2, 6>, Error> {
     use pfaff_control::{AdaptiveLaw, BoxProjection, Modification, TrackingGains};
     let c = &s.controller;
     let modification = match kind {
@@ -65,7 +70,10 @@ pub fn controller_config(s: &Scenario, kind: ControllerKind) -> Result<Controlle
     };
     let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
     if c.projection {
-        law = law.with_projection(BoxProjection::floors(&[(0, c.theta_floors[0]), (2, c.theta_floors[1])])?);
+        law = law.with_projection(BoxProjection::floors(&[
+            (0, c.theta_floors[0]),
+            (2, c.theta_floors[1]),
+        ])?);
     }
     Ok(ControllerConfig {
         gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
@@ -86,8 +94,22 @@ pub fn simulate(s: &Scenario, kind: ControllerKind) -> Result<RunResult, Error> 
     let model = WmrTheta::new(&params);
     let output = LookAhead { l: s.look_ahead };
     match s.controller.regressor {
-        RegressorKind::Ad => run_with(s, kind, &params, &model, &output, AdRegressor::<_, _, 3>::new(&model, &output)),
-        RegressorKind::ClosedForm => run_with(s, kind, &params, &model, &output, WmrRegressor::new(&params, &output)),
+        RegressorKind::Ad => run_with(
+            s,
+            kind,
+            &params,
+            &model,
+            &output,
+            AdRegressor::<_, _, 3>::new(&model, &output),
+        ),
+        RegressorKind::ClosedForm => run_with(
+            s,
+            kind,
+            &params,
+            &model,
+            &output,
+            WmrRegressor::new(&params, &output),
+        ),
     }
 }
 
@@ -102,7 +124,9 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
     let config = controller_config(s, kind)?;
     let theta = params.theta();
     let theta_hat0 = theta.component_mul(&Vector6::from(s.controller.theta_hat0_factors));
-    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(model, output, regressor, config, theta_hat0)?;
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        model, output, regressor, config, theta_hat0,
+    )?;
     let friction = s.friction.enabled.then_some(Friction {
         viscous: s.friction.viscous,
         coulomb: s.friction.coulomb,
@@ -113,8 +137,16 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         frequency: s.disturbance.frequency,
     });
     let plant = WmrPlant::new(params, friction, disturbance);
-    let mut noise = s.noise.enabled.then(|| MeasurementNoise::new(SVector::from(s.noise.std), s.noise.seed));
-    let reference = Lissajous { xg: s.reference.xg, yg: s.reference.yg, r: s.reference.r, wr: s.reference.wr };
+    let mut noise = s
+        .noise
+        .enabled
+        .then(|| MeasurementNoise::new(SVector::from(s.noise.std), s.noise.seed));
+    let reference = Lissajous {
+        xg: s.reference.xg,
+        yg: s.reference.yg,
+        r: s.reference.r,
+        wr: s.reference.wr,
+    };
     let n = (s.t_end / s.dt).round() as usize;
     let mut traj = Trajectory::with_capacity(n + 1);
     let mut x = Vector5::from(s.initial_state);
@@ -126,7 +158,11 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
             None => x,
         };
         let theta_used = *ctl.theta_hat();
-        let step = if s.controller.adaptation { ctl.step(t, &xm, &reference, s.dt) } else { ctl.evaluate(t, &xm, &reference) };
+        let step = if s.controller.adaptation {
+            ctl.step(t, &xm, &reference, s.dt)
+        } else {
+            ctl.evaluate(t, &xm, &reference)
+        };
         let step = match step {
             Ok(st) => st,
             Err(e) => {
@@ -146,13 +182,22 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         if k == n {
             break;
         }
-        x = s.integrator.advance(&plant, t, &x, &step.ua_sat, s.dt, s.substeps);
+        x = s
+            .integrator
+            .advance(&plant, t, &x, &step.ua_sat, s.dt, s.substeps);
         if !x.iter().all(|v| v.is_finite()) || (x[0].abs() + x[1].abs()) > DIVERGENCE_LIMIT {
-            failure = Some(format!("t = {:.2} s: the state left every bound (non-finite or > {DIVERGENCE_LIMIT} m)", t + s.dt));
+            failure = Some(format!(
+                "t = {:.2} s: the state left every bound (non-finite or > {DIVERGENCE_LIMIT} m)",
+                t + s.dt
+            ));
             break;
         }
     }
     let diverged = failure.is_some();
     let summary = Summary::of(&traj, s.t_end, (*ctl.theta_hat()).into(), diverged);
-    Ok(RunResult { trajectory: traj, summary, failure })
+    Ok(RunResult {
+        trajectory: traj,
+        summary,
+        failure,
+    })
 }

@@ -39,7 +39,11 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
         sum += v * v;
         n += 1;
     }
-    if n == 0 { f64::NAN } else { (sum / n as f64).sqrt() }
+    if n == 0 {
+        f64::NAN
+    } else {
+        (sum / n as f64).sqrt()
+    }
 }
 
 fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
@@ -49,8 +53,19 @@ fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
 impl Summary {
     /// The metrics of a trajectory of a run that ended at `t_end` (planned) with final `θ̂`.
     pub fn of(traj: &Trajectory, t_end: f64, theta_hat_final: [f64; 6], diverged: bool) -> Self {
-        let steady = || traj.t.iter().zip(&traj.e).filter(|(t, _)| **t >= STEADY_FROM - 1e-9).map(|(_, e)| *e);
-        let last = traj.t.iter().zip(&traj.e).filter(|(t, _)| **t >= t_end - LAST_WINDOW - 1e-9).map(|(_, e)| (e[0] * e[0] + e[1] * e[1]).sqrt());
+        let steady = || {
+            traj.t
+                .iter()
+                .zip(&traj.e)
+                .filter(|(t, _)| **t >= STEADY_FROM - 1e-9)
+                .map(|(_, e)| *e)
+        };
+        let last = traj
+            .t
+            .iter()
+            .zip(&traj.e)
+            .filter(|(t, _)| **t >= t_end - LAST_WINDOW - 1e-9)
+            .map(|(_, e)| (e[0] * e[0] + e[1] * e[1]).sqrt());
         let sat = traj.saturated.iter().filter(|s| **s).count();
         Self {
             rms_e1: rms(steady().map(|e| e[0])),
@@ -60,7 +75,11 @@ impl Summary {
             rms_e_last40: rms(last),
             theta_hat_final,
             theta_hat_norm_final: theta_hat_final.iter().map(|v| v * v).sum::<f64>().sqrt(),
-            saturation_fraction: if traj.is_empty() { f64::NAN } else { sat as f64 / traj.len() as f64 },
+            saturation_fraction: if traj.is_empty() {
+                f64::NAN
+            } else {
+                sat as f64 / traj.len() as f64
+            },
             diverged,
         }
     }

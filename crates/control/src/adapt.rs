@@ -41,7 +41,11 @@ impl<const P: usize> Modification<P> {
 
     /// The leakage vector `ℓ` such that `θ̂̇ = Γ (Wᵀ E₁ − ℓ)`.
     #[inline(always)]
-    fn leakage<const NY: usize>(&self, theta_hat: &SVector<f64, P>, eps: &SVector<f64, NY>) -> SVector<f64, P> {
+    fn leakage<const NY: usize>(
+        &self,
+        theta_hat: &SVector<f64, P>,
+        eps: &SVector<f64, NY>,
+    ) -> SVector<f64, P> {
         match self {
             Self::None => SVector::zeros(),
             Self::Sigma(s) => s.component_mul(theta_hat),
@@ -62,18 +66,38 @@ impl<const P: usize> Modification<P> {
     }
 
     fn validate(&self) -> Result<(), ControlError> {
-        let bad = |name: &str, reason: &str| Err(ControlError::InvalidGain { name: name.into(), reason: reason.into() });
+        let bad = |name: &str, reason: &str| {
+            Err(ControlError::InvalidGain {
+                name: name.into(),
+                reason: reason.into(),
+            })
+        };
         let nonneg = |v: &SVector<f64, P>| v.iter().all(|s| s.is_finite() && *s >= 0.0);
         match self {
             Self::None => Ok(()),
             Self::Sigma(s) if !nonneg(s) => bad("sigma", "every entry must be finite and >= 0"),
-            Self::LeakageToPrior { sigma, prior } if !nonneg(sigma) || !prior.iter().all(|p| p.is_finite()) => {
-                bad("sigma/prior", "sigma must be finite and >= 0, the prior finite")
+            Self::LeakageToPrior { sigma, prior }
+                if !nonneg(sigma) || !prior.iter().all(|p| p.is_finite()) =>
+            {
+                bad(
+                    "sigma/prior",
+                    "sigma must be finite and >= 0, the prior finite",
+                )
             }
-            Self::SwitchingSigma { sigma0, threshold } if !(*sigma0 > 0.0 && sigma0.is_finite() && *threshold > 0.0 && threshold.is_finite()) => {
-                bad("switching sigma", "sigma0 and the threshold M0 must be finite and > 0")
+            Self::SwitchingSigma { sigma0, threshold }
+                if !(*sigma0 > 0.0
+                    && sigma0.is_finite()
+                    && *threshold > 0.0
+                    && threshold.is_finite()) =>
+            {
+                bad(
+                    "switching sigma",
+                    "sigma0 and the threshold M0 must be finite and > 0",
+                )
             }
-            Self::E1 { nu } if !(*nu > 0.0 && nu.is_finite()) => bad("nu", "must be finite and > 0"),
+            Self::E1 { nu } if !(*nu > 0.0 && nu.is_finite()) => {
+                bad("nu", "must be finite and > 0")
+            }
             _ => Ok(()),
         }
     }
@@ -106,7 +130,10 @@ impl<const P: usize> BoxProjection<P> {
         let mut lower = SVector::repeat(f64::NEG_INFINITY);
         for &(i, f) in floors {
             if i >= P {
-                return Err(ControlError::InvalidGain { name: format!("projection[{i}]"), reason: format!("index out of range (P = {P})") });
+                return Err(ControlError::InvalidGain {
+                    name: format!("projection[{i}]"),
+                    reason: format!("index out of range (P = {P})"),
+                });
             }
             lower[i] = f;
         }
@@ -138,6 +165,8 @@ impl<const P: usize> BoxProjection<P> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveLaw<const P: usize> {
     gamma: SMatrix<f64, P, P>,
+    /// `diag(Γ)` when `Γ` is diagonal (the multiplication is then `P` products, not `P²`).
+    gamma_diagonal: Option<SVector<f64, P>>,
     modification: Modification<P>,
     projection: Option<BoxProjection<P>>,
     dead_zone: Option<f64>,
@@ -147,22 +176,46 @@ pub struct AdaptiveLaw<const P: usize> {
 impl<const P: usize> AdaptiveLaw<P> {
     /// A law with adaptation gain `Γ` (symmetric positive definite, else
     /// [`ControlError::InvalidGain`]) and the given modification.
-    pub fn new(gamma: SMatrix<f64, P, P>, modification: Modification<P>) -> Result<Self, ControlError> {
+    pub fn new(
+        gamma: SMatrix<f64, P, P>,
+        modification: Modification<P>,
+    ) -> Result<Self, ControlError> {
         if gamma.iter().any(|g| !g.is_finite()) {
-            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "has a non-finite entry".into() });
+            return Err(ControlError::InvalidGain {
+                name: "Gamma".into(),
+                reason: "has a non-finite entry".into(),
+            });
         }
         if (gamma - gamma.transpose()).amax() > 1e-12 * gamma.amax() {
-            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "must be symmetric".into() });
+            return Err(ControlError::InvalidGain {
+                name: "Gamma".into(),
+                reason: "must be symmetric".into(),
+            });
         }
         if gamma.cholesky().is_none() {
-            return Err(ControlError::InvalidGain { name: "Gamma".into(), reason: "must be positive definite".into() });
+            return Err(ControlError::InvalidGain {
+                name: "Gamma".into(),
+                reason: "must be positive definite".into(),
+            });
         }
         modification.validate()?;
-        Ok(Self { gamma, modification, projection: None, dead_zone: None, normalization: None })
+        let is_diagonal = (0..P).all(|i| (0..P).all(|j| i == j || gamma[(i, j)] == 0.0));
+        let gamma_diagonal = is_diagonal.then(|| gamma.diagonal());
+        Ok(Self {
+            gamma,
+            gamma_diagonal,
+            modification,
+            projection: None,
+            dead_zone: None,
+            normalization: None,
+        })
     }
 
     /// `Γ = diag(gamma)`.
-    pub fn diagonal(gamma: SVector<f64, P>, modification: Modification<P>) -> Result<Self, ControlError> {
+    pub fn diagonal(
+        gamma: SVector<f64, P>,
+        modification: Modification<P>,
+    ) -> Result<Self, ControlError> {
         Self::new(SMatrix::from_diagonal(&gamma), modification)
     }
 
@@ -175,7 +228,10 @@ impl<const P: usize> AdaptiveLaw<P> {
     /// Adds a dead-zone: no adaptation while `‖E₁‖ ≤ eps0` (`eps0 ≥ 0`).
     pub fn with_dead_zone(mut self, eps0: f64) -> Result<Self, ControlError> {
         if !(eps0.is_finite() && eps0 >= 0.0) {
-            return Err(ControlError::InvalidGain { name: "dead_zone".into(), reason: format!("{eps0} must be finite and >= 0") });
+            return Err(ControlError::InvalidGain {
+                name: "dead_zone".into(),
+                reason: format!("{eps0} must be finite and >= 0"),
+            });
         }
         self.dead_zone = Some(eps0);
         Ok(self)
@@ -184,7 +240,10 @@ impl<const P: usize> AdaptiveLaw<P> {
     /// Normalizes the gradient term: `Γ Wᵀ E₁ / (1 + ν ‖W‖²_F)` (`ν > 0`).
     pub fn with_normalization(mut self, nu: f64) -> Result<Self, ControlError> {
         if !(nu.is_finite() && nu > 0.0) {
-            return Err(ControlError::InvalidGain { name: "normalization".into(), reason: format!("{nu} must be finite and > 0") });
+            return Err(ControlError::InvalidGain {
+                name: "normalization".into(),
+                reason: format!("{nu} must be finite and > 0"),
+            });
         }
         self.normalization = Some(nu);
         Ok(self)
@@ -220,12 +279,21 @@ impl<const P: usize> AdaptiveLaw<P> {
         if let Some(nu) = self.normalization {
             grad /= 1.0 + nu * w.norm_squared();
         }
-        self.gamma * (grad - self.modification.leakage(theta_hat, eps))
+        let r = grad - self.modification.leakage(theta_hat, eps);
+        match &self.gamma_diagonal {
+            Some(d) => d.component_mul(&r),
+            None => self.gamma * r,
+        }
     }
 
     /// One explicit-Euler update `θ̂ + dt θ̂̇`, then the projection (spec S-6 step 5).
     #[inline(always)]
-    pub fn update(&self, theta_hat: &SVector<f64, P>, rate: &SVector<f64, P>, dt: f64) -> SVector<f64, P> {
+    pub fn update(
+        &self,
+        theta_hat: &SVector<f64, P>,
+        rate: &SVector<f64, P>,
+        dt: f64,
+    ) -> SVector<f64, P> {
         let next = theta_hat + rate * dt;
         match &self.projection {
             Some(p) => p.apply(&next),

@@ -39,12 +39,21 @@ pub fn ultimate_bound<const NY: usize, const P: usize>(
     theta_norm: f64,
     kappa: f64,
 ) -> Result<UltimateBound, ControlError> {
-    let bad = |name: &str, reason: &str| ControlError::InvalidGain { name: name.into(), reason: reason.into() };
+    let bad = |name: &str, reason: &str| ControlError::InvalidGain {
+        name: name.into(),
+        reason: reason.into(),
+    };
     if !(sigma > 0.0 && sigma.is_finite()) {
-        return Err(bad("sigma", "the UUB of eq. (46) needs sigma > 0; with sigma = 0 theta_tilde is not bounded"));
+        return Err(bad(
+            "sigma",
+            "the UUB of eq. (46) needs sigma > 0; with sigma = 0 theta_tilde is not bounded",
+        ));
     }
     if !(kappa * kappa > 0.5 && kappa.is_finite()) {
-        return Err(bad("kappa", "Young's constant needs kappa^2 > 1/2 (eq. 39)"));
+        return Err(bad(
+            "kappa",
+            "Young's constant needs kappa^2 > 1/2 (eq. 39)",
+        ));
     }
     if !(delta_bar >= 0.0 && theta_norm >= 0.0 && delta_bar.is_finite() && theta_norm.is_finite()) {
         return Err(bad("delta_bar/theta_norm", "must be finite and >= 0"));
@@ -56,7 +65,8 @@ pub fn ultimate_bound<const NY: usize, const P: usize>(
     if g_min.is_nan() || g_min <= 0.0 {
         return Err(bad("Gamma", "must be positive definite"));
     }
-    let (mut mu_q, mut p_min, mut p_max, mut c_norm) = (f64::INFINITY, f64::INFINITY, 0.0_f64, 0.0_f64);
+    let (mut mu_q, mut p_min, mut p_max, mut c_norm) =
+        (f64::INFINITY, f64::INFINITY, 0.0_f64, 0.0_f64);
     for j in 0..NY {
         let kyp = gains.kyp_closed_form(j);
         let (q_lo, _) = sym_eigen_range(&kyp.q);
@@ -69,7 +79,8 @@ pub fn ultimate_bound<const NY: usize, const P: usize>(
     }
     let nu1 = mu_q / 4.0;
     let nu2 = sigma * (1.0 - 1.0 / (2.0 * kappa * kappa));
-    let rho = delta_bar.powi(2) * c_norm.powi(2) / mu_q + 0.5 * sigma * kappa * kappa * theta_norm.powi(2);
+    let rho = delta_bar.powi(2) * c_norm.powi(2) / mu_q
+        + 0.5 * sigma * kappa * kappa * theta_norm.powi(2);
     let k = (2.0 * nu1 / p_max).min(2.0 * nu2 * g_min);
     Ok(UltimateBound {
         mu_q,

@@ -2,11 +2,11 @@
 //! per-step algorithm of spec S-6 and the safeguards of spec S-7.
 
 use nalgebra::{SMatrix, SVector};
-use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor};
+use pfaff_model::{OutputMap, ParameterizedModel, Regressor, split_state};
 
 use crate::{
-    AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains, check_finite,
-    invert_decoupling, lie_derivatives_unchecked,
+    AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains,
+    check_finite, invert_decoupling, lie_derivatives_mechanical,
 };
 
 /// Which error drives the adaptive law.
@@ -40,12 +40,21 @@ impl<const K: usize, const P: usize> ControllerConfig<K, P> {
     /// Validates `u_max` (finite, > 0) and `max_condition` (> 1).
     pub fn validate(&self) -> Result<(), ControlError> {
         if let Some(u) = &self.u_max
-            && let Some((i, v)) = u.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0))
+            && let Some((i, v)) = u
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
         {
-            return Err(ControlError::InvalidGain { name: format!("u_max[{i}]"), reason: format!("{v} must be finite and > 0") });
+            return Err(ControlError::InvalidGain {
+                name: format!("u_max[{i}]"),
+                reason: format!("{v} must be finite and > 0"),
+            });
         }
         if self.max_condition.is_nan() || self.max_condition <= 1.0 {
-            return Err(ControlError::InvalidGain { name: "max_condition".into(), reason: format!("{} must be > 1", self.max_condition) });
+            return Err(ControlError::InvalidGain {
+                name: "max_condition".into(),
+                reason: format!("{} must be > 1", self.max_condition),
+            });
         }
         Ok(())
     }
@@ -84,7 +93,12 @@ pub fn certainty_equivalence<const K: usize>(
     lie_hat: &LieDerivatives<K, K>,
     d_hat_inv: &SMatrix<f64, K, K>,
     r: &ReferenceSample<K>,
-) -> (SVector<f64, K>, SVector<f64, K>, SVector<f64, K>, SVector<f64, K>) {
+) -> (
+    SVector<f64, K>,
+    SVector<f64, K>,
+    SVector<f64, K>,
+    SVector<f64, K>,
+) {
     let e = lie_hat.h - r.y;
     let e_dot = lie_hat.lie_f_h - r.y_dot;
     // η = ÿ_r + β₁ (ẏ_r − ẏ) + β₂ (y_r − y)  (eq. 20)
@@ -100,7 +114,16 @@ pub fn certainty_equivalence<const K: usize>(
 /// (measure → control → W at the applied input → error → `θ̂` update and projection) and
 /// allocates nothing.
 #[derive(Debug, Clone)]
-pub struct AdaptiveController<'a, Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize> {
+pub struct AdaptiveController<
+    'a,
+    Mdl,
+    H,
+    Reg,
+    const N: usize,
+    const K: usize,
+    const P: usize,
+    const NX: usize,
+> {
     model: &'a Mdl,
     output: &'a H,
     regressor: Reg,
@@ -137,7 +160,15 @@ where
                 reason: "the initial estimate lies outside the projection box".into(),
             });
         }
-        Ok(Self { model, output, regressor, config, theta_hat: theta_hat0, zeta: SVector::zeros(), zeta_dot: SVector::zeros() })
+        Ok(Self {
+            model,
+            output,
+            regressor,
+            config,
+            theta_hat: theta_hat0,
+            zeta: SVector::zeros(),
+            zeta_dot: SVector::zeros(),
+        })
     }
 
     /// `θ̂`.
@@ -156,14 +187,27 @@ where
     }
 
     /// Evaluates one step at measured state `xm` without changing the controller's state.
-    #[inline]
-    pub fn evaluate<R: Reference<K>>(&self, t: f64, xm: &SVector<f64, NX>, reference: &R) -> Result<ControlStep<K, P>, ControlError> {
+    #[inline(always)]
+    pub fn evaluate<R: Reference<K>>(
+        &self,
+        t: f64,
+        xm: &SVector<f64, NX>,
+        reference: &R,
+    ) -> Result<ControlStep<K, P>, ControlError> {
         check_finite("measured state", xm)?;
         let r = reference.sample(t);
-        let sys = AtTheta::<Mdl, N, P>::new(self.model, self.theta_hat);
-        let lie_hat = lie_derivatives_unchecked(&sys, &OnConfiguration(self.output), xm);
+        let (q, v) = split_state::<f64, N, K, NX>(xm);
+        let mech = lie_derivatives_mechanical::<Mdl, H, N, K, P, K>(
+            self.model,
+            &self.theta_hat,
+            self.output,
+            &q,
+            &v,
+        );
+        let lie_hat = mech.lie;
         let d_hat_inv = invert_decoupling(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
-        let (e, e_dot, eta, ua_cmd) = certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
+        let (e, e_dot, eta, ua_cmd) =
+            certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
         if ua_cmd.iter().any(|u| !u.is_finite()) {
             return Err(ControlError::NonFinite { what: "ua_cmd" });
         }
@@ -171,26 +215,52 @@ where
             Some(u) => ua_cmd.zip_map(u, |c, m| c.clamp(-m, m)),
             None => ua_cmd,
         };
-        let w = self.regressor.regressor(xm, &ua_sat);
+        let w = self
+            .regressor
+            .regressor_with_output_jacobian(xm, &ua_sat, &mech.js);
         let alpha = self.config.gains.alpha();
         let eps = match self.config.error {
             AdaptationError::Paper => e_dot + alpha.component_mul(&e),
-            AdaptationError::SaturationAware => (e_dot - self.zeta_dot) + alpha.component_mul(&(e - self.zeta)),
+            AdaptationError::SaturationAware => {
+                (e_dot - self.zeta_dot) + alpha.component_mul(&(e - self.zeta))
+            }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
         if !theta_hat_dot.iter().chain(w.iter()).all(|v| v.is_finite()) {
-            return Err(ControlError::NonFinite { what: "adaptation rate theta_hat_dot (or W)" });
+            return Err(ControlError::NonFinite {
+                what: "adaptation rate theta_hat_dot (or W)",
+            });
         }
-        Ok(ControlStep { reference: r, lie_hat, e, e_dot, eta, ua_cmd, ua_sat, w, eps, theta_hat_dot })
+        Ok(ControlStep {
+            reference: r,
+            lie_hat,
+            e,
+            e_dot,
+            eta,
+            ua_cmd,
+            ua_sat,
+            w,
+            eps,
+            theta_hat_dot,
+        })
     }
 
     /// One controller period of length `dt`: [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
     /// projection, and (sat-aware) one Euler step of the `ζ` filter. The returned `ua_sat` is
     /// to be held over the period (zero-order hold).
-    #[inline]
-    pub fn step<R: Reference<K>>(&mut self, t: f64, xm: &SVector<f64, NX>, reference: &R, dt: f64) -> Result<ControlStep<K, P>, ControlError> {
+    #[inline(always)]
+    pub fn step<R: Reference<K>>(
+        &mut self,
+        t: f64,
+        xm: &SVector<f64, NX>,
+        reference: &R,
+        dt: f64,
+    ) -> Result<ControlStep<K, P>, ControlError> {
         let s = self.evaluate(t, xm, reference)?;
-        self.theta_hat = self.config.law.update(&self.theta_hat, &s.theta_hat_dot, dt);
+        self.theta_hat = self
+            .config
+            .law
+            .update(&self.theta_hat, &s.theta_hat_dot, dt);
         if self.config.error == AdaptationError::SaturationAware {
             let g = &self.config.gains;
             let zeta_ddot = s.lie_hat.decoupling * (s.ua_sat - s.ua_cmd)

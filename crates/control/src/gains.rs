@@ -24,7 +24,10 @@ impl<const NY: usize> TrackingGains<NY> {
     ) -> Result<Self, ControlError> {
         for j in 0..NY {
             let (b1, b2, a) = (beta1[j], beta2[j], alpha[j]);
-            let bad = |name: &str, reason: String| ControlError::InvalidGain { name: format!("{name}[{j}]"), reason };
+            let bad = |name: &str, reason: String| ControlError::InvalidGain {
+                name: format!("{name}[{j}]"),
+                reason,
+            };
             if !(b1.is_finite() && b1 > 0.0) {
                 return Err(bad("beta1", format!("{b1} must be finite and > 0")));
             }
@@ -34,21 +37,35 @@ impl<const NY: usize> TrackingGains<NY> {
             if !(a.is_finite() && a > 0.0 && a < b1) {
                 return Err(bad(
                     "alpha",
-                    format!("{a}: T(s) = (s + alpha)/(s^2 + beta1 s + beta2) is SPR iff 0 < alpha < beta1 = {b1}"),
+                    format!(
+                        "{a}: T(s) = (s + alpha)/(s^2 + beta1 s + beta2) is SPR iff 0 < alpha < beta1 = {b1}"
+                    ),
                 ));
             }
         }
-        Ok(Self { beta1, beta2, alpha })
+        Ok(Self {
+            beta1,
+            beta2,
+            alpha,
+        })
     }
 
     /// The same gains on every channel.
     pub fn uniform(beta1: f64, beta2: f64, alpha: f64) -> Result<Self, ControlError> {
-        Self::new(SVector::repeat(beta1), SVector::repeat(beta2), SVector::repeat(alpha))
+        Self::new(
+            SVector::repeat(beta1),
+            SVector::repeat(beta2),
+            SVector::repeat(alpha),
+        )
     }
 
     /// The spec's gains (S-6): `β₁ = 6`, `β₂ = 9`, `α = 3` on every channel.
     pub fn paper() -> Self {
-        Self { beta1: SVector::repeat(6.0), beta2: SVector::repeat(9.0), alpha: SVector::repeat(3.0) }
+        Self {
+            beta1: SVector::repeat(6.0),
+            beta2: SVector::repeat(9.0),
+            alpha: SVector::repeat(3.0),
+        }
     }
 
     /// `β₁` (eq. 20), the velocity-error gain.
@@ -65,7 +82,10 @@ impl<const NY: usize> TrackingGains<NY> {
     }
 
     /// `A_j = [[0, 1], [−β₂ⱼ, −β₁ⱼ]]`, `B_j = [0; 1]`, `C_j = [α_j, 1]` (eqs. 25–26).
-    pub fn channel_realization(&self, j: usize) -> (Matrix2<f64>, Vector2<f64>, SMatrix<f64, 1, 2>) {
+    pub fn channel_realization(
+        &self,
+        j: usize,
+    ) -> (Matrix2<f64>, Vector2<f64>, SMatrix<f64, 1, 2>) {
         (
             Matrix2::new(0.0, 1.0, -self.beta2[j], -self.beta1[j]),
             Vector2::new(0.0, 1.0),
@@ -97,7 +117,10 @@ impl<const NY: usize> TrackingGains<NY> {
     /// `Q = diag(2 α β₂, 2 (β₁ − α))`.
     pub fn kyp_closed_form(&self, j: usize) -> Kyp {
         let (al, b1, b2) = (self.alpha[j], self.beta1[j], self.beta2[j]);
-        Kyp { p: Matrix2::new(al * b1 + b2, al, al, 1.0), q: Matrix2::new(2.0 * al * b2, 0.0, 0.0, 2.0 * (b1 - al)) }
+        Kyp {
+            p: Matrix2::new(al * b1 + b2, al, al, 1.0),
+            q: Matrix2::new(2.0 * al * b2, 0.0, 0.0, 2.0 * (b1 - al)),
+        }
     }
 }
 

@@ -20,7 +20,8 @@ pub struct UnknownInputGains<'a, Sys, Act, const N: usize, const M: usize, const
     pub actuator: &'a Act,
 }
 
-impl<'a, Sys, Act, const N: usize, const M: usize, const K: usize> UnknownInputGains<'a, Sys, Act, N, M, K>
+impl<'a, Sys, Act, const N: usize, const M: usize, const K: usize>
+    UnknownInputGains<'a, Sys, Act, N, M, K>
 where
     Sys: PfaffianSystem<N, M, K>,
     Act: Actuator<K>,
@@ -41,7 +42,12 @@ where
         self.system.null_space_basis(q)
     }
 
-    fn drift_acceleration<T: Scalar>(&self, _theta: &SVector<T, K>, q: &SVector<T, N>, v: &SVector<T, K>) -> SVector<T, K> {
+    fn drift_acceleration<T: Scalar>(
+        &self,
+        _theta: &SVector<T, K>,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> SVector<T, K> {
         let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
         match linalg::solve(&rm.m2, &(rm.c2 * v)) {
             Some(a) => -a,
@@ -49,11 +55,16 @@ where
         }
     }
 
-    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, K>, q: &SVector<T, N>) -> SMatrix<T, K, K> {
+    fn input_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, K>,
+        q: &SVector<T, N>,
+    ) -> SMatrix<T, K, K> {
         // M₂ and B₂ do not depend on v; evaluate the reduction at v = 0 (Ṡ then vanishes).
         let v = SVector::<T, K>::zeros();
         let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, &v);
-        let g = linalg::solve(&rm.m2, &rm.b2).unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
+        let g = linalg::solve(&rm.m2, &rm.b2)
+            .unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
         SMatrix::from_fn(|i, j| theta[i] * g[(i, j)])
     }
 }

@@ -22,12 +22,15 @@ mod gains;
 mod input_gains;
 mod lie;
 mod mechanical;
+mod mechanical_lie;
 mod reference;
 mod regressor;
 
 pub use adapt::{AdaptiveLaw, BoxProjection, Modification};
 pub use bound::{UltimateBound, ultimate_bound};
-pub use controller::{AdaptationError, AdaptiveController, ControlStep, ControllerConfig, certainty_equivalence};
+pub use controller::{
+    AdaptationError, AdaptiveController, ControlStep, ControllerConfig, certainty_equivalence,
+};
 pub use error::ControlError;
 pub use gains::{Kyp, TrackingGains, solve_lyapunov};
 pub use input_gains::UnknownInputGains;
@@ -36,6 +39,7 @@ pub use lie::{
     lie_derivatives, lie_derivatives_unchecked, lie_f_h_generic, lie_g_h, relative_degree,
 };
 pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
+pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};
 pub use reference::{Circle, FromFn, Lissajous, Reference, ReferenceSample, StraightLine};
 pub use regressor::{
     AdRegressor, RegressorSample, acceleration_jacobian, check_affine_in_theta, check_regressor,

@@ -46,7 +46,10 @@ where
 }
 
 /// Checks a user-given state: all entries finite.
-pub fn check_finite<const R: usize>(what: &'static str, x: &SVector<f64, R>) -> Result<(), ControlError> {
+pub fn check_finite<const R: usize>(
+    what: &'static str,
+    x: &SVector<f64, R>,
+) -> Result<(), ControlError> {
     match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         Some((index, &value)) => Err(ControlError::NonFiniteInput { what, index, value }),
         None => Ok(()),
@@ -70,9 +73,16 @@ where
 {
     check_finite("state x", x)?;
     let lie = lie_derivatives_unchecked(sys, out, x);
-    if lie.lie_f2_h.iter().chain(lie.decoupling.iter()).chain(lie.lie_f_h.iter()).any(|v| !v.is_finite())
+    if lie
+        .lie_f2_h
+        .iter()
+        .chain(lie.decoupling.iter())
+        .chain(lie.lie_f_h.iter())
+        .any(|v| !v.is_finite())
     {
-        return Err(ControlError::NonFinite { what: "Lie derivatives (L_f h, L_f^2 h, D)" });
+        return Err(ControlError::NonFinite {
+            what: "Lie derivatives (L_f h, L_f^2 h, D)",
+        });
     }
     Ok(lie)
 }
@@ -144,7 +154,9 @@ where
             return Err(ControlError::RelativeDegree {
                 channel: j,
                 found: 3,
-                detail: format!("row {j} of D = L_g L_f h vanishes (max {drow:e}): degree > 2 or undefined"),
+                detail: format!(
+                    "row {j} of D = L_g L_f h vanishes (max {drow:e}): degree > 2 or undefined"
+                ),
             });
         }
     }
@@ -191,14 +203,28 @@ pub struct DecouplingDiagnostic {
 pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> DecouplingDiagnostic {
     if d.iter().any(|v| !v.is_finite()) {
         let nan = f64::NAN;
-        return DecouplingDiagnostic { sigma_min: nan, sigma_max: nan, condition: nan, determinant: nan };
+        return DecouplingDiagnostic {
+            sigma_min: nan,
+            sigma_max: nan,
+            condition: nan,
+            determinant: nan,
+        };
     }
     let d = nalgebra::DMatrix::from_column_slice(K, K, d.as_slice());
     let sv = d.clone().singular_values();
     let sigma_min = sv.min();
     let sigma_max = sv.max();
-    let condition = if sigma_min > 0.0 { sigma_max / sigma_min } else { f64::INFINITY };
-    DecouplingDiagnostic { sigma_min, sigma_max, condition, determinant: d.determinant() }
+    let condition = if sigma_min > 0.0 {
+        sigma_max / sigma_min
+    } else {
+        f64::INFINITY
+    };
+    DecouplingDiagnostic {
+        sigma_min,
+        sigma_max,
+        condition,
+        determinant: d.determinant(),
+    }
 }
 
 /// `D⁻¹`, or a typed error: [`ControlError::NonFinite`] if `D` has a non-finite entry,
@@ -207,7 +233,7 @@ pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> Decoupli
 /// allocation-free for the control loop) exceeds `max_condition`. `D` is scaled by its largest
 /// entry before inverting, so a well-conditioned but tiny (or huge) `D` is not mistaken for a
 /// singular one. `which` names the matrix in the error (`"D"`, `"D_hat"`).
-#[inline]
+#[inline(always)]
 pub fn invert_decoupling<const K: usize>(
     d: &SMatrix<f64, K, K>,
     which: &'static str,
@@ -217,15 +243,22 @@ pub fn invert_decoupling<const K: usize>(
     if !scale.is_finite() {
         return Err(ControlError::NonFinite { what: which });
     }
-    let singular = || {
+    #[cold]
+    #[inline(never)]
+    fn singular_error<const K: usize>(
+        d: &SMatrix<f64, K, K>,
+        which: &'static str,
+        limit: f64,
+    ) -> ControlError {
         let diag = decoupling_diagnostic(d);
         ControlError::SingularDecoupling {
             which,
             sigma_min: diag.sigma_min,
             condition: diag.condition,
-            limit: max_condition,
+            limit,
         }
-    };
+    }
+    let singular = || singular_error(d, which, max_condition);
     if scale == 0.0 {
         return Err(singular());
     }
@@ -265,5 +298,10 @@ where
         let (_, lk) = outer_pass(sys, out, x, &g.column(k).into_owned());
         decoupling.set_column(k, &lk.map(|d| d.eps));
     }
-    LieDerivatives { h: h.map(|d| d.re), lie_f_h: lf_h.map(|d| d.re), lie_f2_h: lf_h.map(|d| d.eps), decoupling }
+    LieDerivatives {
+        h: h.map(|d| d.re),
+        lie_f_h: lf_h.map(|d| d.re),
+        lie_f2_h: lf_h.map(|d| d.eps),
+        decoupling,
+    }
 }

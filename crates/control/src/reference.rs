@@ -35,15 +35,27 @@ pub struct Lissajous {
 
 impl Lissajous {
     /// The text's values `(x_g, y_g, R, ω_r) = (10, 25, 7.5, 0.05)` (spec S-6, nominal).
-    pub const TEXT: Self = Self { xg: 10.0, yg: 25.0, r: 7.5, wr: 0.05 };
+    pub const TEXT: Self = Self {
+        xg: 10.0,
+        yg: 25.0,
+        r: 7.5,
+        wr: 0.05,
+    };
     /// The figure-consistent values `(2.5, 5.5, 2.5, 0.05)` (spec S-6, ambiguity 9).
-    pub const FIGURE: Self = Self { xg: 2.5, yg: 5.5, r: 2.5, wr: 0.05 };
+    pub const FIGURE: Self = Self {
+        xg: 2.5,
+        yg: 5.5,
+        r: 2.5,
+        wr: 0.05,
+    };
 }
 
 impl Reference<2> for Lissajous {
+    #[inline]
     fn sample(&self, t: f64) -> ReferenceSample<2> {
-        let (s2, c2) = (2.0 * self.wr * t).sin_cos();
         let (s1, c1) = (self.wr * t).sin_cos();
+        // sin 2a = 2 sin a cos a, cos 2a = cos² a − sin² a: one transcendental call, not two.
+        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
         let (r, w) = (self.r, self.wr);
         ReferenceSample {
             y: Vector2::new(self.xg + r * s2, self.yg + r * s1),
@@ -89,7 +101,11 @@ pub struct StraightLine<const NY: usize> {
 
 impl<const NY: usize> Reference<NY> for StraightLine<NY> {
     fn sample(&self, t: f64) -> ReferenceSample<NY> {
-        ReferenceSample { y: self.start + self.velocity * t, y_dot: self.velocity, y_ddot: SVector::zeros() }
+        ReferenceSample {
+            y: self.start + self.velocity * t,
+            y_dot: self.velocity,
+            y_ddot: SVector::zeros(),
+        }
     }
 }
 

@@ -3,7 +3,9 @@
 
 use nalgebra::{SMatrix, SVector};
 use num_dual::Dual64;
-use pfaff_model::{AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state};
+use pfaff_model::{
+    AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state,
+};
 
 use crate::{ControlError, lie_derivatives};
 
@@ -43,8 +45,11 @@ where
     let mut y = SMatrix::<f64, K, P>::zeros();
     let mut vdot_re = SVector::<f64, K>::zeros();
     for p in 0..P {
-        let th = SVector::<Dual64, P>::from_fn(|i, _| Dual64::new(theta[i], if i == p { 1.0 } else { 0.0 }));
-        let vdot = model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
+        let th = SVector::<Dual64, P>::from_fn(|i, _| {
+            Dual64::new(theta[i], if i == p { 1.0 } else { 0.0 })
+        });
+        let vdot =
+            model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
         y.set_column(p, &vdot.map(|d| d.eps));
         vdot_re = vdot.map(|d| d.re);
     }
@@ -53,7 +58,14 @@ where
 
 /// `J S` (`NY × K`) at `q`: `h` seeded along the columns of `S(q)`.
 #[inline(always)]
-pub fn output_velocity_jacobian<Mdl, H, const N: usize, const K: usize, const P: usize, const NY: usize>(
+pub fn output_velocity_jacobian<
+    Mdl,
+    H,
+    const N: usize,
+    const K: usize,
+    const P: usize,
+    const NY: usize,
+>(
     model: &Mdl,
     output: &H,
     q: &SVector<f64, N>,
@@ -83,6 +95,18 @@ where
         // Y does not depend on θ for an affine model; evaluate at θ = 0.
         let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
         output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q) * y
+    }
+
+    #[inline(always)]
+    fn regressor_with_output_jacobian(
+        &self,
+        x: &SVector<f64, NX>,
+        ua: &SVector<f64, K>,
+        js: &SMatrix<f64, K, K>,
+    ) -> SMatrix<f64, K, P> {
+        let (q, v) = split_state::<f64, N, K, NX>(x);
+        let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
+        js * y
     }
 }
 
@@ -121,7 +145,11 @@ where
         }
         let lin = (a1 - a2 - y1 * (s.theta - s.theta_hat)).amax();
         if lin.is_nan() || lin > tol * scale {
-            return Err(ControlError::RegressorCheck { sample: i, reason: "vdot(theta) - vdot(theta_hat) != Y (theta - theta_hat)".into(), residual: lin });
+            return Err(ControlError::RegressorCheck {
+                sample: i,
+                reason: "vdot(theta) - vdot(theta_hat) != Y (theta - theta_hat)".into(),
+                residual: lin,
+            });
         }
     }
     Ok(())
@@ -131,7 +159,15 @@ where
 /// `(L_f²h(θ) − L_f²h(θ̂)) + (D(θ) − D(θ̂)) u_a = W(x, u_a) (θ − θ̂)`, with both sides from the
 /// Lie-derivative engine on the model at `θ` and at `θ̂`. [`ControlError::RegressorCheck`]
 /// names the first failing sample; `tol` is relative to the size of the terms.
-pub fn check_regressor<Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize>(
+pub fn check_regressor<
+    Mdl,
+    H,
+    Reg,
+    const N: usize,
+    const K: usize,
+    const P: usize,
+    const NX: usize,
+>(
     model: &Mdl,
     output: &H,
     regressor: &Reg,
@@ -145,7 +181,9 @@ where
 {
     let out = OnConfiguration(output);
     for (i, s) in samples.iter().enumerate() {
-        let at = |th: SVector<f64, P>| lie_derivatives(&AtTheta::<Mdl, N, P>::new(model, th), &out, &s.x);
+        let at = |th: SVector<f64, P>| {
+            lie_derivatives(&AtTheta::<Mdl, N, P>::new(model, th), &out, &s.x)
+        };
         let (l1, l2) = (at(s.theta)?, at(s.theta_hat)?);
         let lhs = (l1.lie_f2_h - l2.lie_f2_h) + (l1.decoupling - l2.decoupling) * s.ua;
         let w = regressor.regressor(&s.x, &s.ua);
@@ -153,7 +191,11 @@ where
         let scale = 1.0 + l1.lie_f2_h.amax() + (l1.decoupling * s.ua).amax() + rhs.amax();
         let residual = (lhs - rhs).amax();
         if residual.is_nan() || residual > tol * scale {
-            return Err(ControlError::RegressorCheck { sample: i, reason: "(Lf2h - Lf2h_hat) + (D - D_hat) ua != W (theta - theta_hat)".into(), residual });
+            return Err(ControlError::RegressorCheck {
+                sample: i,
+                reason: "(Lf2h - Lf2h_hat) + (D - D_hat) ua != W (theta - theta_hat)".into(),
+                residual,
+            });
         }
     }
     Ok(())

@@ -38,13 +38,25 @@ impl<const K: usize> DcMotor<K> {
     /// A DC motor bank; `k1 > 0`, `k2 ≥ 0`, `X` finite, or a [`ModelError`] naming the value.
     pub fn new(k1: f64, k2: f64, x: SMatrix<f64, K, K>) -> Result<Self, ModelError> {
         if !(k1.is_finite() && k1 > 0.0) {
-            return Err(ModelError::InvalidParameter { name: "k1", value: k1, requirement: "finite and > 0" });
+            return Err(ModelError::InvalidParameter {
+                name: "k1",
+                value: k1,
+                requirement: "finite and > 0",
+            });
         }
         if !(k2.is_finite() && k2 >= 0.0) {
-            return Err(ModelError::InvalidParameter { name: "k2", value: k2, requirement: "finite and >= 0" });
+            return Err(ModelError::InvalidParameter {
+                name: "k2",
+                value: k2,
+                requirement: "finite and >= 0",
+            });
         }
         if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
-            return Err(ModelError::InvalidParameter { name: "X", value: *bad, requirement: "finite" });
+            return Err(ModelError::InvalidParameter {
+                name: "X",
+                value: *bad,
+                requirement: "finite",
+            });
         }
         Ok(Self { k1, k2, x })
     }

@@ -50,7 +50,10 @@ pub fn split_state<T: Scalar, const N: usize, const K: usize, const NX: usize>(
     x: &SVector<T, NX>,
 ) -> (SVector<T, N>, SVector<T, K>) {
     const { assert!(NX == N + K, "state size must be N + K") };
-    (x.fixed_rows::<N>(0).into_owned(), x.fixed_rows::<K>(N).into_owned())
+    (
+        x.fixed_rows::<N>(0).into_owned(),
+        x.fixed_rows::<K>(N).into_owned(),
+    )
 }
 
 /// Joins `q` and `v` into `x = [q; v]`; `NX = N + K` is checked at compile time.

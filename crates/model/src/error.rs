@@ -25,7 +25,9 @@ pub enum ModelError {
         tolerance: f64,
     },
     /// A matrix that must have full rank does not.
-    #[error("{matrix} is rank deficient: smallest singular value {sigma_min:e} <= tolerance {tolerance:e}")]
+    #[error(
+        "{matrix} is rank deficient: smallest singular value {sigma_min:e} <= tolerance {tolerance:e}"
+    )]
     RankDeficient {
         /// Which matrix (`S(q)`, `A(q)`, `M2`…).
         matrix: &'static str,

@@ -31,7 +31,9 @@ mod system;
 
 pub use actuator::{Actuator, DcMotor, DirectTorque};
 pub use christoffel::christoffel_coriolis;
-pub use control_affine::{ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state};
+pub use control_affine::{
+    ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state,
+};
 pub use error::ModelError;
 pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel};

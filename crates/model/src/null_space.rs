@@ -14,7 +14,8 @@ fn singular_values<const R: usize, const C: usize>(
         return Err(ModelError::NonFinite { what: matrix });
     }
     let view = MatRef::from_column_major_slice(m.as_slice(), R, C);
-    view.singular_values().map_err(|_| ModelError::NoConvergence { matrix })
+    view.singular_values()
+        .map_err(|_| ModelError::NoConvergence { matrix })
 }
 
 /// Checks eq. (3) for a given basis: `max |(A S)_ij| ≤ tol`, and `S` has full column rank
@@ -27,12 +28,19 @@ pub fn check_null_space_basis<const M: usize, const N: usize, const K: usize>(
     const { assert!(M + K == N, "K = N - M") };
     let residual = (a * s).abs().max();
     if residual.is_nan() || residual > tol {
-        return Err(ModelError::NotInNullSpace { residual, tolerance: tol });
+        return Err(ModelError::NotInNullSpace {
+            residual,
+            tolerance: tol,
+        });
     }
     let sv = singular_values(s, "S(q)")?;
     let sigma_min = sv.iter().copied().fold(f64::INFINITY, f64::min);
     if sigma_min <= tol {
-        return Err(ModelError::RankDeficient { matrix: "S(q)", sigma_min, tolerance: tol });
+        return Err(ModelError::RankDeficient {
+            matrix: "S(q)",
+            sigma_min,
+            tolerance: tol,
+        });
     }
     Ok(())
 }
@@ -52,13 +60,19 @@ pub fn orthonormal_null_space<const M: usize, const N: usize, const K: usize>(
         return Err(ModelError::NonFinite { what: "A(q)" });
     }
     let view = MatRef::from_column_major_slice(a.as_slice(), M, N);
-    let svd = view.svd().map_err(|_| ModelError::NoConvergence { matrix: "A(q)" })?;
+    let svd = view
+        .svd()
+        .map_err(|_| ModelError::NoConvergence { matrix: "A(q)" })?;
     let s = svd.S().column_vector();
     let sigma_max = if M > 0 { s[0] } else { 0.0 };
     if M > 0 {
         let sigma_min = s[M - 1];
         if sigma_min <= tol * sigma_max.max(1.0) {
-            return Err(ModelError::RankDeficient { matrix: "A(q)", sigma_min, tolerance: tol });
+            return Err(ModelError::RankDeficient {
+                matrix: "A(q)",
+                sigma_min,
+                tolerance: tol,
+            });
         }
     }
     let v = svd.V();
@@ -84,9 +98,15 @@ mod tests {
     fn wrong_basis_is_rejected() {
         let a = Matrix1x3::new(0.0, 1.0, 0.0);
         let s = Matrix3x2::new(1.0, 0.0, 1.0, 0.0, 0.0, 1.0);
-        assert!(matches!(check_null_space_basis(&a, &s, 1e-9), Err(ModelError::NotInNullSpace { .. })));
+        assert!(matches!(
+            check_null_space_basis(&a, &s, 1e-9),
+            Err(ModelError::NotInNullSpace { .. })
+        ));
         let rank1 = Matrix3x2::new(1.0, 2.0, 0.0, 0.0, 0.0, 0.0);
-        assert!(matches!(check_null_space_basis(&a, &rank1, 1e-9), Err(ModelError::RankDeficient { .. })));
+        assert!(matches!(
+            check_null_space_basis(&a, &rank1, 1e-9),
+            Err(ModelError::RankDeficient { .. })
+        ));
         let zero = Matrix1x3::zeros();
         assert!(matches!(
             orthonormal_null_space::<1, 3, 2>(&zero, 1e-12),

@@ -22,8 +22,11 @@ pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
         v: &SVector<T, K>,
     ) -> SVector<T, K>;
     /// Input acceleration `G(q; θ) = M₂⁻¹ B₂` (eq. 8), `K × K`.
-    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, P>, q: &SVector<T, N>)
-    -> SMatrix<T, K, K>;
+    fn input_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, P>,
+        q: &SVector<T, N>,
+    ) -> SMatrix<T, K, K>;
 }
 
 /// A [`ParameterizedModel`] frozen at one parameter vector (e.g. `θ̂`), as a [`ControlAffine`]

@@ -11,4 +11,17 @@ use nalgebra::{SMatrix, SVector};
 pub trait Regressor<const NX: usize, const NU: usize, const NY: usize, const P: usize> {
     /// `W(x, u_a)`.
     fn regressor(&self, x: &SVector<f64, NX>, ua: &SVector<f64, NU>) -> SMatrix<f64, NY, P>;
+
+    /// `W(x, u_a)` when the caller already has the output-velocity Jacobian `J S = ∂ẏ/∂v`
+    /// (the controller does); a regressor of the form `W = J S Y` reuses it. The default
+    /// ignores it.
+    fn regressor_with_output_jacobian(
+        &self,
+        x: &SVector<f64, NX>,
+        ua: &SVector<f64, NU>,
+        js: &SMatrix<f64, NY, NU>,
+    ) -> SMatrix<f64, NY, P> {
+        let _ = js;
+        self.regressor(x, ua)
+    }
 }

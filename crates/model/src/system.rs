@@ -21,8 +21,11 @@ pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
     /// Coriolis/centripetal matrix `C(q, q̇)` (eq. 1), `N × N`. Any factorization with the same
     /// vector `C q̇` gives the same motion; the Christoffel form makes `Ṁ − 2C` skew-symmetric
     /// (see [`crate::christoffel_coriolis`]).
-    fn coriolis_matrix<T: Scalar>(&self, q: &SVector<T, N>, q_dot: &SVector<T, N>)
-    -> SMatrix<T, N, N>;
+    fn coriolis_matrix<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        q_dot: &SVector<T, N>,
+    ) -> SMatrix<T, N, N>;
 
     /// Input matrix `B(q)` (eq. 1), `N × K`, mapping actuator torques `τ` to generalized forces.
     fn input_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
@@ -50,7 +53,12 @@ pub trait Disturbance<const N: usize> {
 pub struct NoDisturbance;
 
 impl<const N: usize> Disturbance<N> for NoDisturbance {
-    fn disturbance(&self, _t: f64, _q: &SVector<f64, N>, _q_dot: &SVector<f64, N>) -> SVector<f64, N> {
+    fn disturbance(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, N>,
+        _q_dot: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
         SVector::zeros()
     }
 }

@@ -72,7 +72,12 @@ impl ClosedForm {
             v * w * c - l * w * w * s + s * n[0] + l * c * n[1],
         );
         let (a, b) = (self.k1 * theta[0], self.k1 * theta[2]);
-        let d = Matrix2::new(a * c - l * b * s, a * c + l * b * s, a * s + l * b * c, a * s - l * b * c);
+        let d = Matrix2::new(
+            a * c - l * b * s,
+            a * c + l * b * s,
+            a * s + l * b * c,
+            a * s - l * b * c,
+        );
         WmrLie { h, lf_h, lf2_h, d }
     }
 
@@ -101,11 +106,19 @@ impl ClosedForm {
 
 /// `M₂ = diag(m̄, Ī)`, `C₂ = [[2k₂/r², −m_C d ω], [m_C d ω, 2b²k₂/r²]]`, `B₂ = (k₁/r)[[1, 1], [b, −b]]`
 /// (eq. 48 as reconstructed in spec S-4).
-pub fn reduced_matrices(p: &crate::wmr::WmrParams, omega: f64) -> (Matrix2<f64>, Matrix2<f64>, Matrix2<f64>) {
+pub fn reduced_matrices(
+    p: &crate::wmr::WmrParams,
+    omega: f64,
+) -> (Matrix2<f64>, Matrix2<f64>, Matrix2<f64>) {
     let (r, b) = (p.r, p.b);
     let m2 = Matrix2::new(p.reduced_mass(), 0.0, 0.0, p.reduced_inertia());
     let mcdw = p.m_c * p.d * omega;
-    let c2 = Matrix2::new(2.0 * p.k2 / (r * r), -mcdw, mcdw, 2.0 * b * b * p.k2 / (r * r));
+    let c2 = Matrix2::new(
+        2.0 * p.k2 / (r * r),
+        -mcdw,
+        mcdw,
+        2.0 * b * b * p.k2 / (r * r),
+    );
     let b2 = Matrix2::new(1.0, 1.0, b, -b) * (p.k1 / r);
     (m2, c2, b2)
 }
@@ -174,10 +187,19 @@ impl ClosedForm {
         let ua_sat = ua_cmd.map(|u| u.clamp(-st.u_max, st.u_max));
         let wm = self.regressor(x, &ua_sat);
         let eps = ed + e * st.alpha;
-        let theta_hat_dot = st.gamma.component_mul(&(wm.transpose() * eps - theta_hat * st.sigma));
+        let theta_hat_dot = st
+            .gamma
+            .component_mul(&(wm.transpose() * eps - theta_hat * st.sigma));
         let mut theta_hat_next = theta_hat + theta_hat_dot * st.dt;
         theta_hat_next[0] = theta_hat_next[0].max(st.floors[0]);
         theta_hat_next[2] = theta_hat_next[2].max(st.floors[1]);
-        ClosedStep { ua_cmd, ua_sat, w: wm, eps, theta_hat_dot, theta_hat_next }
+        ClosedStep {
+            ua_cmd,
+            ua_sat,
+            w: wm,
+            eps,
+            theta_hat_dot,
+            theta_hat_next,
+        }
     }
 }

@@ -21,7 +21,9 @@ impl Wmr {
 
     /// The paper's robot (eq. 52).
     pub fn paper() -> Self {
-        Self { params: WmrParams::PAPER }
+        Self {
+            params: WmrParams::PAPER,
+        }
     }
 
     /// Its parameters.

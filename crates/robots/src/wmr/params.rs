@@ -82,20 +82,43 @@ impl WmrParams {
     /// Checks every field: lengths and masses positive (`d` any finite value, inertias ≥ 0 and
     /// `I_C > 0`), motor constants as [`DcMotor::new`] requires.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let positive = [("r", self.r), ("b", self.b), ("m_c", self.m_c), ("i_c", self.i_c), ("k1", self.k1)];
+        let positive = [
+            ("r", self.r),
+            ("b", self.b),
+            ("m_c", self.m_c),
+            ("i_c", self.i_c),
+            ("k1", self.k1),
+        ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(ModelError::InvalidParameter { name, value, requirement: "finite and > 0" });
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value,
+                    requirement: "finite and > 0",
+                });
             }
         }
-        let non_negative = [("m_w", self.m_w), ("i_w", self.i_w), ("i_m", self.i_m), ("k2", self.k2)];
+        let non_negative = [
+            ("m_w", self.m_w),
+            ("i_w", self.i_w),
+            ("i_m", self.i_m),
+            ("k2", self.k2),
+        ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(ModelError::InvalidParameter { name, value, requirement: "finite and >= 0" });
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value,
+                    requirement: "finite and >= 0",
+                });
             }
         }
         if !self.d.is_finite() {
-            return Err(ModelError::InvalidParameter { name: "d", value: self.d, requirement: "finite" });
+            return Err(ModelError::InvalidParameter {
+                name: "d",
+                value: self.d,
+                requirement: "finite",
+            });
         }
         Ok(())
     }
@@ -136,7 +159,14 @@ impl WmrParams {
     pub fn theta(&self) -> Vector6<f64> {
         let (m, i, r, b) = (self.reduced_mass(), self.reduced_inertia(), self.r, self.b);
         let mcd = self.m_c * self.d;
-        Vector6::new(1.0 / (m * r), mcd / m, b / (i * r), 1.0 / (m * r * r), b * b / (i * r * r), mcd / i)
+        Vector6::new(
+            1.0 / (m * r),
+            mcd / m,
+            b / (i * r),
+            1.0 / (m * r * r),
+            b * b / (i * r * r),
+            mcd / i,
+        )
     }
 
     /// The paper's printed 5-vector (eq. 50), the first five entries of [`Self::theta`].

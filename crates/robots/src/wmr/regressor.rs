@@ -16,7 +16,13 @@ pub struct WmrRegressor {
 impl WmrRegressor {
     /// The regressor of a robot with these motor constants and look-ahead output.
     pub fn new(params: &WmrParams, output: &LookAhead) -> Self {
-        Self { closed: ClosedForm { k1: params.k1, k2: params.k2, l: output.l } }
+        Self {
+            closed: ClosedForm {
+                k1: params.k1,
+                k2: params.k2,
+                l: output.l,
+            },
+        }
     }
 }
 
@@ -36,13 +42,22 @@ pub struct WmrRegressorP5 {
 impl WmrRegressorP5 {
     /// The P5 regressor of a robot with these motor constants and look-ahead output.
     pub fn new(params: &WmrParams, output: &LookAhead) -> Self {
-        Self { closed: ClosedForm { k1: params.k1, k2: params.k2, l: output.l } }
+        Self {
+            closed: ClosedForm {
+                k1: params.k1,
+                k2: params.k2,
+                l: output.l,
+            },
+        }
     }
 }
 
 impl Regressor<5, 2, 2, 5> for WmrRegressorP5 {
     #[inline(always)]
     fn regressor(&self, x: &SVector<f64, 5>, ua: &Vector2<f64>) -> SMatrix<f64, 2, 5> {
-        self.closed.regressor(x, ua).fixed_columns::<5>(0).into_owned()
+        self.closed
+            .regressor(x, ua)
+            .fixed_columns::<5>(0)
+            .into_owned()
     }
 }

@@ -38,7 +38,10 @@ pub struct WmrTheta {
 impl WmrTheta {
     /// The parametrized model of a robot with these motor constants.
     pub fn new(params: &WmrParams) -> Self {
-        Self { k1: params.k1, k2: params.k2 }
+        Self {
+            k1: params.k1,
+            k2: params.k2,
+        }
     }
 }
 
@@ -62,7 +65,11 @@ impl ParameterizedModel<3, 2, 6> for WmrTheta {
         )
     }
 
-    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, 6>, _q: &SVector<T, 3>) -> Matrix2<T> {
+    fn input_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, 6>,
+        _q: &SVector<T, 3>,
+    ) -> Matrix2<T> {
         input_acceleration(self.k1, theta[0], theta[2])
     }
 }
@@ -82,7 +89,11 @@ pub struct WmrThetaP5 {
 impl WmrThetaP5 {
     /// The P5 model with `θ₆` at its true value for `params`.
     pub fn new(params: &WmrParams) -> Self {
-        Self { k1: params.k1, k2: params.k2, theta6: params.theta()[5] }
+        Self {
+            k1: params.k1,
+            k2: params.k2,
+            theta6: params.theta()[5],
+        }
     }
 }
 
@@ -105,7 +116,11 @@ impl ParameterizedModel<3, 2, 5> for WmrThetaP5 {
         )
     }
 
-    fn input_acceleration<T: Scalar>(&self, theta: &SVector<T, 5>, _q: &SVector<T, 3>) -> Matrix2<T> {
+    fn input_acceleration<T: Scalar>(
+        &self,
+        theta: &SVector<T, 5>,
+        _q: &SVector<T, 3>,
+    ) -> Matrix2<T> {
         input_acceleration(self.k1, theta[0], theta[2])
     }
 }

@@ -1,0 +1,77 @@
+//! Criterion benches (issues 3, 4, 6): the full control step by the generic AD route and by
+//! the hand-written closed form, same run; one simulation step; one 140-s paper run.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{Vector5, Vector6};
+use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};
+use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};
+use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
+use pfaff::scenario::Scenario;
+use pfaff::sim::{ControllerKind, simulate};
+
+fn control_step(c: &mut Criterion) {
+    let p = WmrParams::PAPER;
+    let out = LookAhead::PAPER;
+    let model = WmrTheta::new(&p);
+    let closed = ClosedForm {
+        k1: p.k1,
+        k2: p.k2,
+        l: out.l,
+    };
+    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
+    let th_hat = p
+        .theta()
+        .component_mul(&Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05));
+    let cfg = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true).unwrap();
+    let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
+        AdRegressor::<_, _, 3>::new(&model, &out),
+        cfg,
+        th_hat,
+    )
+    .unwrap();
+    let st = StepSettings {
+        beta1: 6.0,
+        beta2: 9.0,
+        alpha: 3.0,
+        gamma: Vector6::from(pfaff::paper::GAMMA_DIAG),
+        sigma: 0.1,
+        u_max: 24.0,
+        floors: [0.01, 0.01],
+        dt: 0.02,
+    };
+    let mut g = c.benchmark_group("control_step_wmr");
+    g.bench_function("ad_generic", |b| {
+        b.iter(|| {
+            ctl.step(black_box(2.0), black_box(&x), &Lissajous::TEXT, 0.02)
+                .map(|s| s.ua_sat)
+        })
+    });
+    g.bench_function("closed_form", |b| {
+        b.iter(|| {
+            let r = Lissajous::TEXT.sample(black_box(2.0));
+            closed
+                .control_step(
+                    black_box(&x),
+                    &[r.y, r.y_dot, r.y_ddot],
+                    black_box(&th_hat),
+                    &st,
+                )
+                .ua_sat
+        })
+    });
+    g.finish();
+    let mut g = c.benchmark_group("simulation");
+    g.sample_size(20);
+    let s = Scenario::paper_text();
+    g.bench_function("paper_run_140s", |b| {
+        b.iter(|| simulate(black_box(&s), ControllerKind::RobustAfl).map(|r| r.summary.rms_e1))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, control_step);
+criterion_main!(benches);

@@ -1,0 +1,87 @@
+//! The Lie-derivative engine specialized to the pseudo-velocity form of every reduced
+//! mechanical system (eq. 8 with `q̇ = S(q) v`, `v̇ = a(q, v; θ) + G(q; θ) u`) and an output
+//! `y = h(q)` (eq. 9). Same quantities as [`crate::lie_derivatives`], fewer dual passes:
+//!
+//! ```text
+//! J S        : h seeded along the columns of S(q)          (K scalar passes)
+//! L_f h      = J S v                                        (eq. 11)
+//! L_f²h      = ∂(J S v)/∂q · S v + J S a                    (one nested pass for the first term)
+//! D          = J S G                                        (eq. 12)
+//! ```
+//!
+//! `J S` is returned too: the AD regressor `W = J S Y` (eq. 19) reuses it.
+
+use nalgebra::{SMatrix, SVector};
+use num_dual::{Dual, Dual64};
+use pfaff_model::{OutputMap, ParameterizedModel};
+
+use crate::LieDerivatives;
+
+/// [`LieDerivatives`] and the output-velocity Jacobian `J S = ∂ẏ/∂v`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MechanicalLie<const NY: usize, const K: usize> {
+    /// `h`, `L_f h`, `L_f²h`, `D`.
+    pub lie: LieDerivatives<NY, K>,
+    /// `J S` (`NY × K`).
+    pub js: SMatrix<f64, NY, K>,
+}
+
+/// `h`, `L_f h`, `L_f²h`, `D` and `J S` of a [`ParameterizedModel`] at `θ` with output `h(q)`,
+/// at `x = [q; v]`. No finiteness checks (see [`crate::lie_derivatives`] for the checked,
+/// fully general engine; both agree to rounding, which the tests check).
+#[inline(always)]
+pub fn lie_derivatives_mechanical<
+    Mdl,
+    H,
+    const N: usize,
+    const K: usize,
+    const P: usize,
+    const NY: usize,
+>(
+    model: &Mdl,
+    theta: &SVector<f64, P>,
+    output: &H,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, K>,
+) -> MechanicalLie<NY, K>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, NY>,
+{
+    let s = model.kinematics(q);
+    let a = model.drift_acceleration(theta, q, v);
+    let g = model.input_acceleration(theta, q);
+    // J S, column by column.
+    let mut js = SMatrix::<f64, NY, K>::zeros();
+    let mut h = SVector::<f64, NY>::zeros();
+    for k in 0..K {
+        let qs = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], s[(i, k)]));
+        let hk = output.output(&qs);
+        js.set_column(k, &hk.map(|d| d.eps));
+        h = hk.map(|d| d.re);
+    }
+    if K == 0 {
+        h = output.output(q);
+    }
+    let lie_f_h = js * v;
+    // ∂(J(q) S(q) v)/∂q · q̇: the outer dual moves q along q̇ = S v; inside, J S v at the moved
+    // point is one more dual pass of h along S(q_outer) v.
+    let q_dot = s * v;
+    let qo = q.zip_map(&q_dot, Dual64::new);
+    let vo = v.map(Dual64::from);
+    let so = model.kinematics(&qo);
+    let qdot_o = so * vo;
+    let qi = SVector::<Dual<Dual64>, N>::from_fn(|i, _| Dual::new(qo[i], qdot_o[i]));
+    let hi = output.output(&qi);
+    let curvature = hi.map(|d| d.eps.eps);
+    let lie_f2_h = curvature + js * a;
+    MechanicalLie {
+        lie: LieDerivatives {
+            h,
+            lie_f_h,
+            lie_f2_h,
+            decoupling: js * g,
+        },
+        js,
+    }
+}
