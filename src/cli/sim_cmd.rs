@@ -94,7 +94,7 @@ pub struct SimulateArgs {
     /// Scenario and overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Output folder (default out/simulate/<scenario>/<controller>).
+    /// Output folder (default `out/simulate/<scenario>/<controller>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }

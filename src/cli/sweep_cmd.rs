@@ -23,7 +23,7 @@ pub struct SweepArgs {
     /// Number of seeds.
     #[arg(long, default_value_t = 100)]
     pub seed_count: u64,
-    /// Output folder (default out/sweep/<scenario>/<controller>).
+    /// Output folder (default `out/sweep/<scenario>/<controller>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }

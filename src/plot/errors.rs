@@ -25,7 +25,7 @@ const CLIP_RATIO: f64 = 20.0;
 const FLOOR_M: f64 = 0.05;
 
 /// Draws the tracking errors (Fig. 3) into `<out_base>.png` and `<out_base>.svg`: two stacked
-/// panels, `e₁(t)` and `e₂(t)`, with every run on each ("t [s]", "e1 [m]", "e2 [m]") and a
+/// panels, `e₁(t)` and `e₂(t)`, with every run on each ("t \[s\]", "e1 \[m\]", "e2 \[m\]") and a
 /// legend with the run names.
 ///
 /// Each panel's y-range is symmetric about 0 and covers all the data, unless an initial

@@ -22,7 +22,7 @@ use crate::sim::Trajectory;
 /// Draws the x–y plane (Fig. 2) into `<out_base>.png` and `<out_base>.svg`: the `reference`
 /// path (grey, dashed) and, for each run, its output path `y = y_r + e` (the output `h(x)`),
 /// with the start points marked by circles, at an equal aspect ratio (the same metres per
-/// pixel on both axes); axes "x [m]" and "y [m]", and a legend with the run names.
+/// pixel on both axes); axes "x \[m\]" and "y \[m\]", and a legend with the run names.
 ///
 /// Non-finite rows are skipped (the path breaks there). If the points span more than 20 times
 /// as much as the reference and the runs that did not blow up (their 0.5 %–99.5 % quantiles),

@@ -20,7 +20,7 @@ pub const DIVERGENCE_LIMIT: f64 = 1e4;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
-    /// The unmodified law, `σ = 0` (the paper's ref. [11]).
+    /// The unmodified law, `σ = 0` (the paper's ref. \[11\]).
     Afl,
     /// The σ-modified law of eq. (13), `σ` from the scenario (0.1).
     RobustAfl,

@@ -7,7 +7,7 @@ use crate::ControlError;
 /// The robust modification term of the adaptive law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Modification<const P: usize> {
-    /// `σ = 0`: the unmodified gradient law (the comparison law of the paper's ref. [11]).
+    /// `σ = 0`: the unmodified gradient law (the comparison law of the paper's ref. \[11\]).
     None,
     /// σ-modification (eq. 13): `− Γ Σ θ̂`, `Σ = diag(σ)`; the paper uses `Σ = σ I`.
     Sigma(SVector<f64, P>),
