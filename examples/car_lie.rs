@@ -85,12 +85,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         d_axle.sigma_min / d_axle.sigma_max,
         d_rear.sigma_min / d_rear.sigma_max
     );
-    // relative_degree only checks that each row of D is non-zero, so it passes for the chassis
-    // point although D is singular: check D's conditioning as well.
-    println!(
-        "relative_degree (row test) for the chassis point: {:?}",
-        relative_degree(&reduced, &OnConfiguration(&rear), &x, 1e-9)
-    );
+    // Every row of the chassis point's D is non-zero, but D has rank one: relative_degree
+    // checks the rank and refuses it.
+    let rear_degree = relative_degree(&reduced, &OnConfiguration(&rear), &x, 1e-9);
+    println!("relative_degree for the chassis point: {rear_degree:?}");
+    assert!(matches!(
+        rear_degree,
+        Err(pfaff::control::ControlError::RelativeDegree { found: 3, .. })
+    ));
 
     assert_eq!(degree, [2, 2]);
     assert!(err_lf <= 1e-6 * lie.lie_f_h.amax().max(1.0));

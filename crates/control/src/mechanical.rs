@@ -72,6 +72,27 @@ where
     }
 }
 
+impl<Sys, Act, const N: usize, const M: usize, const K: usize> Reduced<'_, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    /// The unstructured term of eq. (8), `ξ(x, t) = [0; −M₂⁻¹ d₂]` with `d₂ = Sᵀ d` (eqs. 5, 7),
+    /// for a disturbance `d` given as generalized forces (eq. 1). `None` if `M₂` is singular.
+    pub fn disturbance_field<const NX: usize>(
+        &self,
+        x: &SVector<f64, NX>,
+        d: &SVector<f64, N>,
+    ) -> Option<SVector<f64, NX>> {
+        let (q, _v) = split_state::<f64, N, K, NX>(x);
+        let s = self.system.null_space_basis(&q);
+        let m2 = pfaff_model::reduction::reduced_inertia(&self.system.inertia_matrix(&q), &s);
+        let d2 = pfaff_model::reduction::reduced_disturbance(&s, d);
+        let a = linalg::solve(&m2, &d2)?;
+        Some(join_state(&SVector::<f64, N>::zeros(), &(-a)))
+    }
+}
+
 impl<Sys, Act, const N: usize, const M: usize, const K: usize, const NX: usize> ControlAffine<NX, K>
     for Reduced<'_, Sys, Act, N, M, K>
 where

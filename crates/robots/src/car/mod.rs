@@ -34,8 +34,8 @@
 //!
 //! [`RearLookAhead`] (`y = [x + L cos θ, y + L sin θ]`): `J S = [w, 0]`, since `φ̇` moves no
 //! chassis point, so `D = w (M₂⁻¹ B₂)₁,:` has rank one: singular everywhere, for every `L`.
-//! Each row of `D` is non-zero, so the row test of `pfaff_control::relative_degree` passes,
-//! but no vector relative degree exists.
+//! Each row of `D` is non-zero, but no vector relative degree exists:
+//! `pfaff_control::relative_degree` checks the rank of `D` too and reports it.
 //!
 //! # Example
 //!
