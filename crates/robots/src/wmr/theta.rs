@@ -18,6 +18,19 @@ fn kinematics<T: Scalar>(q: &SVector<T, 3>) -> Matrix3x2<T> {
     Matrix3x2::new(c, z, s, z, z, o)
 }
 
+/// `n(θ) = [θ₂ ω² − 2 k₂ θ₄ v, −2 k₂ θ₅ ω − θ₆ v ω] = −M₂⁻¹ C₂ v` (spec S-5), with `θ₆` passed
+/// separately (estimated in P6, a known constant in P5).
+#[inline(always)]
+fn drift_acceleration<T: Scalar>(k2: f64, th: [T; 3], th6: T, v: &Vector2<T>) -> Vector2<T> {
+    let [th2, th4, th5] = th;
+    let (lin, om) = (v[0], v[1]);
+    let two_k2 = T::from(2.0 * k2);
+    Vector2::new(
+        th2 * om * om - two_k2 * th4 * lin,
+        -(two_k2 * th5 * om) - th6 * lin * om,
+    )
+}
+
 /// `M₂⁻¹ B₂ = k₁ [[θ₁, θ₁], [θ₃, −θ₃]]` (spec S-5).
 #[inline(always)]
 fn input_acceleration<T: Scalar>(k1: f64, th1: T, th3: T) -> Matrix2<T> {
@@ -57,12 +70,7 @@ impl ParameterizedModel<3, 2, 6> for WmrTheta {
         _q: &SVector<T, 3>,
         v: &Vector2<T>,
     ) -> Vector2<T> {
-        let (lin, om) = (v[0], v[1]);
-        let two_k2 = T::from(2.0 * self.k2);
-        Vector2::new(
-            theta[1] * om * om - two_k2 * theta[3] * lin,
-            -(two_k2 * theta[4] * om) - theta[5] * lin * om,
-        )
+        drift_acceleration(self.k2, [theta[1], theta[3], theta[4]], theta[5], v)
     }
 
     fn input_acceleration<T: Scalar>(
@@ -108,11 +116,11 @@ impl ParameterizedModel<3, 2, 5> for WmrThetaP5 {
         _q: &SVector<T, 3>,
         v: &Vector2<T>,
     ) -> Vector2<T> {
-        let (lin, om) = (v[0], v[1]);
-        let two_k2 = T::from(2.0 * self.k2);
-        Vector2::new(
-            theta[1] * om * om - two_k2 * theta[3] * lin,
-            -(two_k2 * theta[4] * om) - T::from(self.theta6) * lin * om,
+        drift_acceleration(
+            self.k2,
+            [theta[1], theta[3], theta[4]],
+            T::from(self.theta6),
+            v,
         )
     }
 
