@@ -264,7 +264,8 @@ impl Default for Scenario {
             dt: 0.02,
             substeps: 1,
             integrator: Integrator::Euler,
-            initial_state: [2.5, 6.0, -std::f64::consts::FRAC_PI_6, 0.0, 0.0],
+            // −π/6 as the spec's reference file writes it (−0.5235987755982988, i.e. π rounded, then /6).
+            initial_state: [2.5, 6.0, -std::f64::consts::PI / 6.0, 0.0, 0.0],
             look_ahead: 0.1,
             robot: WmrParams::PAPER,
             urdf: None,

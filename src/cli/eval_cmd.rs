@@ -87,6 +87,6 @@ pub fn run(args: &EvalArgs) -> Result<(), Error> {
         what: "report".into(),
         reason: e.to_string(),
     })?;
-    println!("{text}");
+    crate::outln!("{text}");
     Ok(())
 }

@@ -1,5 +1,26 @@
 //! The `pfaff` command line (clap).
 
+/// `println!` that returns [`crate::Error::Io`] instead of panicking when stdout is closed
+/// (e.g. `pfaff paper | head`); `main` treats a broken pipe as a normal end.
+#[macro_export]
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)
+            .map_err(|e| $crate::Error::Io { path: "<stdout>".into(), message: e.to_string() })?;
+    }};
+}
+
+/// `print!` counterpart of [`outln!`].
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*)
+            .map_err(|e| $crate::Error::Io { path: "<stdout>".into(), message: e.to_string() })?;
+    }};
+}
+
 pub mod eval_cmd;
 pub mod paper_cmd;
 pub mod parse;

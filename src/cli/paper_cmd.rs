@@ -138,17 +138,17 @@ pub fn comparison_table(runs: &[PaperRun]) -> String {
 pub fn run(args: &PaperArgs) -> Result<(), Error> {
     let runs = run_experiment(args.paper_literal)?;
     write_experiment(&args.out, &runs)?;
-    print!("{}", comparison_table(&runs));
+    crate::out!("{}", comparison_table(&runs));
     for r in &runs {
         if let Some(f) = &r.result.failure {
-            println!(
+            crate::outln!(
                 "{} / {} stopped early: {f}",
                 r.scenario.name,
                 r.controller.name()
             );
         }
     }
-    println!(
+    crate::outln!(
         "wrote {} (per-run folders, fig2_*, fig3_*, theta_hat_* as PNG and SVG)",
         args.out.display()
     );

@@ -111,7 +111,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Error> {
     });
     write_run(&dir, &result)?;
     let m = &result.summary;
-    println!(
+    crate::outln!(
         "{} / {}: rms_e = ({:.4}, {:.4}) m, max_e = ({:.4}, {:.4}) m (t >= 20 s), |theta_hat| = {:.4}, saturated {:.1} %{}",
         s.name,
         kind.name(),
@@ -124,8 +124,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), Error> {
         if m.diverged { "  DIVERGED" } else { "" }
     );
     if let Some(f) = &result.failure {
-        println!("stopped early: {f}");
+        crate::outln!("stopped early: {f}");
     }
-    println!("wrote {}", dir.display());
+    crate::outln!("wrote {}", dir.display());
     Ok(())
 }

@@ -164,7 +164,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
     let agg_path = dir.join(format!("aggregate_{}_{}.json", args.seed_start, end - 1));
     let text = serde_json::to_string_pretty(&agg).map_err(|e| io(&agg_path, &e))?;
     std::fs::write(&agg_path, text).map_err(|e| io(&agg_path, &e))?;
-    println!(
+    crate::outln!(
         "{} / {}: {} seeds [{}, {}] in {:.2} s",
         base.name,
         kind.name(),
@@ -173,16 +173,24 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
         end - 1,
         wall
     );
-    println!(
+    crate::outln!(
         "{:<22} {:>14} {:>12} {:>14} {:>14}",
-        "metric", "mean", "std", "min", "max"
+        "metric",
+        "mean",
+        "std",
+        "min",
+        "max"
     );
     for a in &agg {
-        println!(
+        crate::outln!(
             "{:<22} {:>14.6} {:>12.6} {:>14.6} {:>14.6}",
-            a.metric, a.mean, a.std, a.min, a.max
+            a.metric,
+            a.mean,
+            a.std,
+            a.min,
+            a.max
         );
     }
-    println!("wrote {} and {}", csv_path.display(), agg_path.display());
+    crate::outln!("wrote {} and {}", csv_path.display(), agg_path.display());
     Ok(())
 }

@@ -41,9 +41,9 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
             what: "summary".into(),
             reason: e.to_string(),
         })?;
-        println!("{text}");
+        crate::outln!("{text}");
     } else {
-        println!("{}", args.file.display());
+        crate::outln!("{}", args.file.display());
         for (name, unit, v) in [
             ("r (wheel radius)", "m", wmr.r),
             ("b (half track)", "m", wmr.b),
@@ -56,11 +56,12 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
             ("m (total mass)", "kg", wmr.total_mass()),
             ("i (total yaw inertia)", "kg m^2", wmr.total_inertia()),
         ] {
-            println!("  {name:<31} {v:>14.8} {unit}");
+            crate::outln!("  {name:<31} {v:>14.8} {unit}");
         }
-        println!(
+        crate::outln!(
             "  wheel joints (right, left)      {}, {}",
-            wmr.wheel_joints[0], wmr.wheel_joints[1]
+            wmr.wheel_joints[0],
+            wmr.wheel_joints[1]
         );
     }
     Ok(())
