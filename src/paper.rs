@@ -34,19 +34,37 @@ pub fn controller_config(
     error: AdaptationError,
     projection: bool,
 ) -> Result<ControllerConfig<2, 6>, ControlError> {
+    let spec = crate::scenario::ControllerSpec {
+        projection,
+        ..Default::default()
+    };
+    config_from_spec(&spec, sigma, error)
+}
+
+/// Controller settings from a scenario's `[controller]` table (gains, `Γ`, floors, `u_max`)
+/// with leakage `sigma` (`0`: no modification) and the adaptation `error`. The table's own
+/// `sigma` and `error` are not read: the caller chooses them (per controller kind).
+pub fn config_from_spec(
+    c: &crate::scenario::ControllerSpec,
+    sigma: f64,
+    error: AdaptationError,
+) -> Result<ControllerConfig<2, 6>, ControlError> {
     let modification = if sigma == 0.0 {
         Modification::None
     } else {
         Modification::sigma(sigma)
     };
-    let mut law = AdaptiveLaw::diagonal(SVector::from(GAMMA_DIAG), modification)?;
-    if projection {
-        law = law.with_projection(BoxProjection::floors(&THETA_FLOORS)?);
+    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
+    if c.projection {
+        law = law.with_projection(BoxProjection::floors(&[
+            (0, c.theta_floors[0]),
+            (2, c.theta_floors[1]),
+        ])?);
     }
     Ok(ControllerConfig {
-        gains: TrackingGains::paper(),
+        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
         law,
-        u_max: Some(Vector2::repeat(U_MAX)),
+        u_max: Some(Vector2::repeat(c.u_max)),
         error,
         max_condition: MAX_CONDITION,
     })

@@ -81,7 +81,12 @@ pub fn write_experiment(out: &Path, runs: &[PaperRun]) -> Result<(), Error> {
             .iter()
             .map(|r| (r.controller.name(), &r.result.trajectory))
             .collect();
-        let reference: Vec<[f64; 2]> = first.result.trajectory.yr.clone();
+        // The reference from the longest run (a run that stopped early holds only part of it).
+        let longest = group
+            .iter()
+            .max_by_key(|r| r.result.trajectory.len())
+            .unwrap_or(first);
+        let reference: Vec<[f64; 2]> = longest.result.trajectory.yr.clone();
         let title = format!(
             "{name}: (xg, yg, R) = ({}, {}, {})",
             first.scenario.reference.xg, first.scenario.reference.yg, first.scenario.reference.r

@@ -1,7 +1,7 @@
 //! One closed-loop run of the paper's experiment, with the per-step algorithm of spec S-6:
 //! measure → control → `W` at the applied input → error → `θ̂` update and projection → plant.
 
-use nalgebra::{SVector, Vector2, Vector5, Vector6};
+use nalgebra::{SVector, Vector5, Vector6};
 use pfaff_control::{
     AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous,
 };
@@ -61,30 +61,16 @@ pub fn controller_config(
     s: &Scenario,
     kind: ControllerKind,
 ) -> Result<ControllerConfig<2, 6>, Error> {
-    use pfaff_control::{AdaptiveLaw, BoxProjection, Modification, TrackingGains};
     let c = &s.controller;
-    let modification = match kind {
-        ControllerKind::Afl => Modification::None,
-        ControllerKind::RobustAfl if c.sigma == 0.0 => Modification::None,
-        ControllerKind::RobustAfl => Modification::sigma(c.sigma),
+    let sigma = match kind {
+        ControllerKind::Afl => 0.0,
+        ControllerKind::RobustAfl => c.sigma,
     };
-    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
-    if c.projection {
-        law = law.with_projection(BoxProjection::floors(&[
-            (0, c.theta_floors[0]),
-            (2, c.theta_floors[1]),
-        ])?);
-    }
-    Ok(ControllerConfig {
-        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
-        law,
-        u_max: Some(Vector2::repeat(c.u_max)),
-        error: match c.error {
-            ErrorKind::Paper => AdaptationError::Paper,
-            ErrorKind::SatAware => AdaptationError::SaturationAware,
-        },
-        max_condition: crate::paper::MAX_CONDITION,
-    })
+    let error = match c.error {
+        ErrorKind::Paper => AdaptationError::Paper,
+        ErrorKind::SatAware => AdaptationError::SaturationAware,
+    };
+    Ok(crate::paper::config_from_spec(c, sigma, error)?)
 }
 
 /// Runs one scenario with one controller.

@@ -140,8 +140,8 @@ where
     H: OutputMap<N, K>,
     Reg: Regressor<NX, K, K, P>,
 {
-    /// A controller starting from `θ̂(0) = theta_hat0` (projected into the box if the law has
-    /// one is *not* done silently: an initial estimate outside the box is an error).
+    /// A controller starting from `θ̂(0) = theta_hat0`. Settings are validated; an initial
+    /// estimate outside the law's projection box is an error (it is not silently projected).
     pub fn new(
         model: &'a Mdl,
         output: &'a H,
