@@ -1,15 +1,18 @@
 //! Criterion benches (issues 3, 4, 6): the full control step by the generic AD route and by
-//! the hand-written closed form, same run; one simulation step; one 140-s paper run.
+//! the hand-written closed form, same run; one simulation step (noise, control, plant); one
+//! 140-s paper run.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{Vector5, Vector6};
+use nalgebra::{SVector, Vector5, Vector6};
 use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};
 use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
 use pfaff::scenario::Scenario;
-use pfaff::sim::{ControllerKind, simulate};
+use pfaff::sim::{
+    ControllerKind, Friction, Integrator, MeasurementNoise, WheelDisturbance, WmrPlant, simulate,
+};
 
 fn control_step(c: &mut Criterion) {
     let p = WmrParams::PAPER;
@@ -65,6 +68,27 @@ fn control_step(c: &mut Criterion) {
     });
     g.finish();
     let mut g = c.benchmark_group("simulation");
+    // One simulated step as `pfaff::sim::simulate` does it: measure (noise), control, plant.
+    let plant = WmrPlant::new(&p, Some(Friction::SPEC), Some(WheelDisturbance::SPEC));
+    let mut noise = MeasurementNoise::new(SVector::from([0.01, 0.01, 0.005, 0.01, 0.01]), 1);
+    let mut ctl2 = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
+        AdRegressor::<_, _, 3>::new(&model, &out),
+        cfg,
+        th_hat,
+    )
+    .unwrap();
+    g.bench_function("one_step", |b| {
+        b.iter(|| {
+            let xm = noise.measure(black_box(&x));
+            let u = ctl2
+                .step(black_box(2.0), &xm, &Lissajous::TEXT, 0.02)
+                .map(|s| s.ua_sat)
+                .unwrap_or_default();
+            Integrator::Euler.advance(&plant, 2.0, black_box(&x), &u, 0.02, 1)
+        })
+    });
     g.sample_size(20);
     let s = Scenario::paper_text();
     g.bench_function("paper_run_140s", |b| {
