@@ -7,7 +7,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector5, Vector6};
 use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};
-use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};
+use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
 use pfaff::scenario::Scenario;
 use pfaff::sim::{
@@ -36,16 +36,7 @@ fn control_step(c: &mut Criterion) {
         th_hat,
     )
     .unwrap();
-    let st = StepSettings {
-        beta1: 6.0,
-        beta2: 9.0,
-        alpha: 3.0,
-        gamma: Vector6::from(pfaff::paper::GAMMA_DIAG),
-        sigma: 0.1,
-        u_max: 24.0,
-        floors: [0.01, 0.01],
-        dt: 0.02,
-    };
+    let st = pfaff::paper::closed_form_settings(pfaff::paper::SIGMA, 0.02);
     let mut g = c.benchmark_group("control_step_wmr");
     g.bench_function("ad_generic", |b| {
         b.iter(|| {

@@ -17,7 +17,7 @@ use pfaff::control::{
 };
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
 use pfaff::robots::trailers::NTrailerParams;
-use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};
+use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
 use pfaff::scenario::Scenario;
 use pfaff::sim::{ControllerKind, simulate};
@@ -132,16 +132,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cfg,
         th_hat,
     )?;
-    let settings = StepSettings {
-        beta1: 6.0,
-        beta2: 9.0,
-        alpha: 3.0,
-        gamma: Vector6::from(pfaff::paper::GAMMA_DIAG),
-        sigma: 0.1,
-        u_max: 24.0,
-        floors: [0.01, 0.01],
-        dt: 0.02,
-    };
+    let settings = pfaff::paper::closed_form_settings(pfaff::paper::SIGMA, 0.02);
     let reference = Lissajous::TEXT;
     let mut th_cf = th_hat;
     let (step_ad, step_cf, step_ratio) = paired(

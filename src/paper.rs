@@ -75,3 +75,19 @@ pub fn config_from_spec(
 pub fn paper_literal(sigma: f64) -> Result<ControllerConfig<2, 6>, ControlError> {
     controller_config(sigma, AdaptationError::Paper, false)
 }
+
+/// The spec S-6 settings for the hand-written closed-form control step (benchmarks only):
+/// the same gains, `Γ`, `u_max` and floors as [`controller_config`], leakage `sigma`, period `dt`.
+pub fn closed_form_settings(sigma: f64, dt: f64) -> pfaff_robots::wmr::closed_form::StepSettings {
+    let c = crate::scenario::ControllerSpec::default();
+    pfaff_robots::wmr::closed_form::StepSettings {
+        beta1: c.beta1,
+        beta2: c.beta2,
+        alpha: c.alpha,
+        gamma: nalgebra::Vector6::from(c.gamma),
+        sigma,
+        u_max: c.u_max,
+        floors: c.theta_floors,
+        dt,
+    }
+}

@@ -23,6 +23,12 @@ fn settings(sigma: f64) -> StepSettings {
 }
 
 #[test]
+fn benchmark_settings_are_the_spec_gains() {
+    // The bench and the report time the closed form with these; they must be spec S-6's.
+    assert_eq!(pfaff::paper::closed_form_settings(0.1, 0.02), settings(0.1));
+}
+
+#[test]
 fn closed_form_step_matches_reference() {
     let p = WmrParams::PAPER;
     let cf = ClosedForm {
