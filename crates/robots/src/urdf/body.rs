@@ -37,7 +37,7 @@ pub(crate) fn aggregate(
             LinkMass::Body(props) => {
                 // Links of a body are fixed to its reference link, hence in the base's tree.
                 let in_base = tree.pose(l).unwrap_or_else(Pose::identity);
-                parts.push(props.expressed_in(&frame_from_base.compose(&in_base)));
+                parts.push(props.expressed_in(&(frame_from_base * in_base)));
             }
         }
     }

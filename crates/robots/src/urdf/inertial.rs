@@ -4,7 +4,7 @@
 use nalgebra::Matrix3;
 
 use super::UrdfError;
-use super::spatial::{MassProps, Pose};
+use super::spatial::{MassProps, pose_from_xyz_rpy};
 
 /// What a link contributes to the mass of the body it belongs to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,7 +94,7 @@ pub(crate) fn link_mass(
             link.name
         ));
     }
-    let origin = Pose::from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
+    let origin = pose_from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
     let in_inertial_frame = MassProps {
         mass,
         com: nalgebra::Vector3::zeros(),

@@ -49,15 +49,15 @@
 //!   forward axis; the offset is reported in [`UrdfDiagnostics::com_lateral_offset`].
 
 mod body;
-mod error;
-mod inertial;
+pub(crate) mod error;
+pub(crate) mod inertial;
 mod loader;
 mod options;
-mod spatial;
-mod tree;
+pub(crate) mod spatial;
+pub(crate) mod tree;
 mod wheels;
 mod wmr;
-mod xml_scan;
+pub(crate) mod xml_scan;
 
 use std::path::Path;
 

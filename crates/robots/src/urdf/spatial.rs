@@ -1,66 +1,28 @@
 //! Rigid-body helpers for the spec S-4 aggregation: URDF rotations, poses, and mass properties
 //! (rotated inertia tensors `R I Rᵀ`, parallel-axis theorem).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-/// The URDF rotation of an `rpy` triple: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes x, y, z).
+/// The URDF rotation of an `rpy` triple: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes x, y, z),
+/// i.e. nalgebra's [`Rotation3::from_euler_angles`]`(roll, pitch, yaw)`.
 pub(crate) fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
-    let (sr, cr) = rpy[0].sin_cos();
-    let (sp, cp) = rpy[1].sin_cos();
-    let (sy, cy) = rpy[2].sin_cos();
-    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr);
-    let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
-    let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
-    rz * ry * rx
+    Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner()
 }
 
-/// A frame `B` seen from a frame `A`: `p_A = rotation · p_B + translation`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Pose {
-    /// Columns: `B`'s axes in `A`.
-    pub(crate) rotation: Matrix3<f64>,
-    /// `B`'s origin in `A`.
-    pub(crate) translation: Vector3<f64>,
+/// A frame `B` seen from a frame `A` (`p_A = R p_B + t`): nalgebra's rigid transform.
+pub(crate) type Pose = Isometry3<f64>;
+
+/// A URDF `<origin xyz rpy>` as the pose `parent ← child`.
+pub(crate) fn pose_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
+    Isometry3::from_parts(
+        Translation3::from(Vector3::from(xyz)),
+        UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    )
 }
 
-impl Pose {
-    /// The identity pose.
-    pub(crate) fn identity() -> Self {
-        Self {
-            rotation: Matrix3::identity(),
-            translation: Vector3::zeros(),
-        }
-    }
-
-    /// A URDF `<origin xyz rpy>`.
-    pub(crate) fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
-        Self {
-            rotation: rpy_matrix(rpy),
-            translation: Vector3::from(xyz),
-        }
-    }
-
-    /// `self ∘ inner`: with `self` = `A ← B` and `inner` = `B ← C`, the pose `A ← C`.
-    pub(crate) fn compose(&self, inner: &Self) -> Self {
-        Self {
-            rotation: self.rotation * inner.rotation,
-            translation: self.translation + self.rotation * inner.translation,
-        }
-    }
-
-    /// `B ← A` from `A ← B`.
-    pub(crate) fn inverse(&self) -> Self {
-        let rt = self.rotation.transpose();
-        Self {
-            rotation: rt,
-            translation: -(rt * self.translation),
-        }
-    }
-
-    /// A point given in `B`, expressed in `A`.
-    pub(crate) fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        self.rotation * p + self.translation
-    }
+/// The rotation matrix of a pose (columns: `B`'s axes in `A`).
+pub(crate) fn rotation_matrix(pose: &Pose) -> Matrix3<f64> {
+    pose.rotation.to_rotation_matrix().into_inner()
 }
 
 /// `R I Rᵀ`: an inertia tensor given in frame `B`, expressed in frame `A` (`R` = `A ← B`).
@@ -104,8 +66,8 @@ impl MassProps {
     pub(crate) fn expressed_in(&self, pose: &Pose) -> Self {
         Self {
             mass: self.mass,
-            com: pose.transform_point(&self.com),
-            inertia: rotate_inertia(&pose.rotation, &self.inertia),
+            com: pose.transform_point(&Point3::from(self.com)).coords,
+            inertia: rotate_inertia(&rotation_matrix(pose), &self.inertia),
         }
     }
 
@@ -161,13 +123,13 @@ mod tests {
     #[test]
     fn pose_compose_and_inverse() {
         // B is 1 m along A's x and yawed 90°; C is 2 m along B's x. C's origin in A: (1, 2, 0).
-        let ab = Pose::from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, FRAC_PI_2]);
-        let bc = Pose::from_xyz_rpy([2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
-        let ac = ab.compose(&bc);
-        assert!((ac.translation - Vector3::new(1.0, 2.0, 0.0)).norm() < 1e-12);
-        let back = ac.inverse().compose(&ac);
-        assert!(close(&back.rotation, &Matrix3::identity()));
-        assert!(back.translation.norm() < 1e-12);
+        let ab = pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, FRAC_PI_2]);
+        let bc = pose_from_xyz_rpy([2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        let ac = ab * bc;
+        assert!((ac.translation.vector - Vector3::new(1.0, 2.0, 0.0)).norm() < 1e-12);
+        let back = ac.inverse() * ac;
+        assert!(close(&rotation_matrix(&back), &Matrix3::identity()));
+        assert!(back.translation.vector.norm() < 1e-12);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::collections::{HashMap, VecDeque};
 use urdf_rs::{Joint, JointType, Robot};
 
 use super::UrdfError;
-use super::spatial::Pose;
+use super::spatial::{Pose, pose_from_xyz_rpy};
 
 /// Links and joints by index, with parent/child relations and poses in the base frame.
 #[derive(Debug)]
@@ -39,7 +39,7 @@ fn check_origin(owner: &str, origin: &urdf_rs::Pose) -> Result<(), UrdfError> {
 
 /// The joint's `<origin>` as a pose `parent ← child`.
 pub(crate) fn joint_pose(joint: &Joint) -> Pose {
-    Pose::from_xyz_rpy(joint.origin.xyz.0, joint.origin.rpy.0)
+    pose_from_xyz_rpy(joint.origin.xyz.0, joint.origin.rpy.0)
 }
 
 /// The URDF spelling of a joint type.
@@ -145,14 +145,14 @@ impl<'a> Tree<'a> {
             let Some(here) = in_root[l] else { continue };
             for &j in &children[l] {
                 let c = child_link(j);
-                in_root[c] = Some(here.compose(&joint_pose(&robot.joints[j])));
+                in_root[c] = Some(here * joint_pose(&robot.joints[j]));
                 queue.push_back(c);
             }
         }
         let base_from_root = in_root[base].unwrap_or_else(Pose::identity).inverse();
         let pose = in_root
             .iter()
-            .map(|p| p.map(|p| base_from_root.compose(&p)))
+            .map(|p| p.map(|p| base_from_root * p))
             .collect();
         Ok(Self {
             robot,
@@ -163,6 +163,11 @@ impl<'a> Tree<'a> {
             base,
             pose,
         })
+    }
+
+    /// The joints having link `l` as parent, in file order.
+    pub(crate) fn child_joints(&self, l: usize) -> &[usize] {
+        &self.children[l]
     }
 
     /// A joint's index by name.

@@ -206,13 +206,13 @@ pub(crate) fn analyse(
             mass,
         });
     }
-    let vertical = pose.rotation.transpose() * Vector3::z();
+    let vertical = super::spatial::rotation_matrix(&pose).transpose() * Vector3::z();
     let inertia = &body.props.inertia;
     Ok(Wheel {
         joint: j,
         link: link_index,
-        origin: pose.translation,
-        axis: pose.rotation * axis_child,
+        origin: pose.translation.vector,
+        axis: super::spatial::rotation_matrix(&pose) * axis_child,
         radius,
         i_w: axis_child.dot(&(inertia * axis_child)),
         i_m: vertical.dot(&(inertia * vertical)),
