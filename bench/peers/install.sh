@@ -24,7 +24,7 @@ fi
 stamp="$venv/.requirements.sha256"
 want="$(sha256sum "$req" | cut -d' ' -f1)"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] \
-    && "$venv/bin/python" -c 'import casadi, sympy, numpy' >/dev/null 2>&1; then
+    && "$venv/bin/python" -c 'import casadi, sympy, numpy, pinocchio' >/dev/null 2>&1; then
     echo "install.sh: requirements already installed in $venv"
 else
     "$venv/bin/python" -m pip install --disable-pip-version-check -q --upgrade pip
@@ -33,9 +33,9 @@ else
 fi
 
 "$venv/bin/python" - <<'PY'
-import casadi, sympy, numpy, sys
+import casadi, sympy, numpy, pinocchio, sys
 print(f"install.sh: python {sys.version.split()[0]}, casadi {casadi.__version__}, "
-      f"sympy {sympy.__version__}, numpy {numpy.__version__}")
+      f"sympy {sympy.__version__}, numpy {numpy.__version__}, pin {pinocchio.__version__}")
 PY
 
 if ! command -v cc >/dev/null 2>&1; then

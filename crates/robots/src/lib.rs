@@ -8,9 +8,11 @@
 //!   constraints, and its decoupling matrix's singular set (beyond the paper);
 //! * [`trailers`]: a tractor with `N` on-axle trailers, `q ∈ ℝ^(N+3)`, `N + 1` constraints,
 //!   aliases for `N = 1…10` (beyond the paper);
-//! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file.
+//! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file;
+//! * [`multibody`]: rigid-body trees from URDF (CRBA, RNEA, kinematics, energies, CoM).
 
 pub mod car;
+pub mod multibody;
 pub mod trailers;
 pub mod urdf;
 pub mod wmr;

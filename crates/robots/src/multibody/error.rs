@@ -1,0 +1,110 @@
+//! The multibody loader's error type.
+
+use crate::urdf::UrdfError;
+
+/// Why a URDF file could not be turned into a [`super::MultibodyModel`], or a model into a
+/// [`super::Multibody`] of a given size.
+///
+/// Every variant names the joint or link at fault. The checks shared with the WMR loader
+/// (parse errors, duplicate names, missing links, loops, two parents, masses, inertia tensors)
+/// are reported as the wrapped [`UrdfError`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MultibodyError {
+    /// A check shared with the URDF WMR loader failed (parse error, missing link, kinematic
+    /// loop, link with two parents, negative mass, inertia not positive definite, ...).
+    #[error(transparent)]
+    Urdf(#[from] UrdfError),
+    /// A joint type the tree algorithms do not model (`floating`, `planar`, `spherical`).
+    #[error(
+        "joint '{joint}' is {kind}: only fixed, revolute, continuous and prismatic joints are supported"
+    )]
+    UnsupportedJoint {
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: &'static str,
+    },
+    /// A movable joint has no `<axis>` element (urdf-rs would silently use `1 0 0`).
+    #[error("movable joint '{joint}' has no <axis> element")]
+    MissingAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// A movable joint's axis is the zero vector or not finite.
+    #[error("joint '{joint}' has a zero or non-finite axis")]
+    DegenerateAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// The base link chosen in the options has a parent joint: the tree cannot be rooted there.
+    #[error("base link '{link}' is the child of joint '{joint}'; the base must be a root link")]
+    BaseNotRoot {
+        /// The base link.
+        link: String,
+        /// Its parent joint.
+        joint: String,
+    },
+    /// Some links are not connected to the base (the file holds several trees).
+    #[error("links {links:?} are not connected to the base link")]
+    Disconnected {
+        /// The links outside the base's tree.
+        links: Vec<String>,
+    },
+    /// A joint named in `locked_joints` does not exist.
+    #[error("locked joint '{joint}' does not exist")]
+    UnknownLockedJoint {
+        /// The name given.
+        joint: String,
+    },
+    /// A joint named in `locked_joints` is fixed (nothing to lock).
+    #[error("locked joint '{joint}' is fixed, not movable")]
+    LockedJointNotMovable {
+        /// The joint.
+        joint: String,
+    },
+    /// A locked joint's value is not finite.
+    #[error("locked joint '{joint}' has a non-finite value")]
+    NonFiniteLockedValue {
+        /// The joint.
+        joint: String,
+    },
+    /// A `<mimic joint="...">` names a joint that is not in the file.
+    #[error("joint '{joint}' mimics '{leader}', which does not exist")]
+    MimicLeaderNotFound {
+        /// The follower joint.
+        joint: String,
+        /// The leader named.
+        leader: String,
+    },
+    /// A mimic leader is itself a mimic follower, or is not a movable joint.
+    #[error("joint '{joint}' mimics '{leader}', which is not an independent movable joint")]
+    InvalidMimicLeader {
+        /// The follower joint.
+        joint: String,
+        /// The leader named.
+        leader: String,
+    },
+    /// A mimic multiplier or offset is not finite.
+    #[error("joint '{joint}': mimic multiplier or offset is not finite")]
+    NonFiniteMimic {
+        /// The follower joint.
+        joint: String,
+    },
+    /// More bodies than the fixed per-call buffers hold.
+    #[error("{count} bodies, at most {max} are supported")]
+    TooManyBodies {
+        /// Bodies the model would need.
+        count: usize,
+        /// [`super::MAX_BODIES`].
+        max: usize,
+    },
+    /// `with_dof::<NV>()` called with `NV` different from the model's number of coordinates.
+    #[error("the model has {nv} coordinates, {requested} were requested")]
+    DofMismatch {
+        /// The model's `nv()`.
+        nv: usize,
+        /// The `NV` asked for.
+        requested: usize,
+    },
+}

@@ -1,0 +1,128 @@
+//! Forward kinematics: every body's pose in the root (world) frame (Featherstone §4.1),
+//! generic over the scalar and allocation-free.
+
+use arrayvec::ArrayVec;
+use nalgebra::{Matrix3, SVector, Vector3};
+use pfaff_model::Scalar;
+
+use super::model::{Body, JointCoord, JointKind, MultibodyModel};
+use super::spatial::{Motion, lift_v, lift3};
+use super::{MAX_BODIES, Multibody};
+
+/// A body's pose in the world frame: `p_world = rot · p_body + pos`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BodyPose<T: Scalar> {
+    pub(crate) rot: Matrix3<T>,
+    pub(crate) pos: Vector3<T>,
+}
+
+/// Per-body poses, on the stack.
+pub(crate) type Poses<T> = ArrayVec<BodyPose<T>, MAX_BODIES>;
+
+/// The body's joint value from `q`.
+pub(crate) fn joint_value<T: Scalar, const NV: usize>(body: &Body, q: &SVector<T, NV>) -> T {
+    match body.coord {
+        JointCoord::None => T::zero(),
+        JointCoord::Free(k) => q[k],
+        JointCoord::Mimic {
+            leader,
+            multiplier,
+            offset,
+        } => q[leader] * multiplier + offset,
+        JointCoord::Locked(v) => T::from(v),
+    }
+}
+
+/// The body's joint rate from `q̇` (or `q̈`): `q̇_f = multiplier · q̇_leader` for a mimic follower.
+pub(crate) fn joint_rate<T: Scalar, const NV: usize>(body: &Body, q_dot: &SVector<T, NV>) -> T {
+    match body.coord.rate_column() {
+        Some((k, w)) => q_dot[k] * w,
+        None => T::zero(),
+    }
+}
+
+/// Rodrigues' formula `R = E + sin q [a]× + (1 − cos q) [a]×²` for a unit axis `a`.
+fn axis_rotation<T: Scalar>(axis: &Vector3<f64>, angle: T) -> Matrix3<T> {
+    let k = axis.cross_matrix();
+    let (s, c) = angle.sin_cos();
+    lift3::<T>(&Matrix3::identity()) + lift3::<T>(&k) * s + lift3::<T>(&(k * k)) * (T::one() - c)
+}
+
+/// Every body's world pose at `q` (parents before children).
+pub(crate) fn body_poses<T: Scalar, const NV: usize>(
+    model: &MultibodyModel,
+    q: &SVector<T, NV>,
+) -> Poses<T> {
+    let mut poses = Poses::new();
+    for body in &model.bodies {
+        let q_j = joint_value(body, q);
+        let place_rot = lift3::<T>(&body.placement_rot);
+        let place_pos = lift_v::<T>(&body.placement.translation.vector);
+        // Joint frame in the parent body, then the joint motion.
+        let (rot, pos) = match body.kind {
+            JointKind::Rigid => (place_rot, place_pos),
+            JointKind::Revolute(a) => (place_rot * axis_rotation(&a, q_j), place_pos),
+            JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
+        };
+        let world = match body.parent {
+            Some(p) => {
+                let parent: &BodyPose<T> = &poses[p];
+                BodyPose {
+                    rot: parent.rot * rot,
+                    pos: parent.pos + parent.rot * pos,
+                }
+            }
+            None => BodyPose { rot, pos },
+        };
+        poses.push(world);
+    }
+    poses
+}
+
+/// The joint's motion subspace `S` in world coordinates (Featherstone §3.5, ground
+/// coordinates): a revolute axis `u = R a` through the body origin `p` gives `(u, p × u)`, a
+/// prismatic one `(0, u)`.
+pub(crate) fn motion_subspace<T: Scalar>(body: &Body, pose: &BodyPose<T>) -> Motion<T> {
+    match body.kind {
+        JointKind::Rigid => Motion::zero(),
+        JointKind::Revolute(a) => {
+            let u = pose.rot * lift_v::<T>(&a);
+            Motion {
+                w: u,
+                v: pose.pos.cross(&u),
+            }
+        }
+        JointKind::Prismatic(a) => Motion {
+            w: Vector3::zeros(),
+            v: pose.rot * lift_v::<T>(&a),
+        },
+    }
+}
+
+impl<const NV: usize> Multibody<'_, NV> {
+    /// The origin of link `link`'s frame (index as in [`MultibodyModel::link_names`]) in the
+    /// root frame (world frame for a planar root), by forward kinematics
+    /// `ᵂp = ᵂR_b · ᵇp_link + ᵂp_b`. An index out of range gives NaN.
+    pub fn link_position<T: Scalar>(&self, q: &SVector<T, NV>, link: usize) -> Vector3<T> {
+        let Some(l) = self.model.links.get(link) else {
+            return Vector3::repeat(T::from(f64::NAN));
+        };
+        let poses = body_poses(self.model, q);
+        let b = &poses[l.body];
+        b.pos + b.rot * lift_v::<T>(&l.pose.translation.vector)
+    }
+
+    /// Every link's frame origin in the root frame, by name (allocates; for reports).
+    pub fn frame_origins(&self, q: &SVector<f64, NV>) -> Vec<(String, [f64; 3])> {
+        let poses = body_poses(self.model, q);
+        self.model
+            .links
+            .iter()
+            .map(|l| {
+                let b = &poses[l.body];
+                let p = b.pos + b.rot * l.pose.translation.vector;
+                (l.name.clone(), [p.x, p.y, p.z])
+            })
+            .collect()
+    }
+}

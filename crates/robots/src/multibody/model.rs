@@ -1,0 +1,167 @@
+//! The model that never changes (Pinocchio's `Model`): bodies, joints, placements, parents,
+//! spatial inertias. Per-call buffers live on the stack inside each algorithm.
+
+use nalgebra::{Isometry3, Matrix3, Vector3};
+
+use super::{MultibodyError, RootJoint};
+
+/// A joint's motion between its placement frame and the child body frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum JointKind {
+    /// No motion (the root body of a fixed root).
+    Rigid,
+    /// Rotation by the angle `q` about the unit `axis` (child frame); motion subspace
+    /// `S = (axis, 0)` (Featherstone, Table 4.1).
+    Revolute(Vector3<f64>),
+    /// Translation by `q` along the unit `axis`; `S = (0, axis)`.
+    Prismatic(Vector3<f64>),
+}
+
+/// Where a body's joint value comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum JointCoord {
+    /// No joint value (rigid root).
+    None,
+    /// Coordinate `index` of `q`.
+    Free(usize),
+    /// A mimic follower: `q_f = multiplier · q[leader] + offset`, `q̇_f = multiplier · q̇[leader]`.
+    Mimic {
+        /// The leader's coordinate.
+        leader: usize,
+        /// `multiplier`.
+        multiplier: f64,
+        /// `offset`.
+        offset: f64,
+    },
+    /// A locked joint, held at this value.
+    Locked(f64),
+}
+
+impl JointCoord {
+    /// `(coordinate, weight)` for the body's joint rate `q̇_body = weight · q̇[coordinate]`.
+    pub(crate) fn rate_column(&self) -> Option<(usize, f64)> {
+        match *self {
+            Self::Free(k) => Some((k, 1.0)),
+            Self::Mimic {
+                leader, multiplier, ..
+            } => Some((leader, multiplier)),
+            Self::None | Self::Locked(_) => None,
+        }
+    }
+}
+
+/// One rigid body: a movable joint's child link and every link fixed to it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Body {
+    /// The parent body, `None` for the first body.
+    pub(crate) parent: Option<usize>,
+    /// The joint's placement: the joint frame in the parent body frame (URDF `<origin>`).
+    pub(crate) placement: Isometry3<f64>,
+    /// `placement` as a rotation matrix (for the scalar-generic products).
+    pub(crate) placement_rot: Matrix3<f64>,
+    /// The joint's motion.
+    pub(crate) kind: JointKind,
+    /// Where the joint value comes from.
+    pub(crate) coord: JointCoord,
+    /// The URDF joint's name (`root_*` for the planar root's parts, the root link's name for a
+    /// rigid root).
+    pub(crate) joint_name: String,
+    /// Mass `m`, kg.
+    pub(crate) mass: f64,
+    /// Centre of mass `c` in the body frame, m.
+    pub(crate) com: Vector3<f64>,
+    /// Rotational inertia about the centre of mass, body frame, kg m².
+    pub(crate) inertia: Matrix3<f64>,
+}
+
+/// One URDF link: the body it belongs to and its frame in that body's frame.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Link {
+    /// The URDF name.
+    pub(crate) name: String,
+    /// The body index.
+    pub(crate) body: usize,
+    /// The link frame in the body frame.
+    pub(crate) pose: Isometry3<f64>,
+}
+
+/// A tree of rigid bodies read from URDF (see the [module docs](super)): joint types, axes and
+/// placements, parents, spatial inertias; fixed joints merged, mimic and locked joints
+/// resolved. Never changes after loading; the algorithms run on [`super::Multibody`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultibodyModel {
+    /// Bodies, every parent before its children (depth-first from the root).
+    pub(crate) bodies: Vec<Body>,
+    /// Every URDF link, in file order.
+    pub(crate) links: Vec<Link>,
+    /// Coordinate names, in `q` order.
+    pub(crate) coordinates: Vec<String>,
+    /// The root joint used.
+    pub(crate) root: RootJoint,
+    /// Warnings found while loading (e.g. tensors breaking the triangle inequality).
+    pub(crate) warnings: Vec<String>,
+}
+
+impl MultibodyModel {
+    /// The number of coordinates `nv` (= the length of `q` and `q̇`).
+    pub fn nv(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Coordinate names in `q` order: a planar root's `root_x`, `root_y`, `root_yaw` first,
+    /// then the movable joints (neither locked nor mimic followers) depth-first from the root,
+    /// children in file order.
+    pub fn coordinate_names(&self) -> &[String] {
+        &self.coordinates
+    }
+
+    /// The index in `q` of a coordinate, by name.
+    pub fn coordinate_index(&self, name: &str) -> Option<usize> {
+        self.coordinates.iter().position(|c| c == name)
+    }
+
+    /// Every URDF link's name, in file order (the index used by
+    /// [`super::Multibody::link_position`]).
+    pub fn link_names(&self) -> Vec<&str> {
+        self.links.iter().map(|l| l.name.as_str()).collect()
+    }
+
+    /// A link's index in [`Self::link_names`], by name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// The number of rigid bodies (movable joints' bodies, mimic followers and locked joints
+    /// included, plus the root body; a planar root adds two massless bodies).
+    pub fn body_count(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The mass of all links, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+
+    /// The root joint the model was built with.
+    pub fn root(&self) -> &RootJoint {
+        &self.root
+    }
+
+    /// Warnings found while loading (accepted but suspicious inputs).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The model as a [`super::Multibody`] with `NV` coordinates (the const-generic handle the
+    /// algorithms run on); [`MultibodyError::DofMismatch`] unless `NV == self.nv()`.
+    pub fn with_dof<const NV: usize>(&self) -> Result<super::Multibody<'_, NV>, MultibodyError> {
+        if NV == self.nv() {
+            Ok(super::Multibody { model: self })
+        } else {
+            Err(MultibodyError::DofMismatch {
+                nv: self.nv(),
+                requested: NV,
+            })
+        }
+    }
+}
