@@ -18,6 +18,9 @@ pub enum Error {
     /// A URDF file could not be turned into robot parameters.
     #[error(transparent)]
     Urdf(#[from] pfaff_robots::urdf::UrdfError),
+    /// A URDF file could not be turned into a rigid-body tree.
+    #[error(transparent)]
+    Multibody(#[from] pfaff_robots::multibody::MultibodyError),
     /// A figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),

@@ -21,6 +21,7 @@ macro_rules! out {
     }};
 }
 
+pub mod dynamics_cmd;
 pub mod eval_cmd;
 pub mod paper_cmd;
 pub mod parse;
@@ -43,6 +44,9 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The joint-space dynamics of a URDF tree on a fixed root at (q, q̇): M, G, C q̇, frame
+    /// origins, total mass and centre of mass.
+    Dynamics(dynamics_cmd::DynamicsArgs),
     /// Print the model, Lie-derivative and control quantities at one state as JSON
     /// (keys and conventions of the spec's wmr_reference.json).
     Eval(eval_cmd::EvalArgs),
@@ -60,6 +64,7 @@ pub enum Command {
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), crate::Error> {
     match cli.command {
+        Command::Dynamics(args) => dynamics_cmd::run(&args),
         Command::Eval(args) => eval_cmd::run(&args),
         Command::Paper(args) => paper_cmd::run(&args),
         Command::Simulate(args) => sim_cmd::run(&args),
