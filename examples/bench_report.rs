@@ -16,6 +16,9 @@ use pfaff::control::{
     lie_derivatives_mechanical, lie_derivatives_unchecked,
 };
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
+use pfaff::robots::mobile_manipulator::{
+    BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
+};
 use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
@@ -191,6 +194,60 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     trailer_row!(trailers, NTrailer9, 12, 14, pairs.min(7), ms);
     trailer_row!(trailers, NTrailer10, 13, 15, pairs.min(7), ms);
 
+    // The mobile manipulator (TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, N = 7, K = 6):
+    // L_f h + L_f^2 h + D by the mechanical engine, and the full control step.
+    let mm = MobileManipulator4::from_urdf_str(
+        pfaff::mm::TURTLEBOT3_MANIPULATION_URDF,
+        &MobileManipulatorOptions::default(),
+    )?;
+    let mm_out = BaseAndJoints::default();
+    let mq = SVector::<f64, 7>::from_column_slice(&[0.5, -0.3, 0.4, 0.2, -0.4, 0.3, 0.5]);
+    let mv = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
+    let mx: SVector<f64, 13> = join_state(&mq, &mv);
+    let ones = SVector::<f64, 6>::from_element(1.0);
+    let mm_lie = ns_per_call(
+        || {
+            black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+                &mm,
+                black_box(&ones),
+                &mm_out,
+                black_box(&mq),
+                black_box(&mv),
+            ));
+        },
+        pairs,
+        ms,
+    );
+    let mm_scenario = pfaff::mm::MmScenario::default();
+    let mm_cfg = pfaff::mm::mm_controller_config::<6>(&mm_scenario, ControllerKind::RobustAfl)?;
+    let mut mm_ctl = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
+        &mm,
+        &mm_out,
+        InputGainRegressor {
+            robot: &mm,
+            output: &mm_out,
+        },
+        mm_cfg,
+        ones,
+    )?;
+    let [o, a, w] = mm_scenario.arm_reference(4)?;
+    let mm_ref = pfaff::mm::MmReferenceTrajectory::<6> {
+        base: Lissajous {
+            xg: 0.0,
+            yg: 0.0,
+            r: 1.0,
+            wr: 0.1,
+        },
+        arm: (0..4).map(|i| [o[i], a[i], w[i]]).collect(),
+    };
+    let mm_step = ns_per_call(
+        || {
+            black_box(&mm_ctl.step(black_box(3.0), black_box(&mx), &mm_ref, 0.01));
+        },
+        pairs,
+        ms,
+    );
+
     println!("pfaff benchmark report (medians of {pairs} interleaved batches; ratios per pair)");
     println!(
         "{:<46} {:>12} {:>12} {:>8}",
@@ -230,6 +287,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "",
         ""
     );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8}",
+        "L_f h + L_f^2 h + D, mobile manipulator [ns]", mm_lie, "<= 10000", ""
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8}",
+        "control step, mobile manipulator [ns]", mm_step, "<= 20000", ""
+    );
     println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
     for (n, ns) in &trailers {
         println!(
@@ -239,7 +304,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
         );
     } else {
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");

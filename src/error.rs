@@ -18,6 +18,9 @@ pub enum Error {
     /// A URDF file could not be turned into robot parameters.
     #[error(transparent)]
     Urdf(#[from] pfaff_robots::urdf::UrdfError),
+    /// A mobile manipulator could not be built from its URDF.
+    #[error(transparent)]
+    MobileManipulator(#[from] pfaff_robots::mobile_manipulator::MobileManipulatorError),
     /// A URDF file could not be turned into a rigid-body tree.
     #[error(transparent)]
     Multibody(#[from] pfaff_robots::multibody::MultibodyError),

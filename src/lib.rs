@@ -16,6 +16,7 @@ pub mod cli;
 mod error;
 pub mod eval;
 pub mod json;
+pub mod mm;
 pub mod paper;
 pub mod plot;
 pub mod progress;

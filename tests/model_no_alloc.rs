@@ -175,3 +175,50 @@ fn regressors_do_not_allocate() {
         "WmrRegressor"
     );
 }
+
+#[test]
+fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
+    use nalgebra::SVector;
+    use pfaff::control::lie_derivatives_mechanical;
+    use pfaff::robots::mobile_manipulator::{
+        BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
+    };
+    let mm = MobileManipulator4::from_urdf_str(
+        pfaff::mm::TURTLEBOT3_MANIPULATION_URDF,
+        &MobileManipulatorOptions::default(),
+    )
+    .unwrap();
+    let out = BaseAndJoints::default();
+    let q = SVector::<f64, 7>::from_column_slice(&[0.5, -0.3, 0.4, 0.2, -0.4, 0.3, 0.5]);
+    let v = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
+    let ones = SVector::<f64, 6>::from_element(1.0);
+    assert_eq!(
+        allocations(|| black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+            &mm, &ones, &out, &q, &v
+        ))),
+        0
+    );
+    let s = pfaff::mm::MmScenario::default();
+    let cfg =
+        pfaff::mm::mm_controller_config::<6>(&s, pfaff::sim::ControllerKind::RobustAfl).unwrap();
+    let mut ctl = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
+        &mm,
+        &out,
+        InputGainRegressor {
+            robot: &mm,
+            output: &out,
+        },
+        cfg,
+        ones,
+    )
+    .unwrap();
+    let x: SVector<f64, 13> = pfaff::model::join_state(&q, &v);
+    let reference = pfaff::control::StraightLine::<6> {
+        start: SVector::zeros(),
+        velocity: SVector::from_element(0.1),
+    };
+    assert_eq!(
+        allocations(|| black_box(ctl.step(1.0, &x, &reference, 0.01).is_ok())),
+        0
+    );
+}

@@ -14,6 +14,9 @@ use crate::eval::{EvalReport, control_report, model_report};
 pub enum RobotName {
     /// The paper's differential-drive WMR (eq. 52).
     PaperWmr,
+    /// A differential-drive base carrying an arm (`--urdf`, default the embedded TurtleBot3
+    /// Waffle Pi + OpenMANIPULATOR-X); state `x0,y0,phi,q1..qn,v,omega,dq1..dqn`.
+    MobileManipulator,
 }
 
 /// The reference of eq. (51).
@@ -41,7 +44,8 @@ pub struct EvalArgs {
     /// The robot.
     #[arg(long, value_enum, default_value = "paper-wmr")]
     pub robot: RobotName,
-    /// The state x0,y0,phi,v,omega (m, m, rad, m/s, rad/s).
+    /// The state x0,y0,phi,v,omega (m, m, rad, m/s, rad/s); for the mobile manipulator
+    /// x0,y0,phi,q1..qn,v,omega,dq1..dqn.
     #[arg(long, allow_hyphen_values = true)]
     pub state: String,
     /// θ̂ (6 entries, P6); default θ̂(0) of spec S-6.
@@ -56,16 +60,26 @@ pub struct EvalArgs {
     /// Take the robot's geometry and inertia from a URDF file (motor constants k1, k2 of the paper).
     #[arg(long)]
     pub urdf: Option<std::path::PathBuf>,
+    /// Look-ahead distance L of the mobile manipulator's base point, m.
+    #[arg(long, allow_hyphen_values = true)]
+    pub look_ahead: Option<f64>,
 }
 
 /// Runs `pfaff eval`.
 pub fn run(args: &EvalArgs) -> Result<(), Error> {
+    if let RobotName::MobileManipulator = args.robot {
+        return crate::cli::mm_cmd::eval(args);
+    }
+    if args.look_ahead.is_some() {
+        return Err(Error::InvalidArgument {
+            what: "--look-ahead".into(),
+            reason: "only for --robot mobile-manipulator (the paper's WMR has L = 0.1 m)".into(),
+        });
+    }
     let x = Vector5::from_vec(parse_vector("--state", &args.state, 5)?);
     let wmr = match &args.urdf {
         Some(path) => crate::urdf_robot(path)?,
-        None => match args.robot {
-            RobotName::PaperWmr => Wmr::paper(),
-        },
+        None => Wmr::paper(),
     };
     let theta_hat = match &args.theta_hat {
         Some(t) => Vector6::from_vec(parse_vector("--theta-hat", t, 6)?),

@@ -23,6 +23,7 @@ macro_rules! out {
 
 pub mod dynamics_cmd;
 pub mod eval_cmd;
+pub mod mm_cmd;
 pub mod paper_cmd;
 pub mod parse;
 pub mod sim_cmd;

@@ -11,9 +11,11 @@ use crate::sim::{ControllerKind, Integrator, simulate, write_run};
 /// Options shared by `simulate` and `sweep` that modify a scenario.
 #[derive(Debug, Args)]
 pub struct ScenarioArgs {
-    /// A built-in scenario (paper-text, paper-figure) or a TOML file.
-    #[arg(long, default_value = "paper-text")]
-    pub scenario: String,
+    /// A built-in scenario (paper-text, paper-figure; mobile-manipulator with
+    /// `--robot mobile-manipulator`) or a TOML file [default: paper-text, or
+    /// mobile-manipulator for that robot].
+    #[arg(long)]
+    pub scenario: Option<String>,
     /// The controller.
     #[arg(long, value_enum, default_value = "robust-afl")]
     pub controller: ControllerKind,
@@ -55,7 +57,7 @@ pub enum IntegratorArg {
 impl ScenarioArgs {
     /// The scenario with the command-line overrides applied (and validated).
     pub fn scenario(&self) -> Result<Scenario, Error> {
-        let mut s = Scenario::load(&self.scenario)?;
+        let mut s = Scenario::load(self.scenario.as_deref().unwrap_or("paper-text"))?;
         if let Some(e) = self.error {
             s.controller.error = e;
         }
@@ -88,9 +90,22 @@ impl ScenarioArgs {
     }
 }
 
+/// Robots `pfaff simulate` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimRobot {
+    /// The paper's differential-drive WMR (eq. 52, or `--urdf`).
+    PaperWmr,
+    /// A differential-drive base carrying an arm, from a URDF (default: the embedded
+    /// TurtleBot3 Waffle Pi + OpenMANIPULATOR-X).
+    MobileManipulator,
+}
+
 /// Arguments of `pfaff simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
+    /// The robot.
+    #[arg(long, value_enum, default_value = "paper-wmr")]
+    pub robot: SimRobot,
     /// Scenario and overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
@@ -101,6 +116,9 @@ pub struct SimulateArgs {
 
 /// Runs `pfaff simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), Error> {
+    if args.robot == SimRobot::MobileManipulator {
+        return crate::cli::mm_cmd::simulate(args);
+    }
     let s = args.scenario.scenario()?;
     let kind = args.scenario.controller;
     let result = simulate(&s, kind)?;

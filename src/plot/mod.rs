@@ -4,7 +4,8 @@
 //! * [`plot_paths`]: the x–y plane, the reference and each run's output `y = y_r + e` (the
 //!   paper's Fig. 2), at an equal aspect ratio;
 //! * [`plot_errors`]: the tracking errors `e₁(t)` and `e₂(t)` in two stacked panels (Fig. 3);
-//! * [`plot_theta_hat`]: the estimates `θ̂ᵢ(t)/θᵢ` in six panels (1 = the true value).
+//! * [`plot_theta_hat`]: the estimates `θ̂ᵢ(t)/θᵢ` in six panels (1 = the true value);
+//! * [`plot_panels`]: any stacked panels of line series (the mobile manipulator's figures).
 //!
 //! Text is drawn with an embedded DejaVu Sans, registered once as plotters' `"sans-serif"`,
 //! so no system fonts are needed. Rows that are not finite (a diverged run) are skipped and the
@@ -20,6 +21,7 @@ mod errors;
 mod font;
 mod header;
 mod legend;
+mod lines;
 mod mesh;
 mod numfmt;
 mod paths;
@@ -31,6 +33,7 @@ mod theta;
 
 pub use error::PlotError;
 pub use errors::plot_errors;
+pub use lines::{Panel, Series, plot_panels};
 pub use paths::plot_paths;
 pub use theta::plot_theta_hat;
 

@@ -7,7 +7,7 @@ use pfaff_model::{Actuator, ParameterizedModel, PfaffianSystem, Scalar, linalg};
 use crate::reduced_matrices;
 
 /// The reduced dynamics (eqs. 5–8) of a [`PfaffianSystem`] with an [`Actuator`], with the
-/// effectiveness of each input channel unknown: `v̇ = −M₂⁻¹ C₂ v + diag(θ) M₂⁻¹ B₂ u`,
+/// effectiveness of each input channel unknown: `v̇ = −M₂⁻¹ (C₂ v + G₂) + diag(θ) M₂⁻¹ B₂ u`,
 /// `θ ∈ ℝᴷ` (true value `[1; K]`: e.g. an unknown battery voltage or motor constant).
 ///
 /// Affine in `θ`, so [`crate::AdRegressor`] gives an exact `W = J S diag(M₂⁻¹ B₂ u)` and the
@@ -49,10 +49,8 @@ where
         v: &SVector<T, K>,
     ) -> SVector<T, K> {
         let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
-        match linalg::solve(&rm.m2, &(rm.c2 * v)) {
-            Some(a) => -a,
-            None => SVector::from_element(T::from(f64::NAN)),
-        }
+        rm.drift_acceleration(v)
+            .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)))
     }
 
     fn input_acceleration<T: Scalar>(

@@ -26,7 +26,8 @@ where
     (s, sd.map(|d| d.eps))
 }
 
-/// The reduced matrices `M₂`, `C₂`, `B₂`, `B̄₁` of eq. (7) at `(q, v)`, with `Ṡ` by AD.
+/// The reduced matrices `M₂`, `C₂`, `B₂`, `B̄₁` and the reduced known forces `G₂ = Sᵀ G` of
+/// eq. (7) at `(q, v)`, with `Ṡ` by AD.
 #[inline(always)]
 pub fn reduced_matrices<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
     sys: &Sys,
@@ -45,11 +46,13 @@ where
     let m = sys.inertia_matrix(q);
     let c = sys.coriolis_matrix(q, &q_dot);
     let b = sys.input_matrix(q);
-    reduce(&m, &c, &b, &s, &s_dot, actuator)
+    let g = sys.generalized_forces(q, &q_dot);
+    reduce(&m, &c, &b, &s, &s_dot, &g, actuator)
 }
 
 /// A mechanical system reduced to the companion form (8):
-/// `f(x) = [S v; −M₂⁻¹ C₂ v]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]`.
+/// `f(x) = [S v; −M₂⁻¹ (C₂ v + G₂)]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]` (`G₂ = Sᵀ G`, zero
+/// in the paper's form).
 ///
 /// `NX = N + K` is checked at compile time. A singular `M₂` yields non-finite values, which
 /// the engine reports as [`crate::ControlError::NonFinite`].
@@ -104,10 +107,9 @@ where
         let (q, v) = split_state::<T, N, K, NX>(x);
         let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, &q, &v);
         let q_dot = self.system.null_space_basis(&q) * v;
-        let v_dot = match linalg::solve(&rm.m2, &(rm.c2 * v)) {
-            Some(a) => -a,
-            None => SVector::from_element(T::from(f64::NAN)),
-        };
+        let v_dot = rm
+            .drift_acceleration(&v)
+            .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)));
         join_state(&q_dot, &v_dot)
     }
 

@@ -5,7 +5,8 @@ use nalgebra::{SMatrix, SVector};
 use crate::{ControlAffine, Scalar, join_state, split_state};
 
 /// Reduced dynamics with the unknown parameters `θ` (`P` of them) made explicit:
-/// `q̇ = S(q) v`, `v̇ = a(q, v; θ) + G(q; θ) u_a`, where `a = −M₂⁻¹ C₂ v` and `G = M₂⁻¹ B₂`
+/// `q̇ = S(q) v`, `v̇ = a(q, v; θ) + G(q; θ) u_a`, where `a = −M₂⁻¹ (C₂ v + G₂)` (`G₂ = Sᵀ G` the reduced known forces, zero in the paper's form) and
+/// `G = M₂⁻¹ B₂` (the input acceleration; not the generalized forces `G(q, q̇)` of eq. 1)
 /// (eq. 8 with `f(x, θ)`, `g(x, θ)`).
 ///
 /// The controller evaluates `L_f²ĥ` and `D̂` (eq. 15) through this at `θ̂`; the AD regressor
@@ -14,7 +15,7 @@ use crate::{ControlAffine, Scalar, join_state, split_state};
 pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
     /// `S(q)` (eq. 4).
     fn kinematics<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
-    /// Drift acceleration `a(q, v; θ) = −M₂⁻¹ C₂ v` (eq. 8).
+    /// Drift acceleration `a(q, v; θ) = −M₂⁻¹ (C₂ v + G₂)` (eq. 8; `G₂ = 0` in the paper).
     fn drift_acceleration<T: Scalar>(
         &self,
         theta: &SVector<T, P>,

@@ -1,5 +1,9 @@
-//! The mechanical system of eqs. (1)–(4): `M(q) q̈ + C(q, q̇) q̇ + d(t) = B(q) τ − Aᵀ(q) λ`,
+//! The mechanical system of eqs. (1)–(4): `M(q) q̈ + C(q, q̇) q̇ + G(q, q̇) + d(t) = B(q) τ − Aᵀ(q) λ`,
 //! `A(q) q̇ = 0`, `A S = 0`, `q̇ = S(q) v`.
+//!
+//! The paper's eq. (1) is this form with `G = 0`; the known generalized forces `G` (gravity,
+//! springs, known viscous friction) default to zero, so a robot that does not override
+//! [`PfaffianSystem::generalized_forces`] is exactly the paper's system.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -38,6 +42,22 @@ pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
     /// A robot author who only has `A(q)` can return [`crate::orthonormal_null_space`] of it
     /// (f64 only); a closed form is needed for AD.
     fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
+
+    /// Known generalized forces `G(q, q̇)` of eq. (1) extended, `N`-vector, on the left-hand
+    /// side: `M q̈ + C q̇ + G + d = B τ − Aᵀ λ`. Gravity `∂V/∂q`, springs, known viscous
+    /// friction. The paper's form is `G = 0`, the default.
+    ///
+    /// The reduction carries it as `G₂ = Sᵀ G` (eqs. 5, 7), and the drift of eq. (8) becomes
+    /// `−M₂⁻¹ (C₂ v + G₂)`.
+    #[inline(always)]
+    fn generalized_forces<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        q_dot: &SVector<T, N>,
+    ) -> SVector<T, N> {
+        let _ = (q, q_dot);
+        SVector::zeros()
+    }
 }
 
 /// The disturbance `d(t)` of eq. (1): unmodeled dynamics and friction, as generalized forces.

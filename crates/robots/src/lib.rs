@@ -8,10 +8,13 @@
 //!   constraints, and its decoupling matrix's singular set (beyond the paper);
 //! * [`trailers`]: a tractor with `N` on-axle trailers, `q ∈ ℝ^(N+3)`, `N + 1` constraints,
 //!   aliases for `N = 1…10` (beyond the paper);
+//! * [`mobile_manipulator`]: a differential-drive base carrying an arm, from any URDF, with
+//!   gravity (beyond the paper);
 //! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file;
 //! * [`multibody`]: rigid-body trees from URDF (CRBA, RNEA, kinematics, energies, CoM).
 
 pub mod car;
+pub mod mobile_manipulator;
 pub mod multibody;
 pub mod trailers;
 pub mod urdf;

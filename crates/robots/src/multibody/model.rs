@@ -152,6 +152,43 @@ impl MultibodyModel {
         &self.warnings
     }
 
+    /// Replaces the body of the revolute joint `joint` by its average over one turn about the
+    /// joint axis (centre of mass moved onto the axis, the inertia about the joint origin
+    /// averaged: `(aᵀ I a) a aᵀ + ½ (tr I − aᵀ I a)(E − a aᵀ)`), so the joint angle no longer
+    /// enters `M`. Returns the largest change of an inertia entry (kg m²) or of `m c` (kg m);
+    /// 0 for a joint that is not revolute or not in the model.
+    pub(crate) fn make_axisymmetric(&mut self, joint: &str) -> f64 {
+        let Some(b) = self.bodies.iter_mut().find(|b| b.joint_name == joint) else {
+            return 0.0;
+        };
+        let JointKind::Revolute(axis) = b.kind else {
+            return 0.0;
+        };
+        let Some(a) = axis.try_normalize(1e-12) else {
+            return 0.0;
+        };
+        let (m, c) = (b.mass, b.com);
+        let steiner =
+            |c: &Vector3<f64>| (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+        let about_origin = b.inertia + steiner(&c);
+        let p = a * a.transpose();
+        let aia = a.dot(&(about_origin * a));
+        let averaged = p * aia + (Matrix3::identity() - p) * (0.5 * (about_origin.trace() - aia));
+        let com = a * a.dot(&c);
+        let inertia = averaged - steiner(&com);
+        let change = (inertia - b.inertia).amax().max(((com - c) * m).amax());
+        b.com = com;
+        b.inertia = inertia;
+        change
+    }
+
+    /// [`Self::with_dof`] without the size check, for a caller that checked `NV == nv()` once
+    /// (the mobile manipulator, at construction).
+    pub(crate) fn with_dof_unchecked<const NV: usize>(&self) -> super::Multibody<'_, NV> {
+        debug_assert_eq!(NV, self.nv(), "size checked by the caller at construction");
+        super::Multibody { model: self }
+    }
+
     /// The model as a [`super::Multibody`] with `NV` coordinates (the const-generic handle the
     /// algorithms run on); [`MultibodyError::DofMismatch`] unless `NV == self.nv()`.
     pub fn with_dof<const NV: usize>(&self) -> Result<super::Multibody<'_, NV>, MultibodyError> {

@@ -1,0 +1,74 @@
+//! The mobile manipulator from the command line and the library: the embedded TurtleBot3
+//! Waffle Pi + OpenMANIPULATOR-X URDF, the runtime arm size mapped onto the const-generic
+//! model, `pfaff eval --robot mobile-manipulator`, and the closed-loop run of
+//! `pfaff simulate --robot mobile-manipulator` (see `docs/mobile-manipulator.md`).
+
+mod eval;
+mod plant;
+mod run;
+mod scenario;
+mod write;
+
+use std::path::Path;
+
+pub use eval::{MmEvalReport, mm_eval_report};
+pub use plant::MmPlantModel;
+pub use run::{
+    DIVERGENCE_LIMIT, MmReferenceTrajectory, MmRun, MmSummary, STEADY_FROM, mm_controller_config,
+    simulate_mm,
+};
+pub use scenario::{BUILT_IN, MmController, MmNoise, MmPlant, MmReference, MmScenario};
+pub use write::write_mm_run;
+
+use crate::Error;
+use pfaff_robots::mobile_manipulator::{MobileManipulatorOptions, arm_joint_names};
+
+/// The TurtleBot3 Waffle Pi + OpenMANIPULATOR-X (ROBOTIS, Apache-2.0, xacro-expanded; see
+/// `data/urdf/README.md`), the default robot of the mobile-manipulator commands.
+pub const TURTLEBOT3_MANIPULATION_URDF: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/data/urdf/turtlebot3_manipulation.urdf"
+));
+
+/// The URDF text at `path`, or the embedded TurtleBot3 manipulator.
+pub fn urdf_text(path: Option<&Path>) -> Result<String, Error> {
+    match path {
+        None => Ok(TURTLEBOT3_MANIPULATION_URDF.to_owned()),
+        Some(p) => std::fs::read_to_string(p).map_err(|e| Error::Io {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        }),
+    }
+}
+
+/// The number of arm joints the file gives with these options.
+pub fn arm_size(xml: &str, opts: &MobileManipulatorOptions) -> Result<usize, Error> {
+    Ok(arm_joint_names(xml, opts)?.len())
+}
+
+/// The largest arm the command line maps onto a model type.
+pub const MAX_ARM_JOINTS: usize = 6;
+
+/// Calls `$f::<N, K, NF, NX>($args…)` for an arm of `$n` joints (`N = 3 + n`, `K = 2 + n`,
+/// `NF = N + 2`, `NX = N + K`), or returns an error above [`MAX_ARM_JOINTS`].
+#[macro_export]
+macro_rules! with_arm_size {
+    ($n:expr, $f:ident ( $($args:expr),* $(,)? )) => {
+        match $n {
+            0 => $f::<3, 2, 5, 5>($($args),*),
+            1 => $f::<4, 3, 6, 7>($($args),*),
+            2 => $f::<5, 4, 7, 9>($($args),*),
+            3 => $f::<6, 5, 8, 11>($($args),*),
+            4 => $f::<7, 6, 9, 13>($($args),*),
+            5 => $f::<8, 7, 10, 15>($($args),*),
+            6 => $f::<9, 8, 11, 17>($($args),*),
+            n => Err($crate::Error::InvalidArgument {
+                what: "arm joints".into(),
+                reason: format!(
+                    "{n} arm joints; the command line handles up to {} (lock some with arm_joints)",
+                    $crate::mm::MAX_ARM_JOINTS
+                ),
+            }),
+        }
+    };
+}
