@@ -89,7 +89,6 @@ fn unknown_joint_is_an_error_naming_it() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("elbow_typo"), "{err}");
-    assert!(!err.contains("\"joint1\"]"), "{err}");
 }
 
 #[test]

@@ -175,3 +175,49 @@ fn regressors_do_not_allocate() {
         "WmrRegressor"
     );
 }
+
+#[test]
+fn multibody_algorithms_do_not_allocate() {
+    use pfaff::model::num_dual::{Dual, Dual64};
+    use pfaff::robots::multibody::{MultibodyModel, MultibodyOptions};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/urdf/turtlebot3_manipulation.urdf"
+    );
+    let model =
+        MultibodyModel::from_urdf_file(path.as_ref(), &MultibodyOptions::default()).unwrap();
+    let mb = model.with_dof::<7>().unwrap();
+    let q = nalgebra::SVector::<f64, 7>::from_fn(|i, _| 0.2 * i as f64 - 0.5);
+    let v = nalgebra::SVector::<f64, 7>::from_fn(|i, _| 0.4 - 0.1 * i as f64);
+    let qd = q.map(|x| Dual64::new(x, 1.0));
+    let qdd = q.map(|x| Dual::new(Dual64::new(x, 1.0), Dual64::new(1.0, 0.0)));
+    assert_eq!(allocations(|| mb.mass_matrix(black_box(&q))), 0, "M f64");
+    assert_eq!(
+        allocations(|| mb.mass_matrix(black_box(&qd))),
+        0,
+        "M Dual64"
+    );
+    assert_eq!(
+        allocations(|| mb.mass_matrix(black_box(&qdd))),
+        0,
+        "M Dual<Dual64>"
+    );
+    assert_eq!(
+        allocations(|| mb.inverse_dynamics(black_box(&q), &v, &v, true)),
+        0,
+        "RNEA"
+    );
+    assert_eq!(
+        allocations(|| mb.coriolis(black_box(&qd), &qd)),
+        0,
+        "C q̇ Dual64"
+    );
+    assert_eq!(allocations(|| mb.kinetic_energy(black_box(&q), &v)), 0, "T");
+    assert_eq!(allocations(|| mb.potential_energy(black_box(&qd))), 0, "V");
+    assert_eq!(allocations(|| mb.center_of_mass(black_box(&q))), 0, "CoM");
+    assert_eq!(
+        allocations(|| mb.link_position(black_box(&q), 5)),
+        0,
+        "link"
+    );
+}

@@ -48,16 +48,21 @@ impl<const NV: usize> Multibody<'_, NV> {
                 composite[p] = composite[p].add(&ci);
             }
         }
+        let subspace: ArrayVec<_, MAX_BODIES> = bodies
+            .iter()
+            .zip(&poses)
+            .map(|(b, p)| motion_subspace(b, p))
+            .collect();
         let mut m = SMatrix::<T, NV, NV>::zeros();
         for i in 0..bodies.len() {
             let Some((ki, wi)) = bodies[i].coord.rate_column() else {
                 continue;
             };
-            let f = composite[i].apply(&motion_subspace(&bodies[i], &poses[i]));
+            let f = composite[i].apply(&subspace[i]);
             let mut j = Some(i);
             while let Some(jj) = j {
                 if let Some((kj, wj)) = bodies[jj].coord.rate_column() {
-                    let v = motion_subspace(&bodies[jj], &poses[jj]).dot(&f) * (wi * wj);
+                    let v = subspace[jj].dot(&f) * (wi * wj);
                     m[(ki, kj)] += v;
                     if jj != i {
                         m[(kj, ki)] += v;
