@@ -1,8 +1,9 @@
 """Shared pieces of the WMR control-step peers (CasADi, SymPy).
 
-Constants and conventions are those of the spec, paper-reconstruction.md S-4..S-6,
-and of wmr_reference.json (S-8). Nothing here is tool-specific: each peer builds
-the control step in its own tool, then uses `Validator` and `emit` from here.
+Constants and conventions are those of the spec, docs/model.md S-4..S-6 (its
+sections 5-8), and of tests/data/wmr_reference.json (S-8, section 10). Nothing here
+is tool-specific: each peer builds the control step in its own tool, then uses
+`Validator` and `emit` from here.
 
 Control step (inputs x = [x0, y0, phi, v, omega], t, theta_hat (P6), sigma):
 
@@ -56,16 +57,13 @@ RTOL = 1e-10
 
 
 def reference_path(cli_path: str | None = None) -> Path:
-    """Locate wmr_reference.json: --reference, $WMR_REFERENCE, then known places."""
+    """Locate wmr_reference.json: --reference, $WMR_REFERENCE, else the repo's tests/data/ copy."""
     cands = []
     if cli_path:
         cands.append(Path(cli_path))
     if os.environ.get("WMR_REFERENCE"):
         cands.append(Path(os.environ["WMR_REFERENCE"]))
-    cands += [REPO_ROOT / "tests" / "data" / "wmr_reference.json",
-              REPO_ROOT / "data" / "wmr_reference.json",
-              REPO_ROOT.parent / "shared" / "spec" / "wmr_reference.json",
-              Path("/work/shared/spec/wmr_reference.json")]
+    cands.append(REPO_ROOT / "tests" / "data" / "wmr_reference.json")
     for c in cands:
         if c.is_file():
             return c
