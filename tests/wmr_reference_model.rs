@@ -1,5 +1,6 @@
 //! Every model and Lie-derivative quantity of `pfaff eval` against the spec's symbolic
-//! reference values (../shared/spec/wmr_reference.json) at its three states, to 1e-12.
+//! reference values (`tests/data/wmr_reference.json`, spec S-8 in `docs/model.md`; provenance in
+//! `tests/data/README.md`) at its three states, to 1e-12.
 
 mod common;
 

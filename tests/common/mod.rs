@@ -3,7 +3,9 @@
 
 use serde_json::Value;
 
-/// The spec's `wmr_reference.json` (a verbatim copy of ../shared/spec/wmr_reference.json).
+/// `tests/data/wmr_reference.json`: the symbolic reference values of spec S-8
+/// (`docs/model.md` §10), copied verbatim into the repository; provenance in
+/// `tests/data/README.md`.
 pub(crate) fn reference() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/wmr_reference.json");
     serde_json::from_str(&std::fs::read_to_string(path).expect("reference file")).expect("json")

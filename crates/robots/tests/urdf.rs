@@ -1,8 +1,8 @@
 //! The URDF loader (spec S-4 geometry) against the paper's robot (eq. 52), the two real
 //! TurtleBot3 descriptions, and small malformed files.
 //!
-//! Reference values come from the spec (eq. 52) or from hand computations on the files'
-//! numbers written out below, never from the code under test.
+//! Reference values come from the spec (eq. 52, `docs/model.md`) or from hand computations on
+//! the files' numbers written out below, never from the code under test.
 
 use std::path::{Path, PathBuf};
 
@@ -17,20 +17,17 @@ fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The real TurtleBot3 files: `$PFAFF_URDF_DIR`, then `data/urdf/` in the repo, then
-/// `../shared/data/urdf/` beside the repo, then `/work/shared/data/urdf/`. Missing is a failure.
+/// A real TurtleBot3 file from the repository's own fixtures, `data/urdf/` (see its
+/// README for the source and licence), found from this crate's manifest directory. A missing
+/// file fails the test.
 fn real_urdf(file: &str) -> PathBuf {
-    let mut dirs: Vec<PathBuf> = std::env::var_os("PFAFF_URDF_DIR")
-        .map(PathBuf::from)
-        .into_iter()
-        .collect();
-    dirs.push(repo_root().join("data/urdf"));
-    dirs.push(repo_root().join("../shared/data/urdf"));
-    dirs.push(PathBuf::from("/work/shared/data/urdf"));
-    dirs.iter()
-        .map(|d| d.join(file))
-        .find(|p| p.is_file())
-        .unwrap_or_else(|| panic!("{file} not found in {dirs:?}"))
+    let path = repo_root().join("data/urdf").join(file);
+    assert!(
+        path.is_file(),
+        "fixture {} is missing from the repository",
+        path.display()
+    );
+    path
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
