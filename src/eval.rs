@@ -1,6 +1,6 @@
 //! `pfaff eval`: the cross-check interface. One JSON object with the model, Lie-derivative and
 //! control quantities of the paper's WMR at one state, keys and conventions exactly as in the
-//! spec's `wmr_reference.json` (matrices as arrays of rows).
+//! spec's reference file `tests/data/wmr_reference.json` (spec S-8; matrices as arrays of rows).
 
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff_control::{ControlError, Reduced, lie_derivatives, reduced_matrices};

@@ -6,6 +6,10 @@
 //! ([`control`]) of Shojaei, Tarakameh & Mohammad Shahri (ISME2010), and robots ([`robots`]).
 //!
 //! This facade re-exports the three crates and holds the command-line tool's building blocks.
+//!
+//! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
+//! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
+//! section there).
 
 pub use pfaff_control as control;
 pub use pfaff_model as model;

@@ -1,7 +1,7 @@
 //! Simulation scenarios as TOML (spec S-6), two built in: `paper-text` and `paper-figure`.
 //!
 //! Every table rejects unknown keys with a message naming them; absent keys take the spec's
-//! values. A scenario file need only say what differs, e.g.
+//! values (spec S-6, `docs/model.md` §8). A scenario file need only say what differs, e.g.
 //!
 //! ```toml
 //! name = "slow"
@@ -264,7 +264,8 @@ impl Default for Scenario {
             dt: 0.02,
             substeps: 1,
             integrator: Integrator::Euler,
-            // −π/6 as the spec's reference file writes it (−0.5235987755982988, i.e. π rounded, then /6).
+            // −π/6 as tests/data/wmr_reference.json writes it: −0.5235987755982988 (π rounded,
+            // then /6), one ulp from the correctly rounded −FRAC_PI_6 (docs/model.md §8).
             initial_state: [2.5, 6.0, -std::f64::consts::PI / 6.0, 0.0, 0.0],
             look_ahead: 0.1,
             robot: WmrParams::PAPER,

@@ -44,7 +44,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Print the model, Lie-derivative and control quantities at one state as JSON
-    /// (keys and conventions of the spec's wmr_reference.json).
+    /// (keys and conventions of the spec's reference file, tests/data/wmr_reference.json).
     Eval(eval_cmd::EvalArgs),
     /// The paper's experiment: both set-ups × both controllers, CSV/JSON per run, Fig. 2, Fig. 3
     /// and θ̂(t) as PNG and SVG, and a comparison table.

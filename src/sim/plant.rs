@@ -19,16 +19,16 @@ pub trait Plant<const NX: usize, const NU: usize> {
 /// speeds `ω = X v`. It satisfies the paper's bound `|F_i| ≤ 0.9 |ω_i| + 0.75`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Friction {
-    /// Viscous coefficient `c_v`, N m s / rad (spec: 0.9).
+    /// Viscous coefficient `c_v`, N m s / rad (spec S-6: 0.9).
     pub viscous: f64,
-    /// Coulomb level `c_c`, N m (spec: 0.75).
+    /// Coulomb level `c_c`, N m (spec S-6: 0.75).
     pub coulomb: f64,
-    /// Smoothing speed `ε_s`, rad/s (spec: 0.1; Euler at dt = 0.02 needs `ε_s > 0.035`).
+    /// Smoothing speed `ε_s`, rad/s (spec S-6: 0.1; Euler at dt = 0.02 needs `ε_s > 0.035`).
     pub smoothing: f64,
 }
 
 impl Friction {
-    /// The spec's law: `0.9 ω + 0.75 tanh(ω / 0.1)`.
+    /// The spec's law (S-6): `0.9 ω + 0.75 tanh(ω / 0.1)`.
     pub const SPEC: Self = Self {
         viscous: 0.9,
         coulomb: 0.75,

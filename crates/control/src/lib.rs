@@ -13,6 +13,10 @@
 //!   of eq. (23) ([`TrackingGains`]), KYP matrices (eq. 24);
 //! * [`AdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19), [`check_regressor`],
 //!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected).
+//!
+//! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
+//! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
+//! section there).
 
 mod adapt;
 mod bound;

@@ -16,6 +16,10 @@
 //!
 //! The reduction formulas (5)/(7) are in [`reduction`]; `pfaff-control` supplies `Ṡ` by AD and
 //! builds `f(x)`, `g(x)` (eq. 8), the Lie derivatives and the decoupling matrix.
+//!
+//! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
+//! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
+//! section there).
 
 mod actuator;
 mod christoffel;

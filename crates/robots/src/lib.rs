@@ -9,6 +9,10 @@
 //! * [`trailers`]: a tractor with `N` on-axle trailers, `q ∈ ℝ^(N+3)`, `N + 1` constraints,
 //!   aliases for `N = 1…10` (beyond the paper);
 //! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file.
+//!
+//! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
+//! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
+//! section there).
 
 pub mod car;
 pub mod trailers;
