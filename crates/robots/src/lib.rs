@@ -12,6 +12,10 @@
 //!   gravity (beyond the paper);
 //! * [`urdf`]: a URDF loader that reads the spec S-4 WMR geometry and inertias from a file;
 //! * [`multibody`]: rigid-body trees from URDF (CRBA, RNEA, kinematics, energies, CoM).
+//!
+//! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
+//! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
+//! section there).
 
 pub mod car;
 pub mod mobile_manipulator;
