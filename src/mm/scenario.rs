@@ -50,7 +50,8 @@ pub struct MmController {
     pub base_gains: [f64; 3],
     /// Arm channels' `β₁, β₂, α` (default 20, 100, 10: a stiffer joint loop, light links).
     pub arm_gains: [f64; 3],
-    /// Adaptation gain `Γ = γ I` (default 2).
+    /// Adaptation gain `Γ = γ I` (default 0.05: the arm's regressor entries are accelerations
+    /// of light links, ~10–100 rad/s² per N m, so larger `γ` adapts faster than the loop settles).
     pub gamma: f64,
     /// σ-modification of `robust-afl` (default 0.1; `afl` uses 0).
     pub sigma: f64,
@@ -71,7 +72,7 @@ impl Default for MmController {
         Self {
             base_gains: [6.0, 9.0, 3.0],
             arm_gains: [20.0, 100.0, 10.0],
-            gamma: 2.0,
+            gamma: 0.05,
             sigma: 0.1,
             theta_hat0: 1.0,
             theta_bounds: [0.2, 5.0],
@@ -89,9 +90,9 @@ impl Default for MmController {
 pub struct MmPlant {
     /// True per-channel input gains `θ` (default 0.8: drives 20 % weaker than modelled).
     pub input_gain: f64,
-    /// Wheel `c_v`, N m s/rad (default 0.005).
+    /// Wheel `c_v`, N m s/rad (default 0.001).
     pub wheel_viscous: f64,
-    /// Wheel `c_c`, N m (default 0.005).
+    /// Wheel `c_c`, N m (default 0.001).
     pub wheel_coulomb: f64,
     /// Arm joint `c_v`, N m s/rad (default 0.002).
     pub joint_viscous: f64,
@@ -105,8 +106,8 @@ impl Default for MmPlant {
     fn default() -> Self {
         Self {
             input_gain: 0.8,
-            wheel_viscous: 0.005,
-            wheel_coulomb: 0.005,
+            wheel_viscous: 0.001,
+            wheel_coulomb: 0.001,
             joint_viscous: 0.002,
             joint_coulomb: 0.001,
             smoothing: 0.1,

@@ -34,7 +34,7 @@ pub struct Panel {
     pub y_label: String,
     /// The series.
     pub series: Vec<Series>,
-    /// Same scale on both axes (paths in a plane).
+    /// The same range on both axes (paths in a plane).
     pub equal_aspect: bool,
 }
 
