@@ -220,7 +220,10 @@ fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
     assert_eq!(
         allocations(|| black_box(ctl.step(1.0, &x, &reference, 0.01).is_ok())),
         0
+    );
+}
 
+#[test]
 fn multibody_algorithms_do_not_allocate() {
     use pfaff::model::num_dual::{Dual, Dual64};
     use pfaff::robots::multibody::{MultibodyModel, MultibodyOptions};

@@ -341,6 +341,7 @@ impl MmScenario {
     pub fn arm_reference(&self, n: usize) -> Result<[Vec<f64>; 3], ScenarioError> {
         const OFFSET: [f64; 4] = [0.0, -0.3, 0.3, 0.6];
         const AMPLITUDE: [f64; 4] = [0.5, 0.3, 0.3, 0.3];
+        const FREQUENCY: [f64; 4] = [0.3, 0.4, 0.5, 0.6];
         let r = &self.reference;
         Ok([
             per_joint("reference.arm_offset", &r.arm_offset, n, |i| {
@@ -350,7 +351,7 @@ impl MmScenario {
                 AMPLITUDE.get(i).copied().unwrap_or(0.2)
             })?,
             per_joint("reference.arm_frequency", &r.arm_frequency, n, |i| {
-                0.3 + 0.1 * i as f64
+                FREQUENCY.get(i).copied().unwrap_or(0.3 + 0.1 * i as f64)
             })?,
         ])
     }
@@ -358,5 +359,63 @@ impl MmScenario {
     /// The initial arm angles for `n` arm joints.
     pub fn initial_arm(&self, n: usize) -> Result<Vec<f64>, ScenarioError> {
         per_joint("initial_arm", &self.initial_arm, n, |_| 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_file_is_the_built_in_scenario() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/data/scenarios/mobile-manipulator.toml"
+        );
+        let mut from_file = MmScenario::load(path).unwrap();
+        let mut built_in = MmScenario::load("mobile-manipulator").unwrap();
+        // The file writes the four-joint arm's defaults out; the built-in leaves them to the
+        // robot's size.
+        assert_eq!(
+            built_in.arm_reference(4).unwrap(),
+            from_file.arm_reference(4).unwrap()
+        );
+        assert_eq!(
+            built_in.initial_arm(4).unwrap(),
+            from_file.initial_arm(4).unwrap()
+        );
+        for s in [&mut from_file, &mut built_in] {
+            s.reference.arm_offset = None;
+            s.reference.arm_amplitude = None;
+            s.reference.arm_frequency = None;
+            s.initial_arm = None;
+        }
+        assert_eq!(from_file, built_in);
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_named() {
+        let e = toml::from_str::<MmScenario>("[plant]\nfriction = 1.0\n").unwrap_err();
+        assert!(e.to_string().contains("friction"), "{e}");
+        let s: MmScenario = toml::from_str("[controller]\ngamma = -1.0\n").unwrap();
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("controller.gamma")
+        );
+        let s: MmScenario = toml::from_str("initial_arm = [0.1]\n").unwrap();
+        assert!(
+            s.initial_arm(4)
+                .unwrap_err()
+                .to_string()
+                .contains("initial_arm")
+        );
+        let s: MmScenario = toml::from_str("[controller]\ntheta_bounds = [2.0, 1.0]\n").unwrap();
+        assert!(s.validate().is_err());
+        assert!(matches!(
+            MmScenario::load("no-such-scenario"),
+            Err(ScenarioError::Unknown { .. })
+        ));
     }
 }
