@@ -81,10 +81,6 @@ pub fn reduced_generalized_forces<T: Scalar, const N: usize, const K: usize>(
 /// Eq. (7): `M₂ = Sᵀ M S`, `C₂ = Sᵀ(M Ṡ + C S) + B̄₁ K_v`, `B₂ = B̄₁ K_u`, `G₂ = Sᵀ G`, given
 /// `M, C, B, S, Ṡ, G` at one state and the actuator of eq. (6). `G = 0` is the paper's form.
 #[inline(always)]
-#[expect(
-    clippy::too_many_arguments,
-    reason = "the symbols of eq. (7), one argument each"
-)]
 pub fn reduce<T: Scalar, A: Actuator<K>, const N: usize, const K: usize>(
     m: &SMatrix<T, N, N>,
     c: &SMatrix<T, N, N>,
