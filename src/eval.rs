@@ -3,6 +3,7 @@
 //! spec's `wmr_reference.json` (matrices as arrays of rows).
 
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
+use pfaff_control::Lissajous;
 use pfaff_control::{ControlError, Reduced, lie_derivatives, reduced_matrices};
 use pfaff_model::{AtTheta, ControlAffine, OnConfiguration};
 use pfaff_robots::wmr::{LookAhead, Wmr, WmrTheta};
@@ -187,4 +188,114 @@ pub struct EvalReport {
     /// Control keys.
     #[serde(flatten)]
     pub control: ControlReport,
+}
+
+/// One value of an [`EvalReport`]: a scalar, a vector or a matrix (rows).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Field<'a> {
+    /// A number (`det_D`, `det_D_hat`).
+    Scalar(f64),
+    /// A vector.
+    Vector(&'a [f64]),
+    /// A matrix as its rows.
+    Matrix(&'a [Vec<f64>]),
+}
+
+impl EvalReport {
+    /// Every key with its value, in the order `pfaff eval` prints them (the keys of
+    /// `wmr_reference.json`), for callers that want typed values rather than JSON (the Python
+    /// module).
+    pub fn fields(&self) -> Vec<(&'static str, Field<'_>)> {
+        use Field::{Matrix as M, Scalar as S, Vector as V};
+        let (m, c) = (&self.model, &self.control);
+        vec![
+            ("M2", M(&m.M2)),
+            ("C2", M(&m.C2)),
+            ("B2", M(&m.B2)),
+            ("f_x", V(&m.f_x)),
+            ("g_x", M(&m.g_x)),
+            ("h", V(&m.h)),
+            ("Lf_h", V(&m.Lf_h)),
+            ("Lf2_h", V(&m.Lf2_h)),
+            ("D", M(&m.D)),
+            ("det_D", S(m.det_D)),
+            ("Lf2_h_hat", V(&m.Lf2_h_hat)),
+            ("D_hat", M(&m.D_hat)),
+            ("det_D_hat", S(m.det_D_hat)),
+            ("e", V(&c.e)),
+            ("e_dot", V(&c.e_dot)),
+            ("eta", V(&c.eta)),
+            ("eps", V(&c.eps)),
+            ("ua_cmd", V(&c.ua_cmd)),
+            ("ua_sat", V(&c.ua_sat)),
+            ("W_at_ua_sat", M(&c.W_at_ua_sat)),
+            ("W_at_ua_cmd", M(&c.W_at_ua_cmd)),
+            ("theta_hat_dot_sigma0", V(&c.theta_hat_dot_sigma0)),
+            ("theta_hat_dot_sigma", V(&c.theta_hat_dot_sigma)),
+            ("ua_cmd_with_exact_theta", V(&c.ua_cmd_with_exact_theta)),
+            (
+                "ua_cmd_variant_P5_theta6_known",
+                V(&c.ua_cmd_variant_P5_theta6_known),
+            ),
+        ]
+    }
+}
+
+/// Everything `pfaff eval` prints, for the WMR `wmr` at the state `x = [x₀, y₀, φ, v, ω]`, the
+/// estimate `theta_hat` (default `θ̂(0)` of spec S-6), time `t` and the reference `reference`
+/// (eq. 51), with the paper's look-ahead output (eq. 49). The one function behind the CLI and
+/// the Python module.
+pub fn eval_wmr(
+    wmr: &Wmr,
+    x: &Vector5<f64>,
+    theta_hat: Option<&Vector6<f64>>,
+    t: f64,
+    reference: &Lissajous,
+) -> Result<EvalReport, crate::Error> {
+    pfaff_control::check_finite("state", x)?;
+    let theta_hat = theta_hat
+        .copied()
+        .unwrap_or_else(|| crate::paper::theta_hat0(wmr.params()));
+    let output = LookAhead::PAPER;
+    Ok(EvalReport {
+        model: model_report(wmr, &output, x, &theta_hat)?,
+        control: control_report(wmr, &output, x, &theta_hat, t, reference)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_the_json_keys_in_order() {
+        let x = Vector5::new(2.5, 6.0, -0.5, 0.1, 0.0);
+        let r = eval_wmr(&Wmr::paper(), &x, None, 0.0, &Lissajous::TEXT).unwrap();
+        let json = serde_json::to_value(&r).unwrap();
+        let keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let names: Vec<&str> = r.fields().iter().map(|(k, _)| *k).collect();
+        let mut sorted = names.clone();
+        sorted.sort_unstable();
+        let mut json_sorted = keys.clone();
+        json_sorted.sort_unstable();
+        assert_eq!(sorted, json_sorted);
+        for (k, f) in r.fields() {
+            let want = &json[k];
+            match f {
+                Field::Scalar(v) => assert_eq!(want.as_f64().unwrap(), v, "{k}"),
+                Field::Vector(v) => assert_eq!(want, &serde_json::json!(v), "{k}"),
+                Field::Matrix(v) => assert_eq!(want, &serde_json::json!(v), "{k}"),
+            }
+        }
+        let bad = Vector5::new(f64::NAN, 6.0, -0.5, 0.1, 0.0);
+        let msg = eval_wmr(&Wmr::paper(), &bad, None, 0.0, &Lissajous::TEXT)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("state"), "{msg}");
+    }
 }

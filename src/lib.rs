@@ -21,6 +21,7 @@ pub mod plot;
 pub mod progress;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 
 pub use error::Error;
 

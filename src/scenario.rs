@@ -463,3 +463,58 @@ impl Scenario {
         Ok(())
     }
 }
+
+/// Changes to a loaded scenario, as the command line and the Python module give them
+/// (`None`/`false`: keep the scenario's value).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// The adaptation error.
+    pub error: Option<ErrorKind>,
+    /// Turn off the projection floors (spec S-7.1).
+    pub no_projection: bool,
+    /// Turn off measurement noise.
+    pub no_noise: bool,
+    /// Noise seed.
+    pub seed: Option<u64>,
+    /// Controller period, s.
+    pub dt: Option<f64>,
+    /// The integrator.
+    pub integrator: Option<Integrator>,
+    /// End time, s.
+    pub t_end: Option<f64>,
+    /// Robot geometry and inertia from a URDF file.
+    pub urdf: Option<PathBuf>,
+}
+
+impl Overrides {
+    /// Loads `name_or_path` ([`Scenario::load`]), applies the overrides and validates the result.
+    pub fn load(&self, name_or_path: &str) -> Result<Scenario, ScenarioError> {
+        let mut s = Scenario::load(name_or_path)?;
+        if let Some(e) = self.error {
+            s.controller.error = e;
+        }
+        if self.no_projection {
+            s.controller.projection = false;
+        }
+        if self.no_noise {
+            s.noise.enabled = false;
+        }
+        if let Some(seed) = self.seed {
+            s.noise.seed = seed;
+        }
+        if let Some(dt) = self.dt {
+            s.dt = dt;
+        }
+        if let Some(i) = self.integrator {
+            s.integrator = i;
+        }
+        if let Some(t) = self.t_end {
+            s.t_end = t;
+        }
+        if let Some(u) = &self.urdf {
+            s.urdf = Some(u.clone());
+        }
+        s.validate()?;
+        Ok(s)
+    }
+}

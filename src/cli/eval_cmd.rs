@@ -3,11 +3,11 @@
 use clap::{Args, ValueEnum};
 use nalgebra::{Vector5, Vector6};
 use pfaff_control::Lissajous;
-use pfaff_robots::wmr::{LookAhead, Wmr};
+use pfaff_robots::wmr::Wmr;
 
 use crate::Error;
 use crate::cli::parse::parse_vector;
-use crate::eval::{EvalReport, control_report, model_report};
+use crate::eval::eval_wmr;
 
 /// Robots `pfaff eval` knows.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -68,21 +68,16 @@ pub fn run(args: &EvalArgs) -> Result<(), Error> {
         },
     };
     let theta_hat = match &args.theta_hat {
-        Some(t) => Vector6::from_vec(parse_vector("--theta-hat", t, 6)?),
-        None => crate::paper::theta_hat0(wmr.params()),
+        Some(t) => Some(Vector6::from_vec(parse_vector("--theta-hat", t, 6)?)),
+        None => None,
     };
-    let output = LookAhead::PAPER;
-    let report = EvalReport {
-        model: model_report(&wmr, &output, &x, &theta_hat)?,
-        control: control_report(
-            &wmr,
-            &output,
-            &x,
-            &theta_hat,
-            args.t,
-            &args.reference.lissajous(),
-        )?,
-    };
+    let report = eval_wmr(
+        &wmr,
+        &x,
+        theta_hat.as_ref(),
+        args.t,
+        &args.reference.lissajous(),
+    )?;
     let text = serde_json::to_string_pretty(&report).map_err(|e| Error::InvalidArgument {
         what: "report".into(),
         reason: e.to_string(),

@@ -53,6 +53,8 @@ pub enum Command {
     Simulate(sim_cmd::SimulateArgs),
     /// Monte Carlo over noise seeds, in parallel.
     Sweep(sweep_cmd::SweepArgs),
+    /// Merge sweep shards (seed ranges run separately, e.g. a batch array) into one sweep.
+    SweepMerge(sweep_cmd::SweepMergeArgs),
     /// The WMR parameters extracted from a URDF file.
     Urdf(urdf_cmd::UrdfArgs),
 }
@@ -64,6 +66,7 @@ pub fn run(cli: Cli) -> Result<(), crate::Error> {
         Command::Paper(args) => paper_cmd::run(&args),
         Command::Simulate(args) => sim_cmd::run(&args),
         Command::Sweep(args) => sweep_cmd::run(&args),
+        Command::SweepMerge(args) => sweep_cmd::run_merge(&args),
         Command::Urdf(args) => urdf_cmd::run(&args),
     }
 }

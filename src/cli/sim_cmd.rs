@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::Error;
-use crate::scenario::{ErrorKind, Scenario};
+use crate::scenario::{ErrorKind, Overrides, Scenario};
 use crate::sim::{ControllerKind, Integrator, simulate, write_run};
 
 /// Options shared by `simulate` and `sweep` that modify a scenario.
@@ -55,36 +55,20 @@ pub enum IntegratorArg {
 impl ScenarioArgs {
     /// The scenario with the command-line overrides applied (and validated).
     pub fn scenario(&self) -> Result<Scenario, Error> {
-        let mut s = Scenario::load(&self.scenario)?;
-        if let Some(e) = self.error {
-            s.controller.error = e;
-        }
-        if self.no_projection {
-            s.controller.projection = false;
-        }
-        if self.no_noise {
-            s.noise.enabled = false;
-        }
-        if let Some(seed) = self.seed {
-            s.noise.seed = seed;
-        }
-        if let Some(dt) = self.dt {
-            s.dt = dt;
-        }
-        if let Some(i) = self.integrator {
-            s.integrator = match i {
+        let overrides = Overrides {
+            error: self.error,
+            no_projection: self.no_projection,
+            no_noise: self.no_noise,
+            seed: self.seed,
+            dt: self.dt,
+            integrator: self.integrator.map(|i| match i {
                 IntegratorArg::Euler => Integrator::Euler,
                 IntegratorArg::Rk4 => Integrator::Rk4,
-            };
-        }
-        if let Some(t) = self.t_end {
-            s.t_end = t;
-        }
-        if let Some(u) = &self.urdf {
-            s.urdf = Some(u.clone());
-        }
-        s.validate()?;
-        Ok(s)
+            }),
+            t_end: self.t_end,
+            urdf: self.urdf.clone(),
+        };
+        Ok(overrides.load(&self.scenario)?)
     }
 }
 

@@ -12,7 +12,7 @@ mod summary;
 
 pub use integrate::Integrator;
 pub use noise::MeasurementNoise;
-pub use output::{csv_header, write_run, write_trajectory};
+pub use output::{columns, csv_header, write_run, write_trajectory};
 pub use plant::{AffinePlant, Friction, Plant, WheelDisturbance, WmrPlant};
 pub use record::Trajectory;
 pub use run::{

@@ -25,6 +25,18 @@ pub fn csv_header() -> Vec<String> {
     h
 }
 
+/// The trajectory as columns named by [`csv_header`], in its order (the values written to
+/// `trajectory.csv`, for callers that want arrays rather than a file).
+pub fn columns(traj: &Trajectory) -> Vec<(String, Vec<f64>)> {
+    let mut cols: Vec<Vec<f64>> = vec![traj.t.clone()];
+    cols.extend((0..5).map(|j| traj.x.iter().map(|r| r[j]).collect()));
+    cols.extend((0..2).map(|j| traj.yr.iter().map(|r| r[j]).collect()));
+    cols.extend((0..2).map(|j| traj.e.iter().map(|r| r[j]).collect()));
+    cols.extend((0..2).map(|j| traj.ua.iter().map(|r| r[j]).collect()));
+    cols.extend((0..6).map(|j| traj.theta_hat.iter().map(|r| r[j]).collect()));
+    csv_header().into_iter().zip(cols).collect()
+}
+
 /// Writes `trajectory.csv` (full-precision floats, one row per controller step).
 pub fn write_trajectory(path: &Path, traj: &Trajectory) -> Result<(), Error> {
     let mut w = csv::Writer::from_path(path).map_err(|e| io_err(path, e))?;

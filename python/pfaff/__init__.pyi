@@ -1,0 +1,93 @@
+"""Type stubs of the pfaff module (implemented in Rust, ``pfaff._pfaff``).
+
+Errors: ``ValueError`` for bad input (wrong lengths, non-finite numbers, unknown names,
+malformed or out-of-range scenario files, with the Rust error's message),
+``FileNotFoundError`` for a missing scenario or URDF file, ``OSError`` for another I/O failure.
+"""
+
+from os import PathLike
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Path = Union[str, "PathLike[str]"]
+_F64 = npt.NDArray[np.float64]
+
+def eval_wmr(
+    state: Sequence[float],
+    theta_hat: Optional[Sequence[float]] = None,
+    t: Optional[float] = None,
+    reference: str = "text",
+    urdf: Optional[_Path] = None,
+) -> Dict[str, Union[_F64, float]]:
+    """The keys of ``pfaff eval`` at ``state = [x0, y0, phi, v, omega]``.
+
+    ``M2 v' + C2 v = B2 ua`` (eq. 7); ``x' = f_x + g_x ua`` (eq. 8);
+    ``y'' = Lf2_h + D ua`` (eqs. 11-12) and at ``theta_hat``: ``Lf2_h_hat``, ``D_hat`` (eq. 15);
+    ``eta = yr'' + beta1 (yr' - y') + beta2 (yr - y)`` (eq. 20); ``eps = e' + alpha e`` (eq. 22);
+    ``ua_cmd = D_hat^-1 (eta - Lf2_h_hat)`` (eq. 14), ``ua_sat = clip(ua_cmd, +-24)``;
+    ``W`` of ``(Lf2_h - Lf2_h_hat) + (D - D_hat) ua = W (theta - theta_hat)`` (eq. 19);
+    ``theta_hat' = Gamma W^T eps - sigma Gamma theta_hat`` (eq. 13), sigma = 0 and 0.1.
+    Vectors are 1-D arrays, matrices 2-D (rows), ``det_D`` / ``det_D_hat`` floats.
+    """
+
+def simulate(
+    scenario: str = "paper-figure",
+    controller: str = "robust-afl",
+    error: Optional[str] = None,
+    noise: bool = True,
+    seed: Optional[int] = None,
+    t_end: Optional[float] = None,
+    dt: Optional[float] = None,
+    projection: bool = True,
+    urdf: Optional[_Path] = None,
+    robot: str = "paper-wmr",
+    integrator: Optional[str] = None,
+) -> Dict[str, Any]:
+    """One closed-loop run (``pfaff simulate``).
+
+    Keys: ``t, x0, y0, phi, v, omega, yr1, yr2, e1, e2, uR, uL, theta_hat1 .. theta_hat6``
+    (float64 arrays, the ``trajectory.csv`` columns), ``summary`` (the ``summary.json`` keys:
+    ``rms_e1, rms_e2, max_e1, max_e2, rms_e_last40, theta_hat_final`` (array),
+    ``theta_hat_norm_final, saturation_fraction, diverged``) and ``failure`` (str or None).
+    ``scenario`` is "paper-text", "paper-figure" or a TOML file; ``controller`` "afl"
+    (sigma = 0) or "robust-afl" (sigma-modification, eq. 13); ``error`` None (the scenario's),
+    "paper" (eq. 22) or "sat-aware" (spec S-7.2); ``noise=False`` / ``projection=False`` as
+    ``--no-noise`` / ``--no-projection``; None keeps the scenario's value.
+    """
+
+def sweep(
+    scenario: str = "paper-figure",
+    controller: str = "robust-afl",
+    seed_start: int = 0,
+    seed_count: int = 100,
+    error: Optional[str] = None,
+    t_end: Optional[float] = None,
+    dt: Optional[float] = None,
+    projection: bool = True,
+    urdf: Optional[_Path] = None,
+    robot: str = "paper-wmr",
+    integrator: Optional[str] = None,
+) -> Dict[str, Any]:
+    """Monte Carlo over seeds ``seed_start .. seed_start + seed_count - 1`` (``pfaff sweep``).
+
+    Keys: ``seed`` (uint64 array), one float64 array per metric column of
+    ``seeds_<a>_<b>.csv``, and ``aggregate``: ``{metric: {mean, std, min, max, count, sum,
+    sum_sq, m2}}`` with ``mean = sum / count``, ``std = sqrt(m2 / (count - 1))``,
+    ``m2 = sum (v - mean)^2`` over the finite values.
+    """
+
+def merge_sweeps(parts: List[Dict[str, Any]]) -> Dict[str, Any]:
+    """One sweep from sweeps over adjacent seed ranges: rows by seed, statistics from the
+    sums (``m2 = m2_a + m2_b + (mean_b - mean_a)^2 n_a n_b / n``)."""
+
+def write_sweep(result: Dict[str, Any], out: _Path) -> Tuple[Path, Path]:
+    """Writes ``out/seeds_<a>_<b>.csv`` and ``out/aggregate_<a>_<b>.json`` as ``pfaff sweep``."""
+
+def urdf(path: _Path) -> Dict[str, Any]:
+    """The keys of ``pfaff urdf FILE --json``: ``r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,
+    wheel_joints, diagnostics``."""

@@ -1,0 +1,519 @@
+//! Python bindings of pfaff (module `pfaff._pfaff`, re-exported by the `pfaff` package).
+//!
+//! Every number comes from the Rust crates: `eval_wmr` is [`pfaff::eval::eval_wmr`] (what
+//! `pfaff eval` prints), `simulate` is [`pfaff::sim::simulate`] (what `pfaff simulate` writes),
+//! `sweep` / `merge_sweeps` / `write_sweep` are [`pfaff::sweep`] (what `pfaff sweep` and
+//! `pfaff sweep-merge` write), `urdf` is the `pfaff urdf --json` summary. This layer only
+//! converts arguments and results and maps errors: bad input → `ValueError` with the typed
+//! error's message, a missing file → `FileNotFoundError`, another I/O failure → `OSError`.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Vector5, Vector6};
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use pfaff::control::Lissajous;
+use pfaff::eval::Field;
+use pfaff::robots::wmr::Wmr;
+use pfaff::scenario::{ErrorKind, Overrides, ScenarioError};
+use pfaff::sim::{ControllerKind, Integrator, Summary};
+use pfaff::sweep::{Aggregate, SweepResult};
+
+/// The robots `simulate` and `sweep` know.
+const ROBOTS: [&str; 1] = ["paper-wmr"];
+
+/// A pfaff error as a Python exception (the orphan rule forbids `From<pfaff::Error> for PyErr`
+/// here).
+fn py_err(e: pfaff::Error) -> PyErr {
+    let io = matches!(
+        &e,
+        pfaff::Error::Io { .. }
+            | pfaff::Error::Scenario(ScenarioError::Io { .. })
+            | pfaff::Error::Urdf(pfaff::robots::urdf::UrdfError::Io { .. })
+    );
+    if io {
+        PyOSError::new_err(e.to_string())
+    } else {
+        PyValueError::new_err(e.to_string())
+    }
+}
+
+fn value_err(msg: impl Into<String>) -> PyErr {
+    PyValueError::new_err(msg.into())
+}
+
+/// `FileNotFoundError` naming `what` when `path` does not exist.
+fn must_exist(what: &str, path: &Path) -> PyResult<()> {
+    if path.exists() {
+        Ok(())
+    } else {
+        Err(PyFileNotFoundError::new_err(format!(
+            "{what}: no such file: {}",
+            path.display()
+        )))
+    }
+}
+
+fn fixed<const N: usize>(what: &str, v: &[f64]) -> PyResult<[f64; N]> {
+    let arr: [f64; N] = v.try_into().map_err(|_| {
+        value_err(format!(
+            "{what} must have {N} entries, got {} ({v:?})",
+            v.len()
+        ))
+    })?;
+    if let Some((i, x)) = arr.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(value_err(format!("{what}[{i}] = {x} is not finite")));
+    }
+    Ok(arr)
+}
+
+fn reference(name: &str) -> PyResult<Lissajous> {
+    match name {
+        "text" => Ok(Lissajous::TEXT),
+        "figure" => Ok(Lissajous::FIGURE),
+        other => Err(value_err(format!(
+            "unknown reference {other:?}: expected \"text\" or \"figure\""
+        ))),
+    }
+}
+
+fn controller(name: &str) -> PyResult<ControllerKind> {
+    match name {
+        "afl" => Ok(ControllerKind::Afl),
+        "robust-afl" => Ok(ControllerKind::RobustAfl),
+        other => Err(value_err(format!(
+            "unknown controller {other:?}: expected \"afl\" or \"robust-afl\""
+        ))),
+    }
+}
+
+fn robot(name: &str) -> PyResult<()> {
+    if ROBOTS.contains(&name) {
+        Ok(())
+    } else {
+        Err(value_err(format!(
+            "unknown robot {name:?}: the simulated robots are {ROBOTS:?}"
+        )))
+    }
+}
+
+/// Arguments shared by `simulate` and `sweep` that modify a scenario, as the CLI's flags.
+struct ScenarioOpts<'a> {
+    scenario: &'a str,
+    error: Option<&'a str>,
+    noise: bool,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    integrator: Option<&'a str>,
+    projection: bool,
+    urdf: Option<PathBuf>,
+}
+
+impl ScenarioOpts<'_> {
+    fn load(&self) -> PyResult<pfaff::scenario::Scenario> {
+        let error = match self.error {
+            None => None,
+            Some("paper") => Some(ErrorKind::Paper),
+            Some("sat-aware") => Some(ErrorKind::SatAware),
+            Some(other) => {
+                return Err(value_err(format!(
+                    "unknown error {other:?}: expected \"paper\" or \"sat-aware\""
+                )));
+            }
+        };
+        let integrator = match self.integrator {
+            None => None,
+            Some("euler") => Some(Integrator::Euler),
+            Some("rk4") => Some(Integrator::Rk4),
+            Some(other) => {
+                return Err(value_err(format!(
+                    "unknown integrator {other:?}: expected \"euler\" or \"rk4\""
+                )));
+            }
+        };
+        if !pfaff::scenario::BUILT_IN.contains(&self.scenario) {
+            let p = Path::new(self.scenario);
+            if self.scenario.ends_with(".toml") {
+                must_exist("scenario", p)?;
+            }
+        }
+        if let Some(u) = &self.urdf {
+            must_exist("urdf", u)?;
+        }
+        let o = Overrides {
+            error,
+            no_projection: !self.projection,
+            no_noise: !self.noise,
+            seed: self.seed,
+            dt: self.dt,
+            integrator,
+            t_end: self.t_end,
+            urdf: self.urdf.clone(),
+        };
+        o.load(self.scenario)
+            .map_err(|e| py_err(pfaff::Error::Scenario(e)))
+    }
+}
+
+/// Model, Lie-derivative and control quantities of the paper's WMR at one state: the keys of
+/// `pfaff eval` (and of the spec's `wmr_reference.json`).
+///
+/// ``state = [x0, y0, phi, v, omega]`` (m, m, rad, m/s, rad/s). With
+/// ``theta = theta(p)`` of eq. (50) and the look-ahead output ``y = h(q)`` of eq. (49):
+///
+/// * ``M2, C2, B2``: the reduced dynamics ``M2 v' + C2 v = B2 ua`` (eq. 7), ``M2 = S^T M S``,
+///   ``C2 = S^T (M S' + C S)``, ``B2 = S^T B`` with the DC motors of eq. (6) folded in;
+/// * ``f_x, g_x``: ``x' = f(x) + g(x) ua`` (eq. 8);
+/// * ``h, Lf_h, Lf2_h, D``: ``y'' = Lf2_h + D ua`` (eqs. 11-12), ``det_D = det D``;
+/// * ``Lf2_h_hat, D_hat, det_D_hat``: the same at ``theta_hat`` (eq. 15);
+/// * ``e = y - yr``, ``e_dot``, ``eta = yr'' + beta1 (yr' - y') + beta2 (yr - y)`` (eq. 20),
+///   ``eps = e' + alpha e`` (eq. 22);
+/// * ``ua_cmd = D_hat^-1 (eta - Lf2_h_hat)`` (eq. 14), ``ua_sat = clip(ua_cmd, +-24 V)``;
+/// * ``W_at_ua_sat``, ``W_at_ua_cmd``: the regressor of
+///   ``(Lf2_h - Lf2_h_hat) + (D - D_hat) ua = W(x, ua) (theta - theta_hat)`` (eq. 19);
+/// * ``theta_hat_dot_sigma0``, ``theta_hat_dot_sigma``:
+///   ``theta_hat' = Gamma W^T eps - sigma Gamma theta_hat`` (eq. 13) with sigma = 0 and 0.1;
+/// * ``ua_cmd_with_exact_theta``; ``ua_cmd_variant_P5_theta6_known`` (theta_6 known).
+///
+/// Arguments: ``theta_hat`` (6 entries; default ``theta_hat(0)`` of spec S-6), ``t`` (s,
+/// default 0) at which the reference of eq. (51) is evaluated, ``reference`` ("text":
+/// (10, 25, 7.5); "figure": (2.5, 5.5, 2.5)), ``urdf`` (geometry and inertia from a URDF file,
+/// motor constants of eq. 52).
+///
+/// Returns a dict: 1-D numpy arrays for vectors, 2-D for matrices (rows as in the JSON),
+/// floats for ``det_D`` and ``det_D_hat``. Raises ``ValueError`` on wrong lengths or
+/// non-finite input, ``FileNotFoundError`` for a missing URDF.
+#[pyfunction]
+#[pyo3(signature = (state, theta_hat=None, t=None, reference="text", urdf=None))]
+fn eval_wmr<'py>(
+    py: Python<'py>,
+    state: Vec<f64>,
+    theta_hat: Option<Vec<f64>>,
+    t: Option<f64>,
+    reference: &str,
+    urdf: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let x = Vector5::from(fixed::<5>("state", &state)?);
+    let th = match &theta_hat {
+        Some(v) => Some(Vector6::from(fixed::<6>("theta_hat", v)?)),
+        None => None,
+    };
+    let lissajous = self::reference(reference)?;
+    let wmr = match &urdf {
+        Some(p) => {
+            must_exist("urdf", p)?;
+            pfaff::urdf_robot(p).map_err(py_err)?
+        }
+        None => Wmr::paper(),
+    };
+    let report = pfaff::eval::eval_wmr(&wmr, &x, th.as_ref(), t.unwrap_or(0.0), &lissajous)
+        .map_err(py_err)?;
+    let d = PyDict::new(py);
+    for (k, f) in report.fields() {
+        match f {
+            Field::Scalar(v) => d.set_item(k, v)?,
+            Field::Vector(v) => d.set_item(k, PyArray1::from_slice(py, v))?,
+            Field::Matrix(rows) => d.set_item(
+                k,
+                PyArray2::from_vec2(py, rows).map_err(|e| value_err(e.to_string()))?,
+            )?,
+        }
+    }
+    Ok(d)
+}
+
+fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("rms_e1", s.rms_e1)?;
+    d.set_item("rms_e2", s.rms_e2)?;
+    d.set_item("max_e1", s.max_e1)?;
+    d.set_item("max_e2", s.max_e2)?;
+    d.set_item("rms_e_last40", s.rms_e_last40)?;
+    d.set_item(
+        "theta_hat_final",
+        PyArray1::from_slice(py, &s.theta_hat_final),
+    )?;
+    d.set_item("theta_hat_norm_final", s.theta_hat_norm_final)?;
+    d.set_item("saturation_fraction", s.saturation_fraction)?;
+    d.set_item("diverged", s.diverged)?;
+    Ok(d)
+}
+
+/// One closed-loop run of the paper's experiment (what ``pfaff simulate`` writes).
+///
+/// Per controller step ``t_k = k dt``: measure ``x + n`` (seeded Gaussian noise), control
+/// ``ua_cmd = D_hat^-1 (eta - Lf2_h_hat)`` (eq. 14) saturated at +-24 V, adapt
+/// ``theta_hat' = Gamma W(x, ua_sat)^T eps - sigma Gamma theta_hat`` (eq. 13; sigma = 0 for
+/// "afl", 0.1 for "robust-afl"; ``eps`` of eq. 22 or the saturation-aware error of spec S-7.2)
+/// with the projection floors of S-7.1, then advance the true plant (friction, disturbance
+/// ``10 sin 3t``) under a zero-order hold.
+///
+/// ``scenario``: "paper-text", "paper-figure" or a path to a TOML scenario file. ``error``:
+/// None (the scenario's, default "sat-aware"), "paper" or "sat-aware". ``noise=False`` and
+/// ``projection=False`` turn those off (as ``--no-noise``, ``--no-projection``; True keeps the
+/// scenario's setting). ``seed``, ``t_end``, ``dt``, ``integrator`` ("euler", "rk4"), ``urdf``:
+/// None keeps the scenario's. ``robot``: only "paper-wmr" is simulated.
+///
+/// Returns a dict with one float64 array per ``trajectory.csv`` column (``t, x0, y0, phi, v,
+/// omega, yr1, yr2, e1, e2, uR, uL, theta_hat1..theta_hat6``), ``"summary"`` (the
+/// ``summary.json`` keys) and ``"failure"`` (why the run stopped early, or None).
+#[pyfunction]
+#[pyo3(signature = (
+    scenario="paper-figure", controller="robust-afl", error=None, noise=true, seed=None,
+    t_end=None, dt=None, projection=true, urdf=None, robot="paper-wmr", integrator=None
+))]
+#[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
+fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    controller: &str,
+    error: Option<&str>,
+    noise: bool,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    projection: bool,
+    urdf: Option<PathBuf>,
+    robot: &str,
+    integrator: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    self::robot(robot)?;
+    let kind = self::controller(controller)?;
+    let s = ScenarioOpts {
+        scenario,
+        error,
+        noise,
+        seed,
+        t_end,
+        dt,
+        integrator,
+        projection,
+        urdf,
+    }
+    .load()?;
+    let run = py
+        .detach(|| pfaff::sim::simulate(&s, kind))
+        .map_err(py_err)?;
+    let d = PyDict::new(py);
+    for (name, col) in pfaff::sim::columns(&run.trajectory) {
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    d.set_item("summary", summary_dict(py, &run.summary)?)?;
+    d.set_item("failure", run.failure)?;
+    Ok(d)
+}
+
+fn aggregate_dict<'py>(py: Python<'py>, a: &Aggregate) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("mean", a.mean)?;
+    d.set_item("std", a.std)?;
+    d.set_item("min", a.min)?;
+    d.set_item("max", a.max)?;
+    d.set_item("count", a.count)?;
+    d.set_item("sum", a.sum)?;
+    d.set_item("sum_sq", a.sum_sq)?;
+    d.set_item("m2", a.m2)?;
+    Ok(d)
+}
+
+fn sweep_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("seed", PyArray1::from_slice(py, &r.seeds))?;
+    for (i, name) in r.names.iter().enumerate() {
+        let col: Vec<f64> = r.values.iter().map(|row| row[i]).collect();
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    let agg = PyDict::new(py);
+    for a in &r.aggregate {
+        agg.set_item(&a.metric, aggregate_dict(py, a)?)?;
+    }
+    d.set_item("aggregate", agg)?;
+    Ok(d)
+}
+
+fn item<'py>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+    d.get_item(key)?
+        .ok_or_else(|| value_err(format!("sweep result has no key {key:?}")))
+}
+
+fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
+    let names = pfaff::sweep::metric_names();
+    let seeds: Vec<u64> = item(d, "seed")?.extract()?;
+    let cols: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| item(d, n)?.extract::<Vec<f64>>())
+        .collect::<PyResult<_>>()?;
+    if let Some((n, _)) = names
+        .iter()
+        .zip(&cols)
+        .find(|(_, c)| c.len() != seeds.len())
+    {
+        return Err(value_err(format!(
+            "column {n:?} has a length other than the {} seeds",
+            seeds.len()
+        )));
+    }
+    let values = (0..seeds.len())
+        .map(|i| cols.iter().map(|c| c[i]).collect())
+        .collect();
+    let agg_any = item(d, "aggregate")?;
+    let agg = agg_any.cast::<PyDict>()?;
+    let aggregate = names
+        .iter()
+        .map(|n| {
+            let a = agg
+                .get_item(n)?
+                .ok_or_else(|| value_err(format!("aggregate has no metric {n:?}")))?;
+            let a = a.cast::<PyDict>()?;
+            let f = |k: &str| -> PyResult<f64> { item(a, k)?.extract() };
+            Ok(Aggregate {
+                metric: n.clone(),
+                mean: f("mean")?,
+                std: f("std")?,
+                min: f("min")?,
+                max: f("max")?,
+                count: item(a, "count")?.extract()?,
+                sum: f("sum")?,
+                sum_sq: f("sum_sq")?,
+                m2: f("m2")?,
+            })
+        })
+        .collect::<PyResult<_>>()?;
+    Ok(SweepResult {
+        seeds,
+        names,
+        values,
+        aggregate,
+    })
+}
+
+/// Monte Carlo over noise seeds ``seed_start .. seed_start + seed_count - 1`` (what
+/// ``pfaff sweep`` writes), run in parallel in Rust.
+///
+/// Scenario arguments as for :func:`simulate` (noise must be on). Returns a dict: ``"seed"``
+/// (uint64 array), one float64 array per metric of ``seeds_<a>_<b>.csv`` (``rms_e1, rms_e2,
+/// max_e1, max_e2, rms_e_last40, theta_hat_final1..6, theta_hat_norm_final,
+/// saturation_fraction, diverged``) and ``"aggregate"``: per metric the
+/// ``aggregate_<a>_<b>.json`` statistics ``mean = sum / count``, ``std = sqrt(m2 / (count -
+/// 1))``, ``min``, ``max``, ``count`` (finite values), ``sum``, ``sum_sq = sum v^2`` and
+/// ``m2 = sum (v - mean)^2``, from which :func:`merge_sweeps` merges shards exactly.
+#[pyfunction]
+#[pyo3(signature = (
+    scenario="paper-figure", controller="robust-afl", seed_start=0, seed_count=100, error=None,
+    t_end=None, dt=None, projection=true, urdf=None, robot="paper-wmr", integrator=None
+))]
+#[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
+fn sweep<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    controller: &str,
+    seed_start: u64,
+    seed_count: u64,
+    error: Option<&str>,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    projection: bool,
+    urdf: Option<PathBuf>,
+    robot: &str,
+    integrator: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    self::robot(robot)?;
+    let kind = self::controller(controller)?;
+    let s = ScenarioOpts {
+        scenario,
+        error,
+        noise: true,
+        seed: None,
+        t_end,
+        dt,
+        integrator,
+        projection,
+        urdf,
+    }
+    .load()?;
+    let r = py
+        .detach(|| pfaff::sweep::sweep(&s, kind, seed_start, seed_count, false))
+        .map_err(py_err)?;
+    sweep_dict(py, &r)
+}
+
+/// Merges :func:`sweep` results over adjacent seed ranges (any order) into one: the rows by
+/// seed, the statistics from the sums (``count``, ``sum``, ``sum_sq``, ``min``, ``max`` add up
+/// or combine; ``m2 = m2_a + m2_b + (mean_b - mean_a)^2 n_a n_b / n``, Chan et al.), equal to a
+/// single sweep over the union up to rounding. Raises ``ValueError`` if the ranges do not tile.
+#[pyfunction]
+fn merge_sweeps<'py>(py: Python<'py>, parts: &Bound<'py, PyList>) -> PyResult<Bound<'py, PyDict>> {
+    let parts = parts
+        .iter()
+        .map(|p| sweep_from_dict(p.cast::<PyDict>()?))
+        .collect::<PyResult<Vec<_>>>()?;
+    let merged = SweepResult::merge(parts).map_err(py_err)?;
+    sweep_dict(py, &merged)
+}
+
+/// Writes a :func:`sweep` / :func:`merge_sweeps` result as ``pfaff sweep`` does:
+/// ``out/seeds_<a>_<b>.csv`` and ``out/aggregate_<a>_<b>.json``; returns the two paths.
+#[pyfunction]
+fn write_sweep(result: &Bound<'_, PyDict>, out: PathBuf) -> PyResult<(PathBuf, PathBuf)> {
+    let r = sweep_from_dict(result)?;
+    r.write(&out).map_err(py_err)
+}
+
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_bound_py_any(py)?,
+        Value::Number(n) => match n.as_i64() {
+            Some(i) => i.into_bound_py_any(py)?,
+            None => n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)?,
+        },
+        Value::String(s) => s.into_bound_py_any(py)?,
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(json_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// The WMR parameters extracted from a URDF file (spec S-4): the keys of
+/// ``pfaff urdf FILE --json`` (``r, b, d, m_c, m_w, i_c, i_w, i_m``, the totals
+/// ``m = m_c + 2 m_w`` and ``i = i_c + m_c d^2 + 2 m_w b^2 + 2 i_m``, ``wheel_joints``,
+/// ``diagnostics``). Raises ``FileNotFoundError`` for a missing file, ``ValueError`` for one
+/// that is not a usable WMR.
+#[pyfunction]
+fn urdf<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    must_exist("urdf", &path)?;
+    let wmr = pfaff::robots::urdf::load_wmr_urdf(&path, &Default::default())
+        .map_err(|e| py_err(e.into()))?;
+    let v = serde_json::to_value(wmr.summary()).map_err(|e| value_err(e.to_string()))?;
+    json_to_py(py, &v)
+}
+
+/// The compiled part of the `pfaff` package.
+#[pymodule]
+fn _pfaff(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(eval_wmr, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_sweeps, m)?)?;
+    m.add_function(wrap_pyfunction!(write_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(urdf, m)?)?;
+    Ok(())
+}
