@@ -45,3 +45,8 @@ pub use regressor::{
     AdRegressor, RegressorSample, acceleration_jacobian, check_affine_in_theta, check_regressor,
     output_velocity_jacobian,
 };
+
+/// The README example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -44,3 +44,8 @@ pub use system::{Disturbance, NoDisturbance, PfaffianSystem};
 
 pub use nalgebra;
 pub use num_dual;
+
+/// The README example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -14,3 +14,8 @@ pub mod car;
 pub mod trailers;
 pub mod urdf;
 pub mod wmr;
+
+/// The README example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
