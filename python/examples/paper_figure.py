@@ -32,7 +32,7 @@ def main(argv=None):
         return
     fig, ax = plt.subplots(figsize=(6, 6))
     ref = runs["robust-afl"]
-    ax.plot(ref["yr1"], ref["yr2"], "k--", lw=1, label="reference $y_r$")
+    ax.plot(ref["yr1"], ref["yr2"], "k--", lw=1, zorder=3, label="reference $y_r$")
     for c, style in [("afl", "tab:red"), ("robust-afl", "tab:blue")]:
         r = runs[c]
         ax.plot(r["yr1"] + r["e1"], r["yr2"] + r["e2"], color=style, lw=1, label=c)
