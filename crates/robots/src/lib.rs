@@ -23,3 +23,8 @@ pub mod multibody;
 pub mod trailers;
 pub mod urdf;
 pub mod wmr;
+
+/// The README example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
