@@ -6,6 +6,8 @@ The functions are implemented in Rust (``pfaff._pfaff``); see their docstrings a
 
 from ._pfaff import (
     __version__,
+    dynamics,
+    eval_robot,
     eval_wmr,
     merge_sweeps,
     simulate,
@@ -16,6 +18,8 @@ from ._pfaff import (
 
 __all__ = [
     "__version__",
+    "dynamics",
+    "eval_robot",
     "eval_wmr",
     "merge_sweeps",
     "simulate",

@@ -36,7 +36,7 @@ def eval_wmr(
     """
 
 def simulate(
-    scenario: str = "paper-figure",
+    scenario: Optional[str] = None,
     controller: str = "robust-afl",
     error: Optional[str] = None,
     noise: bool = True,
@@ -57,8 +57,37 @@ def simulate(
     ``scenario`` is "paper-text", "paper-figure" or a TOML file; ``controller`` "afl"
     (sigma = 0) or "robust-afl" (sigma-modification, eq. 13); ``error`` None (the scenario's),
     "paper" (eq. 22) or "sat-aware" (spec S-7.2); ``noise=False`` / ``projection=False`` as
-    ``--no-noise`` / ``--no-projection``; None keeps the scenario's value.
+    ``--no-noise`` / ``--no-projection``; None keeps the scenario's value. ``scenario=None``
+    is "paper-figure".
+
+    ``robot="mobile-manipulator"`` runs ``pfaff simulate --robot mobile-manipulator``
+    (``scenario`` None = the built-in "mobile-manipulator", or a TOML file; ``urdf`` None = the
+    embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X): one array per ``trajectory.csv`` column
+    (``t``, the state, ``yr_<output>``, ``e_<output>``, ``tau_*``, ``theta_hat1..K``,
+    ``ee_x, ee_y, ee_z``), ``summary`` (``outputs``, ``rms_e``, ``max_e`` over t >= 20 s,
+    ``saturation_fraction``, ``diverged``, ``theta_hat_final``) and ``failure``.
+    ``integrator`` is refused there (RK4).
     """
+
+def eval_robot(
+    robot: str,
+    state: Sequence[float],
+    urdf: Optional[_Path] = None,
+    look_ahead: Optional[float] = None,
+) -> Dict[str, Any]:
+    """``pfaff eval --robot R``: "paper-wmr" gives the keys of :func:`eval_wmr`;
+    "mobile-manipulator" (``state = [x0, y0, phi, q1..qn, v, omega, dq1..dqn]``) gives
+    ``state_names``, ``input_names``, ``h`` (look-ahead point, arm angles, eq. 9), ``Lf_h``,
+    ``Lf2_h`` (eq. 11), ``D`` (eq. 12), ``M2`` (eq. 7)."""
+
+def dynamics(
+    urdf: _Path,
+    q: Union[None, Dict[str, float], Sequence[float]] = None,
+    v: Union[None, Dict[str, float], Sequence[float]] = None,
+) -> Dict[str, Any]:
+    """``pfaff dynamics FILE --json``: ``joints``, ``M``, ``g`` (G(q)), ``coriolis`` (C q̇),
+    ``frames`` ({link: [x, y, z]}), ``total_mass``, ``com`` of the fixed-root tree, with
+    ``M q̈ + C q̇ + G = τ``; ``q``, ``v`` as {joint: value} (others 0) or in ``joints`` order."""
 
 def sweep(
     scenario: str = "paper-figure",

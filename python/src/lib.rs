@@ -22,8 +22,8 @@ use pfaff::scenario::{ErrorKind, Overrides, ScenarioError};
 use pfaff::sim::{ControllerKind, Integrator, Summary};
 use pfaff::sweep::{Aggregate, SweepResult};
 
-/// The robots `simulate` and `sweep` know.
-const ROBOTS: [&str; 1] = ["paper-wmr"];
+/// The robots `simulate` knows (`sweep` runs the paper's WMR only).
+const ROBOTS: [&str; 2] = ["paper-wmr", "mobile-manipulator"];
 
 /// A pfaff error as a Python exception (the orphan rule forbids `From<pfaff::Error> for PyErr`
 /// here).
@@ -114,7 +114,8 @@ struct ScenarioOpts<'a> {
 }
 
 impl ScenarioOpts<'_> {
-    fn load(&self) -> PyResult<pfaff::scenario::Scenario> {
+    /// The CLI's overrides of these arguments (names checked).
+    fn overrides(&self) -> PyResult<Overrides> {
         let error = match self.error {
             None => None,
             Some("paper") => Some(ErrorKind::Paper),
@@ -135,6 +136,20 @@ impl ScenarioOpts<'_> {
                 )));
             }
         };
+        Ok(Overrides {
+            error,
+            no_projection: !self.projection,
+            no_noise: !self.noise,
+            seed: self.seed,
+            dt: self.dt,
+            integrator,
+            t_end: self.t_end,
+            urdf: self.urdf.clone(),
+        })
+    }
+
+    fn load(&self) -> PyResult<pfaff::scenario::Scenario> {
+        let o = self.overrides()?;
         if !pfaff::scenario::BUILT_IN.contains(&self.scenario) {
             let p = Path::new(self.scenario);
             if self.scenario.ends_with(".toml") {
@@ -144,16 +159,6 @@ impl ScenarioOpts<'_> {
         if let Some(u) = &self.urdf {
             must_exist("urdf", u)?;
         }
-        let o = Overrides {
-            error,
-            no_projection: !self.projection,
-            no_noise: !self.noise,
-            seed: self.seed,
-            dt: self.dt,
-            integrator,
-            t_end: self.t_end,
-            urdf: self.urdf.clone(),
-        };
         o.load(self.scenario)
             .map_err(|e| py_err(pfaff::Error::Scenario(e)))
     }
@@ -263,13 +268,13 @@ fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyDict
 /// ``summary.json`` keys) and ``"failure"`` (why the run stopped early, or None).
 #[pyfunction]
 #[pyo3(signature = (
-    scenario="paper-figure", controller="robust-afl", error=None, noise=true, seed=None,
+    scenario=None, controller="robust-afl", error=None, noise=true, seed=None,
     t_end=None, dt=None, projection=true, urdf=None, robot="paper-wmr", integrator=None
 ))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn simulate<'py>(
     py: Python<'py>,
-    scenario: &str,
+    scenario: Option<&str>,
     controller: &str,
     error: Option<&str>,
     noise: bool,
@@ -283,8 +288,22 @@ fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     self::robot(robot)?;
     let kind = self::controller(controller)?;
+    if robot == "mobile-manipulator" {
+        let opts = ScenarioOpts {
+            scenario: scenario.unwrap_or("mobile-manipulator"),
+            error,
+            noise,
+            seed,
+            t_end,
+            dt,
+            integrator,
+            projection,
+            urdf,
+        };
+        return simulate_mm(py, &opts, kind);
+    }
     let s = ScenarioOpts {
-        scenario,
+        scenario: scenario.unwrap_or("paper-figure"),
         error,
         noise,
         seed,
@@ -421,7 +440,11 @@ fn sweep<'py>(
     robot: &str,
     integrator: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    self::robot(robot)?;
+    if robot != "paper-wmr" {
+        return Err(value_err(format!(
+            "unknown robot {robot:?}: sweep runs [\"paper-wmr\"]"
+        )));
+    }
     let kind = self::controller(controller)?;
     let s = ScenarioOpts {
         scenario,
@@ -505,6 +528,172 @@ fn urdf<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
     json_to_py(py, &v)
 }
 
+/// The mobile manipulator's closed loop (`pfaff simulate --robot mobile-manipulator`).
+fn simulate_mm<'py>(
+    py: Python<'py>,
+    opts: &ScenarioOpts<'_>,
+    kind: ControllerKind,
+) -> PyResult<Bound<'py, PyDict>> {
+    let o = opts.overrides()?;
+    if let Some(p) = &o.urdf {
+        must_exist("urdf", p)?;
+    }
+    if opts.scenario.ends_with(".toml") {
+        must_exist("scenario", Path::new(opts.scenario))?;
+    }
+    let s = pfaff::mm::MmScenario::load_with(opts.scenario, &o).map_err(|e| py_err(e.into()))?;
+    let run = py
+        .detach(|| pfaff::mm::simulate_mobile_manipulator(&s, kind))
+        .map_err(py_err)?;
+    let d = PyDict::new(py);
+    for (j, name) in run.header.iter().enumerate() {
+        let col: Vec<f64> = run.rows.iter().map(|r| r[j]).collect();
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    let m = &run.summary;
+    let sd = PyDict::new(py);
+    sd.set_item("outputs", m.outputs.clone())?;
+    sd.set_item("rms_e", PyArray1::from_slice(py, &m.rms_e))?;
+    sd.set_item("max_e", PyArray1::from_slice(py, &m.max_e))?;
+    sd.set_item("saturation_fraction", m.saturation_fraction)?;
+    sd.set_item("diverged", m.diverged)?;
+    sd.set_item(
+        "theta_hat_final",
+        PyArray1::from_slice(py, &m.theta_hat_final),
+    )?;
+    d.set_item("summary", sd)?;
+    d.set_item("failure", run.failure.clone())?;
+    Ok(d)
+}
+
+/// A robot's model and Lie-derivative quantities at one state, as ``pfaff eval --robot R``.
+///
+/// ``robot="paper-wmr"``: the keys of :func:`eval_wmr` (``state`` is ``[x0, y0, phi, v,
+/// omega]``). ``robot="mobile-manipulator"``: ``state_names``, ``input_names``, ``h`` (eq. 9:
+/// look-ahead point, arm angles), ``Lf_h``, ``Lf2_h`` (eq. 11), ``D`` (eq. 12), ``M2`` (eq. 7),
+/// for ``state = [x0, y0, phi, q1..qn, v, omega, dq1..dqn]`` and direct joint torques;
+/// ``urdf`` defaults to the embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, ``look_ahead``
+/// to 0.1 m. Raises ``ValueError`` on an unknown robot, wrong lengths or non-finite input.
+#[pyfunction]
+#[pyo3(signature = (robot, state, urdf=None, look_ahead=None))]
+fn eval_robot<'py>(
+    py: Python<'py>,
+    robot: &str,
+    state: Vec<f64>,
+    urdf: Option<PathBuf>,
+    look_ahead: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    match robot {
+        "paper-wmr" => {
+            if look_ahead.is_some() {
+                return Err(value_err(
+                    "look_ahead is only for robot=\"mobile-manipulator\" (the paper's WMR has L = 0.1 m)",
+                ));
+            }
+            eval_wmr(py, state, None, None, "text", urdf)
+        }
+        "mobile-manipulator" => {
+            if let Some((i, x)) = state.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(value_err(format!("state[{i}] = {x} is not finite")));
+            }
+            if let Some(p) = &urdf {
+                must_exist("urdf", p)?;
+            }
+            let xml = pfaff::mm::urdf_text(urdf.as_deref()).map_err(py_err)?;
+            let opts = pfaff::robots::mobile_manipulator::MobileManipulatorOptions::default();
+            let l = look_ahead
+                .unwrap_or(pfaff::robots::mobile_manipulator::BaseAndJoints::DEFAULT_LOOK_AHEAD);
+            let r = pfaff::mm::eval_mobile_manipulator(&xml, &opts, &state, l).map_err(py_err)?;
+            let d = PyDict::new(py);
+            d.set_item("state_names", r.state_names.clone())?;
+            d.set_item("input_names", r.input_names.clone())?;
+            for (k, v) in [("h", &r.h), ("Lf_h", &r.Lf_h), ("Lf2_h", &r.Lf2_h)] {
+                d.set_item(k, PyArray1::from_slice(py, v))?;
+            }
+            for (k, m) in [("D", &r.D), ("M2", &r.M2)] {
+                d.set_item(
+                    k,
+                    PyArray2::from_vec2(py, m).map_err(|e| value_err(e.to_string()))?,
+                )?;
+            }
+            Ok(d)
+        }
+        other => Err(value_err(format!(
+            "unknown robot {other:?}: eval_robot knows \"paper-wmr\" and \"mobile-manipulator\""
+        ))),
+    }
+}
+
+/// Coordinates of `model` from `None` (zeros), a dict ``{joint name: value}`` (others 0) or
+/// a sequence in the model's coordinate order.
+fn coordinates(
+    model: &pfaff::robots::multibody::MultibodyModel,
+    what: &str,
+    x: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<f64>> {
+    let Some(x) = x else {
+        return Ok(vec![0.0; model.nv()]);
+    };
+    if let Ok(d) = x.cast::<PyDict>() {
+        let mut out = vec![0.0; model.nv()];
+        for (k, v) in d.iter() {
+            let name: String = k.extract()?;
+            let value: f64 = v.extract()?;
+            let i = model.coordinate_index(&name).ok_or_else(|| {
+                value_err(format!(
+                    "{what}: unknown joint {name:?}; coordinates are {:?}",
+                    model.coordinate_names()
+                ))
+            })?;
+            out[i] = value;
+        }
+        return Ok(out);
+    }
+    x.extract::<Vec<f64>>().map_err(|_| {
+        value_err(format!(
+            "{what} must be a dict of joint values or a sequence of floats"
+        ))
+    })
+}
+
+/// ``pfaff dynamics FILE --json``: the fixed-root tree's joint-space dynamics
+/// ``M(q) q̈ + C(q, q̇) q̇ + G(q) = τ`` (composite-rigid-body algorithm, recursive Newton–Euler,
+/// ``g = 9.81`` along ``−z``) at ``q``, ``v`` — each ``None`` (zeros), a dict ``{joint: value}``
+/// or a sequence in ``joints`` order. Returns ``joints`` (list), ``M`` (2-D), ``g``,
+/// ``coriolis`` (``C q̇``), ``frames`` ({link: [x, y, z]}), ``total_mass``, ``com``.
+#[pyfunction]
+#[pyo3(signature = (urdf, q=None, v=None))]
+fn dynamics<'py>(
+    py: Python<'py>,
+    urdf: PathBuf,
+    q: Option<&Bound<'py, PyAny>>,
+    v: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    must_exist("urdf", &urdf)?;
+    let model =
+        pfaff::robots::multibody::MultibodyModel::from_urdf_file(&urdf, &Default::default())
+            .map_err(|e| py_err(e.into()))?;
+    let qv = coordinates(&model, "q", q)?;
+    let vv = coordinates(&model, "v", v)?;
+    let r = pfaff::cli::dynamics_cmd::dynamics_report(&model, &qv, &vv).map_err(py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("joints", r.joints.clone())?;
+    d.set_item(
+        "M",
+        PyArray2::from_vec2(py, &r.m).map_err(|e| value_err(e.to_string()))?,
+    )?;
+    d.set_item("g", PyArray1::from_slice(py, &r.g))?;
+    d.set_item("coriolis", PyArray1::from_slice(py, &r.coriolis))?;
+    let frames = PyDict::new(py);
+    for (k, p) in &r.frames {
+        frames.set_item(k, PyArray1::from_slice(py, p))?;
+    }
+    d.set_item("frames", frames)?;
+    d.set_item("total_mass", r.total_mass)?;
+    d.set_item("com", PyArray1::from_slice(py, &r.com))?;
+    Ok(d)
+}
+
 /// The compiled part of the `pfaff` package.
 #[pymodule]
 fn _pfaff(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -515,5 +704,7 @@ fn _pfaff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(merge_sweeps, m)?)?;
     m.add_function(wrap_pyfunction!(write_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(urdf, m)?)?;
+    m.add_function(wrap_pyfunction!(eval_robot, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamics, m)?)?;
     Ok(())
 }

@@ -30,22 +30,29 @@ pub struct DynamicsArgs {
     pub json: bool,
 }
 
-/// The JSON report.
-#[derive(Debug, Serialize)]
-struct Report {
-    joints: Vec<String>,
+/// The JSON report of `pfaff dynamics` (and of the Python `pfaff.dynamics`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DynamicsReport {
+    /// Coordinate (movable joint) names in pfaff's order.
+    pub joints: Vec<String>,
+    /// `M(q)`, rows and columns in that order.
     #[serde(rename = "M")]
-    m: Vec<Vec<f64>>,
-    g: Vec<f64>,
-    coriolis: Vec<f64>,
-    frames: BTreeMap<String, [f64; 3]>,
-    total_mass: f64,
-    com: [f64; 3],
+    pub m: Vec<Vec<f64>>,
+    /// `G(q)`, with `M q̈ + C q̇ + G = τ`.
+    pub g: Vec<f64>,
+    /// `C(q, q̇) q̇`.
+    pub coriolis: Vec<f64>,
+    /// Every link frame's origin in the root frame.
+    pub frames: BTreeMap<String, [f64; 3]>,
+    /// Mass of all links, kg.
+    pub total_mass: f64,
+    /// Whole-robot centre of mass in the root frame, m.
+    pub com: [f64; 3],
 }
 
 /// Parses `NAME=VAL,...` into a vector in the model's coordinate order; unknown names are an
 /// error naming them.
-fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec<f64>, Error> {
+pub fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec<f64>, Error> {
     let mut out = vec![0.0; model.nv()];
     let mut unknown = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
@@ -82,12 +89,16 @@ fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec<f64
 }
 
 /// The report for `NV` coordinates.
-fn report<const NV: usize>(model: &MultibodyModel, q: &[f64], v: &[f64]) -> Result<Report, Error> {
+fn report<const NV: usize>(
+    model: &MultibodyModel,
+    q: &[f64],
+    v: &[f64],
+) -> Result<DynamicsReport, Error> {
     let mb = model.with_dof::<NV>()?;
     let q = SVector::<f64, NV>::from_column_slice(q);
     let v = SVector::<f64, NV>::from_column_slice(v);
     let com = mb.center_of_mass(&q);
-    Ok(Report {
+    Ok(DynamicsReport {
         joints: model.coordinate_names().to_vec(),
         m: crate::json::rows(&mb.mass_matrix(&q)),
         g: crate::json::vector(&mb.gravity(&q)),
@@ -111,13 +122,42 @@ macro_rules! dispatch {
     };
 }
 
+/// The fixed-root dynamics of `model` at `q`, `v` (in its coordinate order, `nv` entries
+/// each, finite).
+pub fn dynamics_report(
+    model: &MultibodyModel,
+    q: &[f64],
+    v: &[f64],
+) -> Result<DynamicsReport, Error> {
+    for (what, x) in [("q", q), ("v", v)] {
+        if x.len() != model.nv() {
+            return Err(Error::InvalidArgument {
+                what: what.into(),
+                reason: format!(
+                    "{} values, the tree has {} coordinates {:?}",
+                    x.len(),
+                    model.nv(),
+                    model.coordinate_names()
+                ),
+            });
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument {
+                what: what.into(),
+                reason: format!("entry {i} ({}) is not finite", model.coordinate_names()[i]),
+            });
+        }
+    }
+    dispatch!(model.nv(), model, q, v;
+        1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24)
+}
+
 /// Runs `pfaff dynamics`.
 pub fn run(args: &DynamicsArgs) -> Result<(), Error> {
     let model = MultibodyModel::from_urdf_file(&args.file, &MultibodyOptions::default())?;
     let q = assignments(&model, "q", &args.q)?;
     let v = assignments(&model, "v", &args.v)?;
-    let r = dispatch!(model.nv(), &model, &q, &v;
-        1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24)?;
+    let r = dynamics_report(&model, &q, &v)?;
     if args.json {
         let text = serde_json::to_string_pretty(&r).map_err(|e| Error::InvalidArgument {
             what: "report".into(),

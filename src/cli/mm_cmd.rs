@@ -2,37 +2,22 @@
 
 use std::path::PathBuf;
 
-use pfaff_robots::mobile_manipulator::{
-    BaseAndJoints, MobileManipulator, MobileManipulatorOptions,
-};
+use pfaff_robots::mobile_manipulator::{BaseAndJoints, MobileManipulatorOptions};
 
 use crate::Error;
 use crate::cli::eval_cmd::EvalArgs;
 use crate::cli::parse::parse_vector;
 use crate::cli::sim_cmd::SimulateArgs;
-use crate::mm::{MmScenario, arm_size, mm_eval_report, simulate_mm, urdf_text, write_mm_run};
-use crate::sim::ControllerKind;
+use crate::mm::{
+    MmScenario, arm_size, eval_mobile_manipulator, simulate_mobile_manipulator, urdf_text,
+    write_mm_run,
+};
 
 fn unsupported(flag: &str) -> Error {
     Error::InvalidArgument {
         what: flag.into(),
         reason: "not used by --robot mobile-manipulator".into(),
     }
-}
-
-fn eval_n<const N: usize, const K: usize, const NF: usize, const NX: usize>(
-    xml: &str,
-    opts: &MobileManipulatorOptions,
-    state: &str,
-    look_ahead: f64,
-) -> Result<String, Error> {
-    let robot = MobileManipulator::<N, K, NF>::from_urdf_str(xml, opts)?;
-    let x = parse_vector("--state", state, NX)?;
-    let report = mm_eval_report::<N, K, NF, NX>(&robot, &x, look_ahead)?;
-    serde_json::to_string_pretty(&report).map_err(|e| Error::InvalidArgument {
-        what: "report".into(),
-        reason: e.to_string(),
-    })
 }
 
 /// `pfaff eval --robot mobile-manipulator`.
@@ -44,68 +29,40 @@ pub fn eval(args: &EvalArgs) -> Result<(), Error> {
     let opts = MobileManipulatorOptions::default();
     let n = arm_size(&xml, &opts)?;
     let l = args.look_ahead.unwrap_or(BaseAndJoints::DEFAULT_LOOK_AHEAD);
-    let text = crate::with_arm_size!(n, eval_n(&xml, &opts, &args.state, l))?;
+    let x = parse_vector("--state", &args.state, 2 * n + 5)?;
+    let report = eval_mobile_manipulator(&xml, &opts, &x, l)?;
+    let text = serde_json::to_string_pretty(&report).map_err(|e| Error::InvalidArgument {
+        what: "report".into(),
+        reason: e.to_string(),
+    })?;
     crate::outln!("{text}");
     Ok(())
-}
-
-fn simulate_n<const N: usize, const K: usize, const NF: usize, const NX: usize>(
-    xml: &str,
-    opts: &MobileManipulatorOptions,
-    s: &MmScenario,
-    kind: ControllerKind,
-) -> Result<crate::mm::MmRun, Error> {
-    let robot = MobileManipulator::<N, K, NF>::from_urdf_str(xml, opts)?;
-    simulate_mm::<N, K, NF, NX>(s, &robot, kind)
 }
 
 /// The mobile-manipulator scenario of `pfaff simulate` with its overrides.
 pub fn scenario(args: &SimulateArgs) -> Result<MmScenario, Error> {
     let a = &args.scenario;
-    let mut s = MmScenario::load(a.scenario.as_deref().unwrap_or("mobile-manipulator"))?;
-    if a.integrator.is_some() {
-        return Err(Error::InvalidArgument {
-            what: "--integrator".into(),
-            reason: "the mobile manipulator is integrated by RK4 (scenario key substeps)".into(),
-        });
-    }
-    if let Some(e) = a.error {
-        s.controller.error = e;
-    }
-    if a.no_projection {
-        // The box is the projection; widening it to everything positive keeps θ̂ > 0 only.
-        s.controller.theta_bounds = [1e-9, 1e9];
-    }
-    if a.no_noise {
-        s.noise.enabled = false;
-    }
-    if let Some(seed) = a.seed {
-        s.noise.seed = seed;
-    }
-    if let Some(dt) = a.dt {
-        s.dt = dt;
-    }
-    if let Some(t) = a.t_end {
-        s.t_end = t;
-    }
-    if let Some(u) = &a.urdf {
-        s.urdf = Some(u.clone());
-    }
-    s.validate()?;
-    Ok(s)
+    let o = crate::scenario::Overrides {
+        error: a.error,
+        no_projection: a.no_projection,
+        no_noise: a.no_noise,
+        seed: a.seed,
+        dt: a.dt,
+        integrator: a.integrator.map(|_| crate::sim::Integrator::Rk4),
+        t_end: a.t_end,
+        urdf: a.urdf.clone(),
+    };
+    Ok(MmScenario::load_with(
+        a.scenario.as_deref().unwrap_or("mobile-manipulator"),
+        &o,
+    )?)
 }
 
 /// `pfaff simulate --robot mobile-manipulator`.
 pub fn simulate(args: &SimulateArgs) -> Result<(), Error> {
     let s = scenario(args)?;
     let kind = args.scenario.controller;
-    let xml = urdf_text(s.urdf.as_deref())?;
-    let opts = MobileManipulatorOptions {
-        arm_joints: s.arm_joints.clone(),
-        ..Default::default()
-    };
-    let n = arm_size(&xml, &opts)?;
-    let run = crate::with_arm_size!(n, simulate_n(&xml, &opts, &s, kind))?;
+    let run = simulate_mobile_manipulator(&s, kind)?;
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("out/simulate")
             .join(&s.name)

@@ -72,3 +72,52 @@ macro_rules! with_arm_size {
         }
     };
 }
+
+fn eval_n<const N: usize, const K: usize, const NF: usize, const NX: usize>(
+    xml: &str,
+    opts: &MobileManipulatorOptions,
+    state: &[f64],
+    look_ahead: f64,
+) -> Result<MmEvalReport, Error> {
+    let robot =
+        pfaff_robots::mobile_manipulator::MobileManipulator::<N, K, NF>::from_urdf_str(xml, opts)?;
+    mm_eval_report::<N, K, NF, NX>(&robot, state, look_ahead)
+}
+
+/// `pfaff eval --robot mobile-manipulator` as a library call: the robot read from `xml`
+/// (see [`urdf_text`]) at `state` (`x0, y0, phi, q1..qn, v, omega, dq1..dqn`).
+pub fn eval_mobile_manipulator(
+    xml: &str,
+    opts: &MobileManipulatorOptions,
+    state: &[f64],
+    look_ahead: f64,
+) -> Result<MmEvalReport, Error> {
+    let n = arm_size(xml, opts)?;
+    crate::with_arm_size!(n, eval_n(xml, opts, state, look_ahead))
+}
+
+fn simulate_n<const N: usize, const K: usize, const NF: usize, const NX: usize>(
+    xml: &str,
+    opts: &MobileManipulatorOptions,
+    s: &MmScenario,
+    kind: crate::sim::ControllerKind,
+) -> Result<MmRun, Error> {
+    let robot =
+        pfaff_robots::mobile_manipulator::MobileManipulator::<N, K, NF>::from_urdf_str(xml, opts)?;
+    simulate_mm::<N, K, NF, NX>(s, &robot, kind)
+}
+
+/// `pfaff simulate --robot mobile-manipulator` as a library call: the scenario's URDF (or the
+/// embedded TurtleBot3 manipulator) with its arm joints, one closed-loop run.
+pub fn simulate_mobile_manipulator(
+    s: &MmScenario,
+    kind: crate::sim::ControllerKind,
+) -> Result<MmRun, Error> {
+    let xml = urdf_text(s.urdf.as_deref())?;
+    let opts = MobileManipulatorOptions {
+        arm_joints: s.arm_joints.clone(),
+        ..Default::default()
+    };
+    let n = arm_size(&xml, &opts)?;
+    crate::with_arm_size!(n, simulate_n(&xml, &opts, s, kind))
+}

@@ -337,6 +337,45 @@ impl MmScenario {
         Ok(())
     }
 
+    /// Loads `name_or_path` ([`Self::load`]) with the command line's overrides applied and
+    /// validated. `--no-projection` widens the box to `θ̂ > 0`; `--integrator` is refused (the
+    /// mobile manipulator is integrated by RK4, scenario key `substeps`).
+    pub fn load_with(
+        name_or_path: &str,
+        o: &crate::scenario::Overrides,
+    ) -> Result<Self, ScenarioError> {
+        let mut s = Self::load(name_or_path)?;
+        if o.integrator.is_some() {
+            return Err(invalid(
+                "integrator",
+                "the mobile manipulator is integrated by RK4 (scenario key substeps); drop --integrator",
+            ));
+        }
+        if let Some(e) = o.error {
+            s.controller.error = e;
+        }
+        if o.no_projection {
+            s.controller.theta_bounds = [1e-9, 1e9];
+        }
+        if o.no_noise {
+            s.noise.enabled = false;
+        }
+        if let Some(seed) = o.seed {
+            s.noise.seed = seed;
+        }
+        if let Some(dt) = o.dt {
+            s.dt = dt;
+        }
+        if let Some(t) = o.t_end {
+            s.t_end = t;
+        }
+        if let Some(u) = &o.urdf {
+            s.urdf = Some(u.clone());
+        }
+        s.validate()?;
+        Ok(s)
+    }
+
     /// The arm references `(offset, amplitude, frequency)` for `n` arm joints.
     pub fn arm_reference(&self, n: usize) -> Result<[Vec<f64>; 3], ScenarioError> {
         const OFFSET: [f64; 4] = [0.0, -0.3, 0.3, 0.6];

@@ -1,0 +1,105 @@
+"""The mobile manipulator and URDF trees from Python: ``eval_robot``, ``dynamics`` and
+``simulate(robot="mobile-manipulator")`` against the CLI's outputs for the same arguments and
+against the committed Pinocchio reference values."""
+
+import json
+
+import numpy as np
+import pytest
+
+import pfaff
+from conftest import read_csv
+
+STATE = [0.0, 0.0, 0.3, 0.1, -0.4, 0.3, 0.5, 0.1, 0.2, 0.0, 0.05, 0.0, -0.1]
+
+
+def test_eval_robot_mobile_manipulator_is_the_cli(run_cli):
+    r = pfaff.eval_robot("mobile-manipulator", STATE)
+    cli = json.loads(
+        run_cli("eval", "--robot", "mobile-manipulator", "--state", ",".join(map(repr, STATE)))
+    )
+    assert set(r) == set(cli) == {"state_names", "input_names", "h", "Lf_h", "Lf2_h", "D", "M2"}
+    assert r["state_names"] == cli["state_names"]
+    assert r["input_names"] == cli["input_names"]
+    for k in ["h", "Lf_h", "Lf2_h", "D", "M2"]:
+        assert np.array_equal(r[k], np.array(cli[k])), k
+    assert r["D"].shape == (6, 6)
+    longer = pfaff.eval_robot("mobile-manipulator", STATE, look_ahead=0.25)
+    assert longer["h"][0] == pytest.approx(0.25 * np.cos(0.3), abs=1e-15)
+
+
+def test_eval_robot_paper_wmr_is_eval_wmr():
+    x = [1.0, 2.0, 0.3, 0.5, -0.2]
+    a, b = pfaff.eval_robot("paper-wmr", x), pfaff.eval_wmr(x)
+    assert set(a) == set(b)
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+
+
+def test_dynamics_matches_pinocchio_and_the_cli(root, run_cli):
+    urdf = root / "data" / "urdf" / "turtlebot3_manipulation.urdf"
+    with open(root / "tests" / "data" / "pinocchio_turtlebot3_manipulation.json") as f:
+        ref = json.load(f)
+    for st in ref["states"]:
+        r = pfaff.dynamics(urdf, q=st["q"], v=st["v"])
+        assert np.allclose(r["M"], st["M"], rtol=0, atol=1e-10)
+        assert np.allclose(r["g"], st["g"], rtol=0, atol=1e-10)
+        assert np.allclose(r["coriolis"], st["coriolis"], rtol=0, atol=1e-10)
+        assert r["total_mass"] == pytest.approx(st["total_mass"], abs=1e-12)
+        assert np.allclose(r["com"], st["com"], rtol=0, atol=1e-10)
+        for link, p in st["frames"].items():
+            assert np.allclose(r["frames"][link], p, rtol=0, atol=1e-10), link
+    st = ref["states"][-1]
+    q = ",".join(f"{k}={v!r}" for k, v in st["q"].items())
+    v = ",".join(f"{k}={x!r}" for k, x in st["v"].items())
+    cli = json.loads(run_cli("dynamics", urdf, "--q", q, "--v", v, "--json"))
+    r = pfaff.dynamics(urdf, q=st["q"], v=st["v"])
+    assert r["joints"] == cli["joints"]
+    assert np.array_equal(r["M"], np.array(cli["M"]))
+    # A sequence in coordinate order is the same as the dict.
+    seq = [st["q"].get(j, 0.0) for j in r["joints"]]
+    assert np.array_equal(pfaff.dynamics(urdf, q=seq)["g"], pfaff.dynamics(urdf, q=st["q"])["g"])
+
+
+def test_simulate_mobile_manipulator_is_the_cli(tmp_path, run_cli):
+    run_cli(
+        "simulate", "--robot", "mobile-manipulator", "--t-end", "25", "--seed", "3",
+        "--out", tmp_path / "out",
+    )  # fmt: skip
+    r = pfaff.simulate(robot="mobile-manipulator", t_end=25.0, seed=3)
+    csv = read_csv(tmp_path / "out" / "trajectory.csv")
+    assert set(csv) <= set(r)
+    for k, col in csv.items():
+        assert np.array_equal(r[k], np.array(col)), k
+    with open(tmp_path / "out" / "summary.json") as f:
+        s = json.load(f)
+    assert r["summary"]["outputs"] == s["outputs"]
+    assert np.array_equal(r["summary"]["rms_e"], np.array(s["rms_e"]))
+    assert r["summary"]["diverged"] is False
+    assert r["failure"] is None
+
+
+@pytest.mark.parametrize(
+    "call, exc, needle",
+    [
+        (lambda: pfaff.eval_robot("car", [0.0] * 6), ValueError, "mobile-manipulator"),
+        (lambda: pfaff.eval_robot("mobile-manipulator", [0.0] * 5), ValueError, "13"),
+        (lambda: pfaff.eval_robot("mobile-manipulator", [float("nan")] * 13), ValueError, "finite"),
+        (lambda: pfaff.eval_robot("paper-wmr", [0.0] * 5, look_ahead=0.2), ValueError, "look_ahead"),
+        (lambda: pfaff.eval_robot("mobile-manipulator", STATE, urdf="nope.urdf"), FileNotFoundError, "no such file"),
+        (lambda: pfaff.dynamics("nope.urdf"), FileNotFoundError, "no such file"),
+        (lambda: pfaff.simulate(robot="mobile-manipulator", integrator="euler"), ValueError, "integrator"),
+        (lambda: pfaff.sweep(robot="mobile-manipulator"), ValueError, "paper-wmr"),
+    ],
+)  # fmt: skip
+def test_bad_input(call, exc, needle):
+    with pytest.raises(exc, match=needle):
+        call()
+
+
+def test_dynamics_bad_joint_and_length(root):
+    urdf = root / "data" / "urdf" / "turtlebot3_manipulation.urdf"
+    with pytest.raises(ValueError, match="elbow"):
+        pfaff.dynamics(urdf, q={"elbow": 1.0})
+    with pytest.raises(ValueError, match="coordinates"):
+        pfaff.dynamics(urdf, q=[0.0, 1.0])
