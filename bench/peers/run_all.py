@@ -155,6 +155,44 @@ def print_table(rows: list[dict]) -> None:
         print(f"{r['implementation']:<{w}} | {ns:>12} | {ratio}")
 
 
+def ns_rows(stdout: str) -> dict:
+    """`<label> <ns> ns/call ...` lines as {label: ns}."""
+    out = {}
+    for line in stdout.splitlines():
+        parts = line.split(" ns/call")[0].rsplit(None, 1)
+        if " ns/call" in line and len(parts) == 2:
+            try:
+                out[parts[0].strip()] = float(parts[1])
+            except ValueError:
+                pass
+    return out
+
+
+def multibody_rows(skip_rust: bool) -> list[dict]:
+    """The mass matrix M(q) of the TurtleBot3 + OpenMANIPULATOR-X: Pinocchio's crba (called
+    from Python: its only Python path, call overhead included) beside pfaff's CRBA (Rust,
+    `examples/multibody_timing.rs`). The Pinocchio script writes its reference JSON to a
+    scratch file here, never over the committed one."""
+    rows = []
+    scratch = HERE / "build" / "pinocchio_scratch.json"
+    scratch.parent.mkdir(exist_ok=True)
+    cmd = [sys.executable, str(HERE / "pinocchio_dynamics.py"), "--time", "--out", str(scratch)]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO_ROOT)
+    pin = ns_rows(p.stdout) if p.returncode == 0 else {}
+    if p.returncode != 0:
+        print(f"ERROR: pinocchio_dynamics.py: {p.stderr.strip()[-400:]}")
+    rs = {}
+    if not skip_rust:
+        cmd = ["cargo", "run", "--release", "--quiet", "--example", "multibody_timing"]
+        p = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO_ROOT)
+        rs = ns_rows(p.stdout) if p.returncode == 0 else {}
+        if p.returncode != 0:
+            print(f"ERROR: multibody_timing: {p.stderr.strip()[-400:]}")
+    for label, ns in list(pin.items()) + list(rs.items()):
+        rows.append({"implementation": label, "ns_per_call": ns})
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer timing repeats in the peers")
@@ -198,8 +236,16 @@ def main() -> None:
         print(f"\nSymPy: faster lambdify back end per scalar call: "
               f"modules={peers['sympy']['best_backend']!r}")
 
+    mb_rows = multibody_rows(a.no_rust)
+    if mb_rows:
+        print("\nMass matrix M(q), TurtleBot3 Waffle Pi + OpenMANIPULATOR-X (CRBA):")
+        w = max(len(r["implementation"]) for r in mb_rows)
+        for r in mb_rows:
+            print(f"  {r['implementation']:<{w}} | {r['ns_per_call']:>10.1f} ns/call")
+
     results = {"started_utc": started, "machine": machine, "timed_case":
-               "C_near_reference_unsaturated", "rust": rust, **peers, "table": rows}
+               "C_near_reference_unsaturated", "rust": rust, **peers, "table": rows,
+               "multibody_table": mb_rows}
     Path(a.out).write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
     print(f"\nrun_all: wrote {a.out}")
 
