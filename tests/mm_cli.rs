@@ -248,3 +248,25 @@ fn closed_loop_on_the_real_manipulator_meets_the_targets() {
         }
     }
 }
+
+#[test]
+fn wmr_only_flags_are_refused_for_the_mobile_manipulator() {
+    let state = "0,0,0,0,0,0,0,0,0,0,0,0,0";
+    for extra in [
+        ["--t", "1.0"],
+        ["--reference", "figure"],
+        ["--theta-hat", "1,1,1,1,1,1"],
+    ] {
+        let mut args = vec!["eval", "--robot", "mobile-manipulator", "--state", state];
+        args.extend(extra);
+        let o = pfaff(&args);
+        assert!(!o.status.success(), "{extra:?} accepted");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(extra[0]),
+            "{extra:?}"
+        );
+    }
+    let o = pfaff(&["eval", "--state", "1,2,0.3,0.5,-0.2", "--look-ahead", "0.2"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--look-ahead"));
+}

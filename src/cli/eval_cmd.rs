@@ -51,12 +51,12 @@ pub struct EvalArgs {
     /// θ̂ (6 entries, P6); default θ̂(0) of spec S-6.
     #[arg(long, allow_hyphen_values = true)]
     pub theta_hat: Option<String>,
-    /// Time t (s) at which the reference is evaluated.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub t: f64,
-    /// The reference variant.
-    #[arg(long, value_enum, default_value = "text")]
-    pub reference: ReferenceName,
+    /// Time t (s) at which the reference is evaluated [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    pub t: Option<f64>,
+    /// The reference variant [default: text].
+    #[arg(long, value_enum)]
+    pub reference: Option<ReferenceName>,
     /// Take the robot's geometry and inertia from a URDF file (motor constants k1, k2 of the paper).
     #[arg(long)]
     pub urdf: Option<std::path::PathBuf>,
@@ -89,8 +89,8 @@ pub fn run(args: &EvalArgs) -> Result<(), Error> {
         &wmr,
         &x,
         theta_hat.as_ref(),
-        args.t,
-        &args.reference.lissajous(),
+        args.t.unwrap_or(0.0),
+        &args.reference.unwrap_or(ReferenceName::Text).lissajous(),
     )?;
     let text = serde_json::to_string_pretty(&report).map_err(|e| Error::InvalidArgument {
         what: "report".into(),

@@ -25,6 +25,12 @@ pub fn eval(args: &EvalArgs) -> Result<(), Error> {
     if args.theta_hat.is_some() {
         return Err(unsupported("--theta-hat"));
     }
+    if args.t.is_some() {
+        return Err(unsupported("--t"));
+    }
+    if args.reference.is_some() {
+        return Err(unsupported("--reference"));
+    }
     let xml = urdf_text(args.urdf.as_deref())?;
     let opts = MobileManipulatorOptions::default();
     let n = arm_size(&xml, &opts)?;

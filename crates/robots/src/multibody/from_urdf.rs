@@ -9,7 +9,7 @@ use urdf_rs::JointType;
 use super::model::{Body, JointCoord, JointKind, Link, MultibodyModel};
 use super::{MAX_BODIES, MultibodyError, MultibodyOptions, RootJoint};
 use crate::urdf::UrdfError;
-use crate::urdf::inertial::{LinkMass, link_mass};
+use crate::urdf::inertial::{LinkMass, link_masses};
 use crate::urdf::spatial::{MassProps, Pose, rotation_matrix};
 use crate::urdf::tree::{Tree, joint_kind, joint_pose};
 use crate::urdf::xml_scan;
@@ -88,17 +88,7 @@ pub(crate) fn build(xml: &str, opts: &MultibodyOptions) -> Result<MultibodyModel
         return Err(MultibodyError::Disconnected { links: outside });
     }
     let mut warnings = Vec::new();
-    let masses = robot
-        .links
-        .iter()
-        .map(|l| {
-            link_mass(
-                l,
-                facts.links_with_inertial.contains(&l.name),
-                &mut warnings,
-            )
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let masses = link_masses(&robot, &facts, &mut warnings)?;
 
     // Locked joints: must exist and be movable.
     let mut locked: HashMap<usize, f64> = HashMap::new();

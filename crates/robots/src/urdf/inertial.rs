@@ -103,6 +103,20 @@ pub(crate) fn link_mass(
     Ok(LinkMass::Body(in_inertial_frame.expressed_in(&origin)))
 }
 
+/// [`link_mass`] of every link of `robot`, in file order (`facts`: which links wrote an
+/// `<inertial>`).
+pub(crate) fn link_masses(
+    robot: &urdf_rs::Robot,
+    facts: &super::xml_scan::XmlFacts,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<LinkMass>, UrdfError> {
+    robot
+        .links
+        .iter()
+        .map(|l| link_mass(l, facts.links_with_inertial.contains(&l.name), warnings))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

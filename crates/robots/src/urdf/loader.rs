@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use urdf_rs::JointType;
 
 use super::body::aggregate;
-use super::inertial::{LinkMass, link_mass};
+use super::inertial::{LinkMass, link_masses};
 use super::options::UrdfOptions;
 use super::spatial::Pose;
 use super::tree::{Tree, joint_kind};
@@ -40,17 +40,7 @@ pub(crate) fn build(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError>
     let facts = xml_scan::scan(xml)?;
     let tree = Tree::build(&robot, opts.base_link.as_deref())?;
     let mut warnings = Vec::new();
-    let masses = robot
-        .links
-        .iter()
-        .map(|l| {
-            link_mass(
-                l,
-                facts.links_with_inertial.contains(&l.name),
-                &mut warnings,
-            )
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let masses = link_masses(&robot, &facts, &mut warnings)?;
     let name = |l: usize| robot.links[l].name.clone();
     let joint_name = |j: usize| robot.joints[j].name.clone();
 
