@@ -27,6 +27,7 @@ pub mod progress;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
+pub mod vehicle;
 
 pub use error::Error;
 

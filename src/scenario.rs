@@ -240,7 +240,8 @@ pub struct Scenario {
     pub initial_state: [f64; 5],
     /// Look-ahead `L`, m.
     pub look_ahead: f64,
-    /// Robot parameters (absent fields: eq. 52).
+    /// Robot parameters (absent fields: eq. 52); or the robot's name, `robot = "paper-wmr"`.
+    #[serde(deserialize_with = "wmr_robot")]
     pub robot: WmrParams,
     /// Take geometry and inertia from this URDF (motor constants from `robot`).
     pub urdf: Option<PathBuf>,
@@ -254,6 +255,8 @@ pub struct Scenario {
     pub noise: NoiseSpec,
     /// Controller.
     pub controller: ControllerSpec,
+    /// The no-slip check (friction coefficient μ, default 0.8).
+    pub slip: crate::vehicle::SlipSpec,
 }
 
 impl Default for Scenario {
@@ -275,7 +278,23 @@ impl Default for Scenario {
             disturbance: DisturbanceSpec::default(),
             noise: NoiseSpec::default(),
             controller: ControllerSpec::default(),
+            slip: crate::vehicle::SlipSpec::default(),
         }
+    }
+}
+
+/// The `robot` key of a WMR scenario: the name `"paper-wmr"` (the paper's parameters) or a
+/// table of parameters.
+fn wmr_robot<'de, D: serde::Deserializer<'de>>(d: D) -> Result<WmrParams, D::Error> {
+    use serde::de::Error as _;
+    match toml::Value::deserialize(d)? {
+        toml::Value::String(s) if s == "paper-wmr" => Ok(WmrParams::PAPER),
+        toml::Value::String(s) => Err(D::Error::custom(format!(
+            "robot = {s:?}: a paper-wmr scenario takes robot = \"paper-wmr\" or a [robot] table \
+             of WMR parameters (car, trailers-N and mobile-manipulator scenarios are read by \
+             `pfaff simulate --robot ...`)"
+        ))),
+        other => WmrParams::deserialize(other).map_err(D::Error::custom),
     }
 }
 
@@ -461,7 +480,7 @@ impl Scenario {
         for (i, f) in c.theta_floors.iter().enumerate() {
             pos(&format!("controller.theta_floors[{i}]"), *f)?;
         }
-        Ok(())
+        self.slip.validate("slip.")
     }
 }
 

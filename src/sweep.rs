@@ -151,6 +151,8 @@ pub fn metrics(s: &Summary) -> Vec<(String, f64)> {
     m.push(("theta_hat_norm_final".into(), s.theta_hat_norm_final));
     m.push(("saturation_fraction".into(), s.saturation_fraction));
     m.push(("diverged".into(), if s.diverged { 1.0 } else { 0.0 }));
+    m.push(("max_abs_lambda".into(), s.max_abs_lambda));
+    m.push(("min_slip_margin".into(), s.min_slip_margin));
     m
 }
 
@@ -365,40 +367,65 @@ pub fn sweep(
     seed_count: u64,
     progress: bool,
 ) -> Result<SweepResult, Error> {
+    if !base.noise.enabled {
+        return Err(bad("noise", "a sweep over noise seeds needs noise on"));
+    }
+    sweep_with(metric_names(), seed_start, seed_count, progress, |seed| {
+        let mut s = base.clone();
+        s.noise.seed = seed;
+        Ok(metrics(&simulate(&s, kind)?.summary)
+            .into_iter()
+            .map(|(_, v)| v)
+            .collect())
+    })
+}
+
+/// A sweep of any run: `run(seed)` gives the metrics named by `names` for one seed; seeds
+/// `seed_start..seed_start + seed_count` run in parallel (rayon).
+pub fn sweep_with<F>(
+    names: Vec<String>,
+    seed_start: u64,
+    seed_count: u64,
+    progress: bool,
+    run: F,
+) -> Result<SweepResult, Error>
+where
+    F: Fn(u64) -> Result<Vec<f64>, Error> + Sync,
+{
     if seed_count == 0 {
         return Err(bad("seed count", "must be >= 1"));
     }
     let end = seed_start
         .checked_add(seed_count)
         .ok_or_else(|| bad("seed range", "the seed range overflows u64"))?;
-    if !base.noise.enabled {
-        return Err(bad("noise", "a sweep over noise seeds needs noise on"));
-    }
-    let run = |seed: u64| -> Result<(u64, Summary), Error> {
-        let mut s = base.clone();
-        s.noise.seed = seed;
-        Ok((seed, simulate(&s, kind)?.summary))
+    let one = |seed: u64| -> Result<(u64, Vec<f64>), Error> {
+        let row = run(seed)?;
+        if row.len() != names.len() {
+            return Err(bad(
+                "sweep",
+                format!("{} metrics for {} names", row.len(), names.len()),
+            ));
+        }
+        Ok((seed, row))
     };
-    let rows: Vec<(u64, Summary)> = if progress {
+    let rows: Vec<(u64, Vec<f64>)> = if progress {
         (seed_start..end)
             .into_par_iter()
             .progress_count(seed_count)
-            .map(run)
+            .map(one)
             .collect::<Result<_, _>>()?
     } else {
         (seed_start..end)
             .into_par_iter()
-            .map(run)
+            .map(one)
             .collect::<Result<_, _>>()?
     };
+    let values: Vec<Vec<f64>> = rows.iter().map(|(_, r)| r.clone()).collect();
     Ok(SweepResult {
         seeds: rows.iter().map(|(s, _)| *s).collect(),
-        names: metric_names(),
-        values: rows
-            .iter()
-            .map(|(_, s)| metrics(s).into_iter().map(|(_, v)| v).collect())
-            .collect(),
-        aggregate: aggregate(&rows),
+        aggregate: aggregate_table(&names, &values),
+        names,
+        values,
     })
 }
 

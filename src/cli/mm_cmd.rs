@@ -47,7 +47,11 @@ pub fn eval(args: &EvalArgs) -> Result<(), Error> {
 
 /// The mobile-manipulator scenario of `pfaff simulate` with its overrides.
 pub fn scenario(args: &SimulateArgs) -> Result<MmScenario, Error> {
-    let a = &args.scenario;
+    scenario_of(&args.scenario)
+}
+
+/// The mobile-manipulator scenario of `pfaff simulate` / `sweep` with its overrides.
+pub fn scenario_of(a: &crate::cli::sim_cmd::ScenarioArgs) -> Result<MmScenario, Error> {
     let o = crate::scenario::Overrides {
         error: a.error,
         no_projection: a.no_projection,

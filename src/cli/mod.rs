@@ -26,6 +26,7 @@ pub mod eval_cmd;
 pub mod mm_cmd;
 pub mod paper_cmd;
 pub mod parse;
+pub mod robot;
 pub mod sim_cmd;
 pub mod sweep_cmd;
 pub mod urdf_cmd;

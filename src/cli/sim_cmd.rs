@@ -5,15 +5,17 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::Error;
+use crate::cli::robot::{RobotArg, resolve_robot};
 use crate::scenario::{ErrorKind, Overrides, Scenario};
 use crate::sim::{ControllerKind, Integrator, simulate, write_run};
+use crate::vehicle::VehicleScenario;
 
 /// Options shared by `simulate` and `sweep` that modify a scenario.
 #[derive(Debug, Args)]
 pub struct ScenarioArgs {
-    /// A built-in scenario (paper-text, paper-figure; mobile-manipulator with
-    /// `--robot mobile-manipulator`) or a TOML file [default: paper-text, or
-    /// mobile-manipulator for that robot].
+    /// A built-in scenario (paper-text, paper-figure; mobile-manipulator, car, trailers-N for
+    /// those robots) or a TOML file (its `robot` key names the robot) [default: paper-text, or
+    /// the robot's own].
     #[arg(long)]
     pub scenario: Option<String>,
     /// The controller.
@@ -74,22 +76,13 @@ impl ScenarioArgs {
     }
 }
 
-/// Robots `pfaff simulate` runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SimRobot {
-    /// The paper's differential-drive WMR (eq. 52, or `--urdf`).
-    PaperWmr,
-    /// A differential-drive base carrying an arm, from a URDF (default: the embedded
-    /// TurtleBot3 Waffle Pi + OpenMANIPULATOR-X).
-    MobileManipulator,
-}
-
 /// Arguments of `pfaff simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// The robot.
-    #[arg(long, value_enum, default_value = "paper-wmr")]
-    pub robot: SimRobot,
+    /// The robot: paper-wmr, car, trailers-N (N = 1..=10), mobile-manipulator [default: the
+    /// scenario's `robot`, else paper-wmr].
+    #[arg(long, value_parser = parse_robot)]
+    pub robot: Option<RobotArg>,
     /// Scenario and overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
@@ -98,10 +91,107 @@ pub struct SimulateArgs {
     pub out: Option<PathBuf>,
 }
 
+/// `--robot` values.
+pub fn parse_robot(s: &str) -> Result<RobotArg, String> {
+    s.parse()
+}
+
+fn not_for(flag: &str, robot: RobotArg) -> Error {
+    Error::InvalidArgument {
+        what: flag.into(),
+        reason: format!("not used by --robot {robot}"),
+    }
+}
+
+/// The car / trailer scenario of `--robot car|trailers-N` with the command-line overrides.
+pub fn vehicle_scenario(robot: RobotArg, a: &ScenarioArgs) -> Result<VehicleScenario, Error> {
+    let name = robot.to_string();
+    let mut s = match a.scenario.as_deref() {
+        None => VehicleScenario::for_robot(&name)?,
+        Some(x) if x == name => VehicleScenario::for_robot(&name)?,
+        Some(path) => VehicleScenario::from_file(std::path::Path::new(path), &name)?,
+    };
+    if a.urdf.is_some() {
+        return Err(not_for("--urdf", robot));
+    }
+    if a.no_projection {
+        return Err(not_for("--no-projection", robot));
+    }
+    if let Some(e) = a.error {
+        s.controller.error = e;
+    }
+    if a.no_noise {
+        s.noise.enabled = false;
+    }
+    if let Some(seed) = a.seed {
+        s.noise.seed = seed;
+    }
+    if let Some(dt) = a.dt {
+        s.dt = dt;
+    }
+    if let Some(i) = a.integrator {
+        s.integrator = match i {
+            IntegratorArg::Euler => Integrator::Euler,
+            IntegratorArg::Rk4 => Integrator::Rk4,
+        };
+    }
+    if let Some(t) = a.t_end {
+        s.t_end = t;
+    }
+    s.validate()?;
+    Ok(s)
+}
+
+/// Prints the no-slip warning on stderr when the margin went negative.
+pub fn warn_slip(min_slip_margin: f64, mu: f64) {
+    if min_slip_margin < 0.0 {
+        eprintln!(
+            "warning: min_slip_margin = {min_slip_margin:.3} < 0: a wheel needs more lateral \
+             force than friction gives (mu = {mu}); the no-slip constraint of eq. (2) does not \
+             hold along this run"
+        );
+    }
+}
+
+fn simulate_vehicle_cmd(robot: RobotArg, args: &SimulateArgs) -> Result<(), Error> {
+    let s = vehicle_scenario(robot, &args.scenario)?;
+    let kind = args.scenario.controller;
+    let run = crate::vehicle::simulate_named(&s, kind)?;
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out/simulate")
+            .join(&s.name)
+            .join(kind.name())
+    });
+    crate::vehicle::write_vehicle_run(&dir, &run)?;
+    let m = &run.summary;
+    crate::outln!(
+        "{} / {}: rms_e = ({:.4}, {:.4}) m, max_e = ({:.4}, {:.4}) m (t >= 20 s), max |lambda| = {:.3} N, min slip margin {:.3}, saturated {:.1} %{}",
+        s.name,
+        kind.name(),
+        m.rms_e[0],
+        m.rms_e[1],
+        m.max_e[0],
+        m.max_e[1],
+        m.max_abs_lambda,
+        m.min_slip_margin,
+        100.0 * m.saturation_fraction,
+        if m.diverged { "  DIVERGED" } else { "" }
+    );
+    warn_slip(m.min_slip_margin, m.mu);
+    if let Some(f) = &run.failure {
+        crate::outln!("stopped early: {f}");
+    }
+    crate::outln!("wrote {}", dir.display());
+    Ok(())
+}
+
 /// Runs `pfaff simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), Error> {
-    if args.robot == SimRobot::MobileManipulator {
-        return crate::cli::mm_cmd::simulate(args);
+    let robot = resolve_robot(args.robot, args.scenario.scenario.as_deref())?;
+    match robot {
+        RobotArg::MobileManipulator => return crate::cli::mm_cmd::simulate(args),
+        RobotArg::Car | RobotArg::Trailers(_) => return simulate_vehicle_cmd(robot, args),
+        RobotArg::PaperWmr => {}
     }
     let s = args.scenario.scenario()?;
     let kind = args.scenario.controller;
@@ -125,6 +215,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Error> {
         100.0 * m.saturation_fraction,
         if m.diverged { "  DIVERGED" } else { "" }
     );
+    warn_slip(m.min_slip_margin, result.mu);
     if let Some(f) = &result.failure {
         crate::outln!("stopped early: {f}");
     }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::Error;
+use crate::cli::robot::{RobotArg, resolve_robot};
 use crate::cli::sim_cmd::ScenarioArgs;
 pub use crate::sweep::{Aggregate, aggregate, metrics};
 use crate::sweep::{SweepResult, sweep};
@@ -13,6 +14,10 @@ use crate::sweep::{SweepResult, sweep};
 /// Arguments of `pfaff sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
+    /// The robot: paper-wmr, car, trailers-N (N = 1..=10), mobile-manipulator [default: the
+    /// scenario's `robot`, else paper-wmr].
+    #[arg(long, value_parser = crate::cli::sim_cmd::parse_robot)]
+    pub robot: Option<RobotArg>,
     /// Scenario and overrides (`--seed` is ignored: use --seed-start/--seed-count).
     #[command(flatten)]
     pub scenario: ScenarioArgs,
@@ -57,27 +62,80 @@ pub fn run(args: &SweepArgs) -> Result<(), Error> {
             reason: "must be >= 1".into(),
         });
     }
-    let base = args.scenario.scenario()?;
-    if !base.noise.enabled {
-        return Err(Error::InvalidArgument {
-            what: "--no-noise".into(),
-            reason: "a sweep over noise seeds needs noise on".into(),
-        });
-    }
+    let no_noise = || Error::InvalidArgument {
+        what: "--no-noise".into(),
+        reason: "a sweep over noise seeds needs noise on".into(),
+    };
+    let robot = resolve_robot(args.robot, args.scenario.scenario.as_deref())?;
     let kind = args.scenario.controller;
     let started = std::time::Instant::now();
-    let result = sweep(&base, kind, args.seed_start, args.seed_count, true)?;
+    let (name, result) = match robot {
+        RobotArg::PaperWmr => {
+            let base = args.scenario.scenario()?;
+            if !base.noise.enabled {
+                return Err(no_noise());
+            }
+            let r = sweep(&base, kind, args.seed_start, args.seed_count, true)?;
+            (base.name, r)
+        }
+        RobotArg::Car | RobotArg::Trailers(_) => {
+            let base = crate::cli::sim_cmd::vehicle_scenario(robot, &args.scenario)?;
+            if !base.noise.enabled {
+                return Err(no_noise());
+            }
+            let run = |seed: u64| {
+                let mut s = base.clone();
+                s.noise.seed = seed;
+                let m = crate::vehicle::vehicle_metrics(
+                    &crate::vehicle::simulate_named(&s, kind)?.summary,
+                );
+                Ok::<_, Error>(m)
+            };
+            let names = run(args.seed_start)?.into_iter().map(|(n, _)| n).collect();
+            let r =
+                crate::sweep::sweep_with(names, args.seed_start, args.seed_count, true, |seed| {
+                    Ok(run(seed)?.into_iter().map(|(_, v)| v).collect())
+                })?;
+            (base.name, r)
+        }
+        RobotArg::MobileManipulator => {
+            let base = crate::cli::mm_cmd::scenario_of(&args.scenario)?;
+            if !base.noise.enabled {
+                return Err(no_noise());
+            }
+            let run = |seed: u64| {
+                let mut s = base.clone();
+                s.noise.seed = seed;
+                let m = crate::mm::mm_metrics(
+                    &crate::mm::simulate_mobile_manipulator(&s, kind)?.summary,
+                );
+                Ok::<_, Error>(m)
+            };
+            let names = {
+                let mut s = base.clone();
+                s.t_end = s.dt;
+                crate::mm::mm_metrics(&crate::mm::simulate_mobile_manipulator(&s, kind)?.summary)
+                    .into_iter()
+                    .map(|(n, _)| n)
+                    .collect()
+            };
+            let r =
+                crate::sweep::sweep_with(names, args.seed_start, args.seed_count, true, |seed| {
+                    Ok(run(seed)?.into_iter().map(|(_, v)| v).collect())
+                })?;
+            (base.name, r)
+        }
+    };
     let wall = started.elapsed().as_secs_f64();
-    let dir = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from("out/sweep")
-            .join(&base.name)
-            .join(kind.name())
-    });
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out/sweep").join(&name).join(kind.name()));
     let (csv_path, agg_path) = result.write(&dir)?;
     let (a, b) = result.range().unwrap_or_default();
     crate::outln!(
         "{} / {}: {} seeds [{a}, {b}] in {wall:.2} s",
-        base.name,
+        name,
         kind.name(),
         result.seeds.len(),
     );

@@ -121,3 +121,21 @@ pub fn simulate_mobile_manipulator(
     let n = arm_size(&xml, &opts)?;
     crate::with_arm_size!(n, simulate_n(&xml, &opts, s, kind))
 }
+
+/// The metrics of a mobile-manipulator summary as (name, value), for sweeps: `rms_e_<output>`,
+/// `max_e_<output>`, `theta_hat_final<i>`, `saturation_fraction`, `diverged`.
+pub fn mm_metrics(s: &MmSummary) -> Vec<(String, f64)> {
+    let mut m = Vec::new();
+    for (o, v) in s.outputs.iter().zip(&s.rms_e) {
+        m.push((format!("rms_e_{o}"), *v));
+    }
+    for (o, v) in s.outputs.iter().zip(&s.max_e) {
+        m.push((format!("max_e_{o}"), *v));
+    }
+    for (i, v) in s.theta_hat_final.iter().enumerate() {
+        m.push((format!("theta_hat_final{}", i + 1), *v));
+    }
+    m.push(("saturation_fraction".into(), s.saturation_fraction));
+    m.push(("diverged".into(), if s.diverged { 1.0 } else { 0.0 }));
+    m
+}

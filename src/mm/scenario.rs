@@ -158,6 +158,8 @@ impl Default for MmNoise {
 pub struct MmScenario {
     /// Name (default `mobile-manipulator`).
     pub name: String,
+    /// The robot: `mobile-manipulator` (optional; any other name is an error here).
+    pub robot: Option<String>,
     /// The URDF (default: the embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X). A relative
     /// path in a file is relative to the file.
     pub urdf: Option<PathBuf>,
@@ -189,6 +191,7 @@ impl Default for MmScenario {
     fn default() -> Self {
         Self {
             name: "mobile-manipulator".into(),
+            robot: None,
             urdf: None,
             arm_joints: None,
             look_ahead: 0.1,
@@ -267,6 +270,16 @@ impl MmScenario {
 
     /// Checks the values that do not depend on the robot.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        if let Some(r) = &self.robot
+            && r != "mobile-manipulator"
+        {
+            return Err(invalid(
+                "robot",
+                format!(
+                    "{r:?}: a mobile-manipulator scenario is for robot = \"mobile-manipulator\""
+                ),
+            ));
+        }
         let pos = |field: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())

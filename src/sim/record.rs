@@ -19,6 +19,11 @@ pub struct Trajectory {
     pub saturated: Vec<bool>,
     /// `θ̂` (P6).
     pub theta_hat: Vec<[f64; 6]>,
+    /// The constraint force `λ` of eq. (1) at `(t_k, x_k)` under the applied input, with the
+    /// plant's friction and disturbance, N (A of eq. 47: the lateral force at the axle).
+    pub lambda: Vec<[f64; 1]>,
+    /// The no-slip margin `1 − |λ| / (μ N)` at this step (`N` the axle's static load).
+    pub slip_margin: Vec<f64>,
 }
 
 impl Trajectory {
@@ -32,6 +37,8 @@ impl Trajectory {
             ua: Vec::with_capacity(n),
             saturated: Vec::with_capacity(n),
             theta_hat: Vec::with_capacity(n),
+            lambda: Vec::with_capacity(n),
+            slip_margin: Vec::with_capacity(n),
         }
     }
 

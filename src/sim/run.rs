@@ -5,8 +5,8 @@ use nalgebra::{SVector, Vector5, Vector6};
 use pfaff_control::{
     AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous,
 };
-use pfaff_model::{OutputMap, Regressor};
-use pfaff_robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
+use pfaff_model::{Actuator, OutputMap, PfaffianSystem, Regressor, constraint_forces};
+use pfaff_robots::wmr::{LookAhead, Wmr, WmrParams, WmrRegressor, WmrTheta};
 use serde::Serialize;
 
 use crate::Error;
@@ -45,6 +45,10 @@ pub struct RunResult {
     pub summary: Summary,
     /// Why the run stopped early, if it did.
     pub failure: Option<String>,
+    /// The axle's static normal load `N` of the slip check, N.
+    pub axle_load: f64,
+    /// The friction coefficient μ of the slip check.
+    pub mu: f64,
 }
 
 /// The robot parameters of a scenario (its `robot` table, or the URDF's geometry with the
@@ -123,6 +127,19 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         frequency: s.disturbance.frequency,
     });
     let plant = WmrPlant::new(params, friction, disturbance);
+    // The 3-coordinate system of eq. (1) for λ, and the axle's static load for the slip check.
+    let system = Wmr::new(*params)?;
+    let motor = params.motor()?;
+    s.slip.validate("slip.")?;
+    let axle_load = crate::vehicle::differential_drive_load(params.total_mass(), params.d, &s.slip);
+    if !(axle_load.is_finite() && axle_load > 0.0) {
+        return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
+            field: "slip.caster_offset".into(),
+            reason: format!(
+                "the axle's static load is {axle_load} N: the caster must lie beyond the centre of mass"
+            ),
+        }));
+    }
     let mut noise = s
         .noise
         .enabled
@@ -165,6 +182,20 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         traj.ua.push(step.ua_sat.into());
         traj.saturated.push(step.ua_sat != step.ua_cmd);
         traj.theta_hat.push(theta_used.into());
+        let q = x.fixed_rows::<3>(0).into_owned();
+        let v = x.fixed_rows::<2>(3).into_owned();
+        let wheel = plant.wheel_loads(t, v[0], v[1]);
+        let lambda = constraint_forces(
+            &system,
+            &q,
+            &(system.null_space_basis(&q) * v),
+            &motor.torque(&step.ua_sat, &v),
+            &(system.input_matrix(&q) * wheel),
+        );
+        let lambda = lambda.map_or(f64::NAN, |l| l[0]);
+        traj.lambda.push([lambda]);
+        traj.slip_margin
+            .push(1.0 - lambda.abs() / (s.slip.mu * axle_load));
         if k == n {
             break;
         }
@@ -185,5 +216,7 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         trajectory: traj,
         summary,
         failure,
+        axle_load,
+        mu: s.slip.mu,
     })
 }

@@ -31,6 +31,11 @@ pub struct Summary {
     pub saturation_fraction: f64,
     /// The run stopped early: a non-finite or exploding state, or a controller error.
     pub diverged: bool,
+    /// Largest `|λ|` (eq. 1, the lateral force at the axle) over the run, N.
+    pub max_abs_lambda: f64,
+    /// Smallest no-slip margin `1 − |λ| / (μ N)` over the run: negative where the wheels
+    /// would need more lateral force than friction gives (the no-slip assumption fails).
+    pub min_slip_margin: f64,
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
@@ -81,6 +86,12 @@ impl Summary {
                 sat as f64 / traj.len() as f64
             },
             diverged,
+            max_abs_lambda: if traj.lambda.is_empty() {
+                f64::NAN
+            } else {
+                traj.lambda.iter().map(|l| l[0].abs()).fold(0.0, f64::max)
+            },
+            min_slip_margin: traj.slip_margin.iter().copied().fold(f64::NAN, f64::min),
         }
     }
 }
