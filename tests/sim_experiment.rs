@@ -62,7 +62,7 @@ fn same_seed_gives_byte_identical_csv_and_another_seed_does_not() {
     let header = text.lines().next().unwrap();
     assert_eq!(
         header,
-        "t,x0,y0,phi,v,omega,yr1,yr2,e1,e2,uR,uL,theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6"
+        "t,x0,y0,phi,v,omega,yr1,yr2,e1,e2,uR,uL,theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,lambda1"
     );
     assert_eq!(header.split(',').count(), csv_header().len());
     // 30 s at 0.02 s: rows for t = 0, 0.02, …, 30.
@@ -196,10 +196,12 @@ fn simulate_and_sweep_commands_write_their_outputs() {
         "theta_hat_norm_final",
         "saturation_fraction",
         "diverged",
+        "max_abs_lambda",
+        "min_slip_margin",
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }
-    assert_eq!(summary.as_object().unwrap().len(), 9);
+    assert_eq!(summary.as_object().unwrap().len(), 11);
     let sweep = dir.join("sweep");
     let st = Command::new(env!("CARGO_BIN_EXE_pfaff"))
         .args([

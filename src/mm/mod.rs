@@ -123,7 +123,7 @@ pub fn simulate_mobile_manipulator(
 }
 
 /// The metrics of a mobile-manipulator summary as (name, value), for sweeps: `rms_e_<output>`,
-/// `max_e_<output>`, `theta_hat_final<i>`, `saturation_fraction`, `diverged`.
+/// `max_e_<output>`, `theta_hat_final<i>`, `saturation_fraction`, `diverged`, `max_abs_lambda`.
 pub fn mm_metrics(s: &MmSummary) -> Vec<(String, f64)> {
     let mut m = Vec::new();
     for (o, v) in s.outputs.iter().zip(&s.rms_e) {
@@ -137,5 +137,6 @@ pub fn mm_metrics(s: &MmSummary) -> Vec<(String, f64)> {
     }
     m.push(("saturation_fraction".into(), s.saturation_fraction));
     m.push(("diverged".into(), if s.diverged { 1.0 } else { 0.0 }));
+    m.push(("max_abs_lambda".into(), s.max_abs_lambda));
     m
 }

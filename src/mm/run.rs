@@ -69,6 +69,9 @@ pub struct MmSummary {
     pub diverged: bool,
     /// `θ̂` at the end.
     pub theta_hat_final: Vec<f64>,
+    /// Largest `|λ_j|` (eq. 1: the axle's lateral force, the wheels' longitudinal forces)
+    /// over the run, N.
+    pub max_abs_lambda: f64,
 }
 
 /// One run: rows of the trajectory and the summary.
@@ -76,7 +79,8 @@ pub struct MmSummary {
 pub struct MmRun {
     /// CSV header.
     pub header: Vec<String>,
-    /// One row per control step: `t`, state, references, errors, inputs, `θ̂`, end effector.
+    /// One row per control step: `t`, state, references, errors, inputs, `θ̂`, end effector,
+    /// `λ₁…λ₃` (eq. 1).
     pub rows: Vec<Vec<f64>>,
     /// Summary.
     pub summary: MmSummary,
@@ -188,6 +192,8 @@ pub fn simulate_mm<const N: usize, const K: usize, const NF: usize, const NX: us
     header.extend(robot.input_names());
     header.extend((1..=K).map(|i| format!("theta_hat{i}")));
     header.extend(["ee_x", "ee_y", "ee_z"].map(String::from));
+    header.extend(["lambda1", "lambda2", "lambda3"].map(String::from));
+    let mut max_lambda = 0.0_f64;
 
     let steps = (s.t_end / s.dt).round() as usize;
     let mut rows = Vec::with_capacity(steps + 1);
@@ -218,6 +224,16 @@ pub fn simulate_mm<const N: usize, const K: usize, const NF: usize, const NX: us
         row.extend(step.ua_sat.iter());
         row.extend(theta_used.iter());
         row.extend(ee.iter());
+        let v = x.fixed_rows::<K>(N).into_owned();
+        let lambda = match plant.constraint_force(&q, &v, &step.ua_sat) {
+            Ok(l) => l,
+            Err(e) => {
+                failure = Some(format!("t = {t:.2} s: constraint force: {e}"));
+                break;
+            }
+        };
+        max_lambda = max_lambda.max(lambda.amax());
+        row.extend(lambda.iter());
         rows.push(row);
         if step.ua_sat != step.ua_cmd {
             saturated += 1;
@@ -251,6 +267,11 @@ pub fn simulate_mm<const N: usize, const K: usize, const NF: usize, const NX: us
         },
         diverged: failure.is_some(),
         theta_hat_final: ctl.theta_hat().iter().copied().collect(),
+        max_abs_lambda: if rows.is_empty() {
+            f64::NAN
+        } else {
+            max_lambda
+        },
     };
     Ok(MmRun {
         header,

@@ -56,12 +56,14 @@ impl<const N: usize, const K: usize, const NF: usize> PfaffianSystem<NF, 3, K>
         a[(0, 0)] = -s;
         a[(0, 1)] = c;
         let (r, b) = (self.robot.r, self.robot.b);
+        // Each rolling row is scaled to `s r θ̇ − (cos φ ẋ₀ + sin φ ẏ₀ ± b φ̇) = 0` (s = ±1 the
+        // wheel axis' sign), the contact point's longitudinal slip velocity, so that its
+        // multiplier λ is the longitudinal ground force on that wheel in N.
         for (w, turn) in [(0, b), (1, -b)] {
-            let k = self.robot.sign[w] / r;
-            a[(1 + w, self.robot.wheel_index[w])] = T::one();
-            a[(1 + w, 0)] = -c * k;
-            a[(1 + w, 1)] = -s * k;
-            a[(1 + w, 2)] = T::from(-turn * k);
+            a[(1 + w, self.robot.wheel_index[w])] = T::from(self.robot.sign[w] * r);
+            a[(1 + w, 0)] = -c;
+            a[(1 + w, 1)] = -s;
+            a[(1 + w, 2)] = T::from(-turn);
         }
         a
     }
