@@ -11,7 +11,9 @@ pub enum Modification<const P: usize> {
     None,
     /// σ-modification (eq. 13): `− Γ Σ θ̂`, `Σ = diag(σ)`; the paper uses `Σ = σ I`.
     Sigma(SVector<f64, P>),
-    /// Leakage towards a prior `θ₀`: `− Γ Σ (θ̂ − θ₀)` (spec S-7.3).
+    /// Leakage towards a prior `θ₀`: `− Γ Σ (θ̂ − θ₀)` (spec S-7.3). Unlike [`Self::Sigma`]
+    /// it biases `θ̂` towards `θ₀`, not towards 0: for the WMR `θ̂ → 0` is the singular
+    /// direction of `D̂` (`det D̂ = −2 k₁² L θ̂₁ θ̂₃`), a prior with `θ₀₁, θ₀₃ > 0` is not.
     LeakageToPrior {
         /// `diag(Σ)`.
         sigma: SVector<f64, P>,
@@ -37,6 +39,15 @@ impl<const P: usize> Modification<P> {
     /// σ-modification with `Σ = σ I` (the paper's eq. 13).
     pub fn sigma(sigma: f64) -> Self {
         Self::Sigma(SVector::repeat(sigma))
+    }
+
+    /// Leakage towards a prior with `Σ = σ I`: eq. (13)'s σ-term centred at `prior`,
+    /// `− Γ σ (θ̂ − θ₀)` (what the simulator's `recommended` controller uses, `θ₀ = θ̂(0)`).
+    pub fn sigma_to_prior(sigma: f64, prior: SVector<f64, P>) -> Self {
+        Self::LeakageToPrior {
+            sigma: SVector::repeat(sigma),
+            prior,
+        }
     }
 
     /// The leakage vector `ℓ` such that `θ̂̇ = Γ (Wᵀ E₁ − ℓ)`.
@@ -76,13 +87,23 @@ impl<const P: usize> Modification<P> {
         match self {
             Self::None => Ok(()),
             Self::Sigma(s) if !nonneg(s) => bad("sigma", "every entry must be finite and >= 0"),
-            Self::LeakageToPrior { sigma, prior }
-                if !nonneg(sigma) || !prior.iter().all(|p| p.is_finite()) =>
-            {
-                bad(
-                    "sigma/prior",
-                    "sigma must be finite and >= 0, the prior finite",
-                )
+            Self::LeakageToPrior { sigma, prior } => {
+                if let Some(i) = sigma.iter().position(|s| !(s.is_finite() && *s >= 0.0)) {
+                    return Err(ControlError::InvalidGain {
+                        name: format!("sigma[{i}]"),
+                        reason: format!(
+                            "{} must be finite and >= 0 (leakage to a prior)",
+                            sigma[i]
+                        ),
+                    });
+                }
+                if let Some(i) = prior.iter().position(|p| !p.is_finite()) {
+                    return Err(ControlError::InvalidGain {
+                        name: format!("prior[{i}]"),
+                        reason: format!("{} is not finite (leakage to a prior)", prior[i]),
+                    });
+                }
+                Ok(())
             }
             Self::SwitchingSigma { sigma0, threshold }
                 if !(*sigma0 > 0.0
@@ -299,5 +320,86 @@ impl<const P: usize> AdaptiveLaw<P> {
             Some(p) => p.apply(&next),
             None => next,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix1x2, Vector1, Vector2};
+
+    use super::*;
+
+    /// `Γ = diag(2, 0.5)`, `W = [3, −1]`, `ε = 0.5`, `θ̂ = [1, 4]`, `θ₀ = [2, 1]`, `σ = 0.2`.
+    fn data() -> (AdaptiveLaw<2>, Matrix1x2<f64>, Vector1<f64>, Vector2<f64>) {
+        let law = AdaptiveLaw::diagonal(
+            Vector2::new(2.0, 0.5),
+            Modification::sigma_to_prior(0.2, Vector2::new(2.0, 1.0)),
+        )
+        .unwrap();
+        (
+            law,
+            Matrix1x2::new(3.0, -1.0),
+            Vector1::new(0.5),
+            Vector2::new(1.0, 4.0),
+        )
+    }
+
+    #[test]
+    fn sigma_to_prior_rate_and_update_by_hand() {
+        let (law, w, eps, th) = data();
+        // Wᵀε = [1.5, −0.5]; σ (θ̂ − θ₀) = 0.2 [−1, 3] = [−0.2, 0.6];
+        // Γ (Wᵀε − ℓ) = [2 · 1.7, 0.5 · (−1.1)] = [3.4, −0.55].
+        let rate = law.rate(&w, &eps, &th);
+        assert!((rate - Vector2::new(3.4, -0.55)).amax() < 1e-15, "{rate}");
+        // Euler with dt = 0.1: [1.34, 3.945]; a floor 3.95 on θ̂₂ lifts it to 3.95.
+        let floored = law.with_projection(BoxProjection::floors(&[(1, 3.95)]).unwrap());
+        let next = floored.update(&th, &rate, 0.1);
+        assert!((next - Vector2::new(1.34, 3.95)).amax() < 1e-15, "{next}");
+        let free = law.update(&th, &rate, 0.1);
+        assert!((free - Vector2::new(1.34, 3.945)).amax() < 1e-15, "{free}");
+        // σ-modification (centre 0) at the same point: ℓ = [0.2, 0.8], rate [2.6, −0.65].
+        let sigma = AdaptiveLaw::diagonal(Vector2::new(2.0, 0.5), Modification::sigma(0.2))
+            .unwrap()
+            .rate(&w, &eps, &th);
+        assert!((sigma - Vector2::new(2.6, -0.65)).amax() < 1e-15, "{sigma}");
+    }
+
+    #[test]
+    fn sigma_to_prior_vanishes_at_the_prior() {
+        let (law, w, eps, _) = data();
+        let at_prior = law.rate(&w, &eps, &Vector2::new(2.0, 1.0));
+        // Only Γ Wᵀε = [3, −0.25] remains.
+        assert!((at_prior - Vector2::new(3.0, -0.25)).amax() < 1e-15, "{at_prior}");
+    }
+
+    #[test]
+    fn sigma_to_prior_rejects_bad_entries_by_index() {
+        let gamma = Vector2::new(1.0, 1.0);
+        let name = |m: Modification<2>| match AdaptiveLaw::diagonal(gamma, m) {
+            Err(ControlError::InvalidGain { name, .. }) => name,
+            other => panic!("expected InvalidGain, got {other:?}"),
+        };
+        assert_eq!(
+            name(Modification::sigma_to_prior(-0.1, Vector2::zeros())),
+            "sigma[0]"
+        );
+        assert_eq!(
+            name(Modification::LeakageToPrior {
+                sigma: Vector2::new(0.1, f64::NAN),
+                prior: Vector2::zeros(),
+            }),
+            "sigma[1]"
+        );
+        assert_eq!(
+            name(Modification::sigma_to_prior(
+                0.1,
+                Vector2::new(1.0, f64::INFINITY)
+            )),
+            "prior[1]"
+        );
+        assert!(
+            AdaptiveLaw::diagonal(gamma, Modification::sigma_to_prior(0.0, Vector2::zeros()))
+                .is_ok()
+        );
     }
 }
