@@ -17,6 +17,12 @@ pub const THETA_HAT0_FACTORS: [f64; 6] = [0.1, 0.05, 0.3, 2.0, 2.0, 0.05];
 pub const U_MAX: f64 = 24.0;
 /// Projection floors `θ̂₁, θ̂₃ ≥ 0.01` (spec S-7.1).
 pub const THETA_FLOORS: [(usize, f64); 2] = [(0, 0.01), (2, 0.01)];
+/// `σ` of the `recommended` controller's leakage towards the prior `θ₀ = θ̂(0)`: the paper's
+/// `σ`, with the centre of the leakage moved from 0 to `θ₀` (docs/paper-results.md, "Long runs").
+pub const PRIOR_SIGMA: f64 = 0.1;
+/// Floors `θ̂₄, θ̂₅ ≥ 0.01` of the `recommended` controller: `θ₄ = 1/(m r²)` and
+/// `θ₅ = b²/(I r²)` (eq. 50) are positive for every physical robot, as `θ₁`, `θ₃` are.
+pub const THETA_FLOORS_45: [f64; 2] = [0.01, 0.01];
 /// Largest accepted condition estimate of `D̂`.
 pub const MAX_CONDITION: f64 = 1e12;
 
@@ -59,6 +65,36 @@ pub fn config_from_spec(
         law = law.with_projection(BoxProjection::floors(&[
             (0, c.theta_floors[0]),
             (2, c.theta_floors[1]),
+        ])?);
+    }
+    Ok(ControllerConfig {
+        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
+        law,
+        u_max: Some(Vector2::repeat(c.u_max)),
+        error,
+        max_condition: MAX_CONDITION,
+    })
+}
+
+/// The `recommended` controller (beyond the paper): eq. (13) with the σ-term's centre moved
+/// from 0 to the prior `θ₀` (`θ̂̇ = Γ Wᵀ E₁ − Γ σ (θ̂ − θ₀)`, `σ = c.prior_sigma`,
+/// [`Modification::LeakageToPrior`]) and, while `c.projection` is on, the projection of
+/// `θ̂₁, θ̂₃, θ̂₄, θ̂₅` onto their floors (`c.theta_floors`, `c.theta_floors_45`): the signs of
+/// these four parameters are known from eq. (50). Gains, `Γ`, `u_max` as for the other two
+/// controllers. The simulator passes `prior = θ̂(0)`.
+pub fn recommended_config(
+    c: &crate::scenario::ControllerSpec,
+    prior: Vector6<f64>,
+    error: AdaptationError,
+) -> Result<ControllerConfig<2, 6>, ControlError> {
+    let modification = Modification::sigma_to_prior(c.prior_sigma, prior);
+    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
+    if c.projection {
+        law = law.with_projection(BoxProjection::floors(&[
+            (0, c.theta_floors[0]),
+            (2, c.theta_floors[1]),
+            (3, c.theta_floors_45[0]),
+            (4, c.theta_floors_45[1]),
         ])?);
     }
     Ok(ControllerConfig {

@@ -201,6 +201,12 @@ pub struct ControllerSpec {
     pub adaptation: bool,
     /// The regressor.
     pub regressor: RegressorKind,
+    /// `σ` of the `recommended` controller's leakage towards the prior `θ₀ = θ̂(0)`,
+    /// `− Γ σ (θ̂ − θ₀)` (the `afl` and `robust-afl` controllers do not read it).
+    pub prior_sigma: f64,
+    /// Floors of `θ̂₄`, `θ̂₅` in the `recommended` controller's projection (`θ̂₁`, `θ̂₃` take
+    /// `theta_floors`); like those, applied only while `projection` is on.
+    pub theta_floors_45: [f64; 2],
 }
 
 impl Default for ControllerSpec {
@@ -218,6 +224,8 @@ impl Default for ControllerSpec {
             theta_floors: [0.01, 0.01],
             adaptation: true,
             regressor: RegressorKind::Ad,
+            prior_sigma: crate::paper::PRIOR_SIGMA,
+            theta_floors_45: crate::paper::THETA_FLOORS_45,
         }
     }
 }
@@ -460,6 +468,15 @@ impl Scenario {
         }
         for (i, f) in c.theta_floors.iter().enumerate() {
             pos(&format!("controller.theta_floors[{i}]"), *f)?;
+        }
+        if !(c.prior_sigma.is_finite() && c.prior_sigma >= 0.0) {
+            return bad(
+                "controller.prior_sigma",
+                format!("{} must be finite and >= 0", c.prior_sigma),
+            );
+        }
+        for (i, f) in c.theta_floors_45.iter().enumerate() {
+            pos(&format!("controller.theta_floors_45[{i}]"), *f)?;
         }
         Ok(())
     }

@@ -281,6 +281,12 @@ pub fn mm_controller_config<const K: usize>(
     let sigma = match kind {
         ControllerKind::Afl => 0.0,
         ControllerKind::RobustAfl => c.sigma,
+        ControllerKind::Recommended => {
+            return Err(Error::InvalidArgument {
+                what: "--controller recommended".into(),
+                reason: "is defined for the paper's WMR only (use afl or robust-afl)".into(),
+            });
+        }
     };
     let projection = BoxProjection::new(
         SVector::from_element(c.theta_bounds[0]),

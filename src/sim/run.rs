@@ -16,7 +16,7 @@ use crate::sim::{Friction, MeasurementNoise, Summary, Trajectory, WheelDisturban
 /// A state error this large (m) counts as divergence.
 pub const DIVERGENCE_LIMIT: f64 = 1e4;
 
-/// The two controllers of the paper's comparison.
+/// The two controllers of the paper's comparison, and a third for long runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
@@ -24,6 +24,10 @@ pub enum ControllerKind {
     Afl,
     /// The σ-modified law of eq. (13), `σ` from the scenario (0.1).
     RobustAfl,
+    /// Beyond the paper, for long runs: leakage towards the prior `θ₀ = θ̂(0)` instead of 0
+    /// (`σ` = `controller.prior_sigma`, 0.1) and floors on `θ̂₁, θ̂₃, θ̂₄, θ̂₅`
+    /// ([`crate::paper::recommended_config`]).
+    Recommended,
 }
 
 impl ControllerKind {
@@ -32,6 +36,7 @@ impl ControllerKind {
         match self {
             Self::Afl => "afl",
             Self::RobustAfl => "robust-afl",
+            Self::Recommended => "recommended",
         }
     }
 }
@@ -56,19 +61,25 @@ pub fn scenario_params(s: &Scenario) -> Result<WmrParams, Error> {
     }
 }
 
-/// The controller settings of a scenario for one of the two controllers.
+/// The controller settings of a scenario for one of the controllers.
 pub fn controller_config(
     s: &Scenario,
     kind: ControllerKind,
 ) -> Result<ControllerConfig<2, 6>, Error> {
     let c = &s.controller;
-    let sigma = match kind {
-        ControllerKind::Afl => 0.0,
-        ControllerKind::RobustAfl => c.sigma,
-    };
     let error = match c.error {
         ErrorKind::Paper => AdaptationError::Paper,
         ErrorKind::SatAware => AdaptationError::SaturationAware,
+    };
+    let sigma = match kind {
+        ControllerKind::Afl => 0.0,
+        ControllerKind::RobustAfl => c.sigma,
+        ControllerKind::Recommended => {
+            let prior = scenario_params(s)?
+                .theta()
+                .component_mul(&Vector6::from(c.theta_hat0_factors));
+            return Ok(crate::paper::recommended_config(c, prior, error)?);
+        }
     };
     Ok(crate::paper::config_from_spec(c, sigma, error)?)
 }

@@ -369,7 +369,10 @@ mod tests {
         let (law, w, eps, _) = data();
         let at_prior = law.rate(&w, &eps, &Vector2::new(2.0, 1.0));
         // Only Γ Wᵀε = [3, −0.25] remains.
-        assert!((at_prior - Vector2::new(3.0, -0.25)).amax() < 1e-15, "{at_prior}");
+        assert!(
+            (at_prior - Vector2::new(3.0, -0.25)).amax() < 1e-15,
+            "{at_prior}"
+        );
     }
 
     #[test]
