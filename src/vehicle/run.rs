@@ -83,14 +83,17 @@ pub fn vehicle_controller_config(
     kind: ControllerKind,
 ) -> Result<ControllerConfig<2, 2>, Error> {
     let c = &s.controller;
-    let sigma = match kind {
-        ControllerKind::Afl => 0.0,
-        ControllerKind::RobustAfl => c.sigma,
+    // `recommended`: the σ-term pulls towards the prior θ̂(0) instead of 0 (as for the WMR).
+    let modification = match kind {
+        ControllerKind::Afl => Modification::sigma(0.0),
+        ControllerKind::RobustAfl => Modification::sigma(c.sigma),
+        ControllerKind::Recommended => {
+            Modification::sigma_to_prior(c.sigma, Vector2::from(c.theta_hat0))
+        }
     };
-    let law =
-        AdaptiveLaw::diagonal(Vector2::from(c.gamma), Modification::sigma(sigma))?.with_projection(
-            BoxProjection::floors(&[(0, c.theta_floors[0]), (1, c.theta_floors[1])])?,
-        );
+    let law = AdaptiveLaw::diagonal(Vector2::from(c.gamma), modification)?.with_projection(
+        BoxProjection::floors(&[(0, c.theta_floors[0]), (1, c.theta_floors[1])])?,
+    );
     Ok(ControllerConfig {
         gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
         law,
