@@ -42,6 +42,21 @@ pub enum ModelError {
         /// What was not finite.
         what: &'static str,
     },
+    /// A matrix that must be symmetric positive definite is not, numerically: its Cholesky
+    /// factorization failed (`pivot_ratio = 0`), or the ratio of its smallest to its largest
+    /// squared Cholesky pivot is at most `tolerance` (a condition-number estimate beyond
+    /// `1 / tolerance`). Raised for `M(q)` and for `A M⁻¹ Aᵀ` (eq. 1 solved for `λ`).
+    #[error(
+        "{matrix} is singular or not positive definite: Cholesky pivot ratio {pivot_ratio:e} <= tolerance {tolerance:e}"
+    )]
+    NotPositiveDefinite {
+        /// Which matrix (`M(q)`, `A M⁻¹ Aᵀ`).
+        matrix: &'static str,
+        /// `min Lᵢᵢ² / max Lᵢᵢ²` of its Cholesky factor `L`, or 0 if the factorization failed.
+        pivot_ratio: f64,
+        /// The smallest ratio accepted.
+        tolerance: f64,
+    },
     /// The numerical linear algebra back-end failed.
     #[error("singular value decomposition of {matrix} did not converge")]
     NoConvergence {

@@ -14,6 +14,9 @@
 //! dynamics linear in `θ`, for adaptive control). Dimensions are const generics: no heap
 //! allocation per evaluation and no allocator bounds.
 //!
+//! The constraint forces `λ` of eq. (1) and the constrained acceleration `q̈` (for simulating
+//! eq. (1) itself) are [`constraint_forces`] and [`constrained_acceleration`].
+//!
 //! The reduction formulas (5)/(7) are in [`reduction`]; `pfaff-control` supplies `Ṡ` by AD and
 //! builds `f(x)`, `g(x)` (eq. 8), the Lie derivatives and the decoupling matrix.
 //!
@@ -23,6 +26,7 @@
 
 mod actuator;
 mod christoffel;
+mod constraint;
 mod control_affine;
 mod error;
 pub mod linalg;
@@ -35,6 +39,10 @@ mod system;
 
 pub use actuator::{Actuator, DcMotor, DirectTorque};
 pub use christoffel::christoffel_coriolis;
+pub use constraint::{
+    PIVOT_RATIO_TOLERANCE, constrained_acceleration, constrained_acceleration_stabilized,
+    constraint_forces,
+};
 pub use control_affine::{
     ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state,
 };

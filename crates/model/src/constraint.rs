@@ -1,0 +1,194 @@
+//! Constraint forces `λ` and the constrained acceleration `q̈` of eq. (1).
+//!
+//! Eq. (1) as printed, with the known forces `G` of [`PfaffianSystem::generalized_forces`]:
+//!
+//! ```text
+//! M(q) q̈ + C(q, q̇) q̇ + G(q, q̇) + d = B(q) τ − Aᵀ(q) λ,        A(q) q̇ = 0        (1), (2)
+//! ```
+//!
+//! Differentiating (2) along the motion gives `A q̈ + Ȧ q̇ = 0`. With `F = B τ − C q̇ − G − d`,
+//! `q̈ = M⁻¹ (F − Aᵀ λ)`, so
+//!
+//! ```text
+//! λ  = (A M⁻¹ Aᵀ)⁻¹ (A M⁻¹ F + Ȧ q̇)
+//! q̈  = M⁻¹ (F − Aᵀ λ)
+//! ```
+//!
+//! `Ȧ q̇ = Σ_k ∂(A q̇)/∂q_k q̇_k` (with `q̇` held fixed) is one forward-mode pass of
+//! [`PfaffianSystem::constraint_matrix`] on `q + ε q̇` (`num_dual::Dual<f64>`).
+//!
+//! **Sign convention: eq. (1) as printed**, `−Aᵀ λ` on the right. `λ` is the force the
+//! constraints exert along `−Aᵀ`; for the paper's WMR (`A = [−sin φ, cos φ, 0]`, eq. 47) the
+//! ground pushes the wheels sideways with the force `−λ` along the body's left normal
+//! `[−sin φ, cos φ]`, i.e. `λ > 0` is a push to the robot's right.
+//!
+//! Everything is `f64` and statically sized: no heap allocation.
+
+use nalgebra::{Cholesky, SMatrix, SVector};
+use num_dual::Dual;
+
+use crate::{ModelError, PfaffianSystem};
+
+/// The smallest `min Lᵢᵢ² / max Lᵢᵢ²` accepted of the Cholesky factors of `M` and `A M⁻¹ Aᵀ`
+/// (a condition-number estimate of `1e14`): below it the solve is reported as
+/// [`ModelError::NotPositiveDefinite`] instead of returning meaningless forces.
+pub const PIVOT_RATIO_TOLERANCE: f64 = 1e-14;
+
+/// `λ` of eq. (1): the constraint forces that keep `A(q) q̇ = 0` (eq. 2) under the torques
+/// `τ` and the disturbance `d`.
+///
+/// ```text
+/// λ = (A M⁻¹ Aᵀ)⁻¹ (A M⁻¹ (B τ − C q̇ − G − d) + Ȧ q̇)
+/// ```
+///
+/// Sign convention: eq. (1) as printed, `M q̈ + C q̇ + G + d = B τ − Aᵀ λ`. `τ` are the actuator
+/// torques (after the actuator model, e.g. `τ = k₁ u_a − k₂ X v` of eq. 6), `d` the known
+/// `q`-space disturbance and friction forces, added on the left of eq. (1) like `G`.
+/// `Ȧ q̇` comes from one forward-mode AD pass of `A(q)` along `q̇`.
+///
+/// `q̇` need not satisfy `A q̇ = 0`: `λ` is the force that makes `A q̈ + Ȧ q̇ = 0` at this state.
+///
+/// # Errors
+///
+/// [`ModelError::NonFinite`] naming the input (`q`, `q_dot`, `tau`, `d`) or the model matrix
+/// (`M(q)`, `C(q, q_dot)`, `B(q)`, `A(q)`, `G(q, q_dot)`, `dA/dt`) with a non-finite entry;
+/// [`ModelError::NotPositiveDefinite`] if `M(q)` or `A M⁻¹ Aᵀ` (i.e. `A(q)` rank deficient)
+/// is singular (see [`PIVOT_RATIO_TOLERANCE`]).
+pub fn constraint_forces<Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
+    tau: &SVector<f64, K>,
+    d: &SVector<f64, N>,
+) -> Result<SVector<f64, M>, ModelError>
+where
+    Sys: PfaffianSystem<N, M, K>,
+{
+    constrained_acceleration_stabilized(sys, q, q_dot, tau, d, 0.0).map(|(_, lambda)| lambda)
+}
+
+/// The acceleration `q̈` of eq. (1) together with `λ` ([`constraint_forces`], same inputs and
+/// sign convention), for simulating eq. (1) itself in `q`-space (index-reduced DAE):
+/// `q̈ = M⁻¹ (B τ − C q̇ − G − d − Aᵀ λ)`, which satisfies `A q̈ + Ȧ q̇ = 0`.
+///
+/// # Errors
+///
+/// As [`constraint_forces`].
+pub fn constrained_acceleration<Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
+    tau: &SVector<f64, K>,
+    d: &SVector<f64, N>,
+) -> Result<(SVector<f64, N>, SVector<f64, M>), ModelError>
+where
+    Sys: PfaffianSystem<N, M, K>,
+{
+    constrained_acceleration_stabilized(sys, q, q_dot, tau, d, 0.0)
+}
+
+/// [`constrained_acceleration`] with Baumgarte stabilization of the velocity constraint:
+/// `q̈` and `λ` satisfy `A q̈ + Ȧ q̇ + 2α A q̇ = 0`, so a constraint violation `A q̇` (from
+/// integration error) decays like `e^{−2α t}` instead of drifting:
+///
+/// ```text
+/// λ = (A M⁻¹ Aᵀ)⁻¹ (A M⁻¹ (B τ − C q̇ − G − d) + Ȧ q̇ + 2α A q̇)
+/// ```
+///
+/// `alpha = 0` is [`constrained_acceleration`]. On the constraint manifold (`A q̇ = 0`) the
+/// result does not depend on `alpha`.
+///
+/// # Errors
+///
+/// As [`constraint_forces`], and [`ModelError::InvalidParameter`] (`alpha`) unless `alpha`
+/// is finite and `≥ 0`.
+pub fn constrained_acceleration_stabilized<Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
+    tau: &SVector<f64, K>,
+    d: &SVector<f64, N>,
+    alpha: f64,
+) -> Result<(SVector<f64, N>, SVector<f64, M>), ModelError>
+where
+    Sys: PfaffianSystem<N, M, K>,
+{
+    if !(alpha.is_finite() && alpha >= 0.0) {
+        return Err(ModelError::InvalidParameter {
+            name: "alpha",
+            value: alpha,
+            requirement: "finite and >= 0",
+        });
+    }
+    finite("q", q)?;
+    finite("q_dot", q_dot)?;
+    finite("tau", tau)?;
+    finite("d", d)?;
+
+    let m = sys.inertia_matrix(q);
+    finite("M(q)", &m)?;
+    let c = sys.coriolis_matrix(q, q_dot);
+    finite("C(q, q_dot)", &c)?;
+    let b = sys.input_matrix(q);
+    finite("B(q)", &b)?;
+    let a = sys.constraint_matrix(q);
+    finite("A(q)", &a)?;
+    let g = sys.generalized_forces(q, q_dot);
+    finite("G(q, q_dot)", &g)?;
+
+    // Ȧ q̇: A along q + ε q̇, one dual pass.
+    let q_eps = SVector::<Dual<f64>, N>::from_fn(|i, _| Dual::new(q[i], q_dot[i]));
+    let a_dot = sys.constraint_matrix(&q_eps).map(|x| x.eps);
+    finite("dA/dt", &a_dot)?;
+
+    let force = b * tau - c * q_dot - g - d;
+    let chol_m = spd("M(q)", m)?;
+    let m_inv_force = chol_m.solve(&force);
+    let m_inv_at = chol_m.solve(&a.transpose());
+    let schur = a * m_inv_at;
+    // Symmetrize against round-off before factorizing: A M⁻¹ Aᵀ is symmetric in exact arithmetic.
+    let schur = (schur + schur.transpose()) * 0.5;
+    let rhs = a * m_inv_force + a_dot * q_dot + a * q_dot * (2.0 * alpha);
+    let lambda = spd("A M^-1 A^T", schur)?.solve(&rhs);
+    let q_ddot = m_inv_force - m_inv_at * lambda;
+    finite("lambda", &lambda)?;
+    finite("q_ddot", &q_ddot)?;
+    Ok((q_ddot, lambda))
+}
+
+/// `Err(NonFinite { what })` if any entry of `x` is not finite.
+fn finite<const R: usize, const C: usize>(
+    what: &'static str,
+    x: &SMatrix<f64, R, C>,
+) -> Result<(), ModelError> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::NonFinite { what })
+    }
+}
+
+/// The Cholesky factorization of a matrix that must be symmetric positive definite, with the
+/// pivot-ratio check of [`PIVOT_RATIO_TOLERANCE`].
+fn spd<const D: usize>(
+    matrix: &'static str,
+    x: SMatrix<f64, D, D>,
+) -> Result<Cholesky<f64, nalgebra::Const<D>>, ModelError> {
+    let not_pd = |pivot_ratio| ModelError::NotPositiveDefinite {
+        matrix,
+        pivot_ratio,
+        tolerance: PIVOT_RATIO_TOLERANCE,
+    };
+    let chol = Cholesky::new(x).ok_or(not_pd(0.0))?;
+    let l = chol.l_dirty();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for i in 0..D {
+        let p = l[(i, i)] * l[(i, i)];
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    if D > 0 && !(lo > PIVOT_RATIO_TOLERANCE * hi) {
+        return Err(not_pd(if hi > 0.0 { lo / hi } else { 0.0 }));
+    }
+    Ok(chol)
+}
