@@ -1,5 +1,6 @@
 //! Typed errors of the control crate.
 
+use pfaff_model::ModelError;
 use thiserror::Error;
 
 /// What went wrong in the Lie-derivative engine, the controller or the adaptive law.
@@ -63,5 +64,23 @@ pub enum ControlError {
         reason: String,
         /// The size of the violation.
         residual: f64,
+    },
+    /// A setting (time step, horizon…) is out of its valid range.
+    #[error("invalid setting {name} = {value}: must be {requirement}")]
+    InvalidSetting {
+        /// The setting's name (`dt`, `t_end`, `alpha`…).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// The model failed at a state (non-finite matrices, singular `M(q)` or `A M⁻¹ Aᵀ`…).
+    #[error("model error at t = {t}: {source}")]
+    Model {
+        /// The simulation time at which it failed.
+        t: f64,
+        /// What the model reported.
+        source: ModelError,
     },
 }

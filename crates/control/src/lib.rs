@@ -12,7 +12,10 @@
 //!   [`AdaptiveLaw`] (eq. 13 and robust modifications), gains validated by the SPR condition
 //!   of eq. (23) ([`TrackingGains`]), KYP matrices (eq. 24);
 //! * [`AdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19), [`check_regressor`],
-//!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected).
+//!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected);
+//! * [`compare_full_and_reduced`]: eq. (1) simulated in `q`-space with the constraint forces
+//!   `λ` ([`simulate_full_model`]) against the reduced model (8) ([`simulate_reduced`]), a
+//!   numerical check of the reduction (5)–(8).
 //!
 //! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
 //! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
@@ -22,6 +25,7 @@ mod adapt;
 mod bound;
 mod controller;
 mod error;
+mod full_model;
 mod gains;
 mod input_gains;
 mod lie;
@@ -36,6 +40,10 @@ pub use controller::{
     AdaptationError, AdaptiveController, ControlStep, ControllerConfig, certainty_equivalence,
 };
 pub use error::ControlError;
+pub use full_model::{
+    Comparison, FullModelConfig, FullModelRun, ReducedRun, compare_full_and_reduced,
+    simulate_full_model, simulate_reduced,
+};
 pub use gains::{Kyp, TrackingGains, solve_lyapunov};
 pub use input_gains::UnknownInputGains;
 pub use lie::{
