@@ -1,14 +1,16 @@
-//! The full model (eq. 1 simulated in `q`-space with the constraint forces `λ`, Baumgarte
-//! stabilization) against the reduced model (eqs. 5–8) for the paper's WMR with its DC motors,
+//! The full model (eq. 1 simulated in `q`-space with the constraint forces `λ`, velocity
+//! projection after every step) against the reduced model (eqs. 5–8) for the paper's WMR with its DC motors,
 //! the car and tractor-trailer chains, under smooth inputs: a numerical check of the
 //! reduction. Both runs use classical RK4 with the same step.
 //!
 //! `cargo run --release --example full_vs_reduced`: prints the agreement over 10 s at
 //! `dt = 1e-3` (robot, max state difference, max constraint drift, max |λ|), the error against
-//! the step, and the drift with and without stabilization; ends in assertions.
+//! the step, and the drift and error under the three stabilizations; ends in assertions.
 
 use nalgebra::{SVector, Vector2, Vector3};
-use pfaff::control::{Comparison, ControlError, FullModelConfig, compare_full_and_reduced};
+use pfaff::control::{
+    Comparison, ControlError, FullModelConfig, Stabilization, compare_full_and_reduced,
+};
 use pfaff::model::{DirectTorque, Disturbance, NoDisturbance};
 use pfaff::robots::car::Car;
 use pfaff::robots::trailers::{NTrailer2, NTrailer3};
@@ -103,7 +105,7 @@ const ROBOTS: [(&str, Run); 4] = [
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let tol = 1e-6;
-    println!("Full model (eq. 1, q-space, λ, Baumgarte α = 10/s) vs reduced model (eq. 8), RK4, 10 s");
+    println!("Full model (eq. 1, q-space, λ, projection) vs reduced model (eq. 8), RK4, 10 s");
     println!();
     println!(
         "{:<22} {:>6} {:>13} {:>13} {:>13} {:>10} {:>8}",
@@ -130,21 +132,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!();
-    println!("Constraint drift max‖A q̇‖ with and without stabilization");
+    println!("Stabilization: constraint drift max‖A q̇‖ and max|Δq| (full vs reduced)");
     println!(
-        "{:<22} {:>6} {:>7} {:>13} {:>13} {:>13}",
-        "robot", "dt", "t_end", "α = 0", "α = 10/s", "max|Δq| α=0"
+        "{:<22} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+        "robot", "dt", "t_end", "drift none", "Δq none", "drift B10", "Δq B10", "drift proj", "Δq proj"
     );
     for (name, run) in ROBOTS {
         for (dt, t_end) in [(1e-3, 10.0), (1e-2, 10.0), (1e-2, 100.0)] {
-            let free = run(&FullModelConfig {
-                alpha: 0.0,
-                ..FullModelConfig::new(dt, t_end)
-            })?;
-            let stab = run(&FullModelConfig::new(dt, t_end))?;
+            let with = |stabilization| {
+                run(&FullModelConfig {
+                    stabilization,
+                    ..FullModelConfig::new(dt, t_end)
+                })
+            };
+            let none = with(Stabilization::None)?;
+            let baumgarte = with(Stabilization::Baumgarte { alpha: 10.0 })?;
+            let proj = with(Stabilization::Projection)?;
             println!(
-                "{name:<22} {dt:>6.0e} {t_end:>6}s {:>13.3e} {:>13.3e} {:>13.3e}",
-                free.max_constraint_drift, stab.max_constraint_drift, free.max_q_difference
+                "{name:<22} {dt:>6.0e} {t_end:>6}s {:>11.2e} {:>11.2e} {:>11.2e} {:>11.2e} {:>11.2e} {:>11.2e}",
+                none.max_constraint_drift,
+                none.max_q_difference,
+                baumgarte.max_constraint_drift,
+                baumgarte.max_q_difference,
+                proj.max_constraint_drift,
+                proj.max_q_difference
             );
         }
     }

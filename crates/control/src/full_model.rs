@@ -10,14 +10,17 @@
 //! M q̈ + C q̇ + G + d = B τ − Aᵀ λ,        A q̈ + Ȧ q̇ + 2α A q̇ = 0      (Baumgarte)
 //! ```
 //!
-//! **Stabilization: Baumgarte on the velocity constraint**, `α` =
-//! [`FullModelConfig::DEFAULT_ALPHA`] `= 10 s⁻¹` unless set. Any violation `A q̇` left by the
-//! integrator then decays like `e^{−2α t}` (time constant 50 ms) instead of accumulating; on
-//! the constraint manifold the term is zero, so it does not change the motion. `α = 0` turns
-//! it off (the drift is then reported unchecked). `2α dt ≪ 1` keeps the RK4 step stable for
-//! the term (`2α dt = 0.02` at `dt = 1e-3`). The constraints of the robots here (WMR, car,
-//! trailers) are nonholonomic, so there is no position-level invariant to drift; the
-//! position-level check is the comparison of `q` with the reduced run.
+//! **Stabilization** ([`Stabilization`]): by default, **projection** of `q̇` onto the
+//! constraint manifold after every RK4 step, `q̇ ← q̇ − M⁻¹ Aᵀ (A M⁻¹ Aᵀ)⁻¹ A q̇`
+//! ([`pfaff_model::project_velocity`], the closest admissible velocity in the kinetic-energy
+//! metric). It leaves the RK4 stages untouched, so the step keeps its fourth order, and
+//! removes the drift the step left. Baumgarte stabilization (`A q̈ + Ȧ q̇ + 2α A q̇ = 0`) is
+//! available but measured worse with RK4 (docs/model.md, "Constraint forces and the full
+//! model"): the intermediate RK4 stages are off the manifold by `O(dt²)`, and the `2α A q̇`
+//! term turns that into an `O(α dt³)` error per step, larger than the drift it removes.
+//! The constraints of the robots here (WMR, car, trailers) are nonholonomic, so there is no
+//! position-level invariant to drift; the position-level check is the comparison of `q` with
+//! the reduced run.
 //!
 //! **Actuators.** `τ = K_u u_a − K_v v` (eq. 6) needs the pseudo-velocities; the full model
 //! takes them from its own state, `v = (Sᵀ S)⁻¹ Sᵀ q̇` (exact when `A q̇ = 0`).
@@ -32,10 +35,28 @@
 use nalgebra::SVector;
 use pfaff_model::{
     Actuator, ControlAffine, Disturbance, PfaffianSystem, constrained_acceleration_stabilized,
-    join_state, linalg, split_state,
+    join_state, linalg, project_velocity, split_state,
 };
 
 use crate::{ControlError, Reduced};
+
+/// How the full model keeps the velocity constraint `A q̇ = 0` (eq. 2) against integration
+/// error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stabilization {
+    /// None: only the differentiated constraint `A q̈ + Ȧ q̇ = 0`; `A q̇` drifts with the
+    /// integration error.
+    None,
+    /// Baumgarte: `A q̈ + Ȧ q̇ + 2α A q̇ = 0`, a violation decays like `e^{−2α t}`; `alpha` in
+    /// 1/s, finite and `≥ 0`.
+    Baumgarte {
+        /// The rate `α`, 1/s.
+        alpha: f64,
+    },
+    /// Projection of `q̇` onto `A(q) q̇ = 0` in the kinetic-energy metric after every step
+    /// ([`pfaff_model::project_velocity`]). The default.
+    Projection,
+}
 
 /// Time step, horizon and stabilization of a full-model run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,20 +65,25 @@ pub struct FullModelConfig {
     pub dt: f64,
     /// Horizon, s (`≥ 0`, finite); `round(t_end / dt)` steps are taken.
     pub t_end: f64,
-    /// Baumgarte rate `α` of `A q̈ + Ȧ q̇ + 2α A q̇ = 0`, 1/s (`≥ 0`; 0 = no stabilization).
-    pub alpha: f64,
+    /// Constraint stabilization.
+    pub stabilization: Stabilization,
 }
 
 impl FullModelConfig {
-    /// `α = 10 s⁻¹`: a constraint violation decays with time constant `1/(2α) = 50 ms`.
-    pub const DEFAULT_ALPHA: f64 = 10.0;
-
-    /// Step `dt` and horizon `t_end` with the default `α`.
+    /// Step `dt` and horizon `t_end`, with [`Stabilization::Projection`].
     pub fn new(dt: f64, t_end: f64) -> Self {
         Self {
             dt,
             t_end,
-            alpha: Self::DEFAULT_ALPHA,
+            stabilization: Stabilization::Projection,
+        }
+    }
+
+    /// The Baumgarte rate (0 unless [`Stabilization::Baumgarte`]).
+    fn alpha(&self) -> f64 {
+        match self.stabilization {
+            Stabilization::Baumgarte { alpha } => alpha,
+            Stabilization::None | Stabilization::Projection => 0.0,
         }
     }
 
@@ -74,8 +100,9 @@ impl FullModelConfig {
         if !(self.t_end.is_finite() && self.t_end >= 0.0) {
             return Err(bad("t_end", self.t_end, "finite and >= 0"));
         }
-        if !(self.alpha.is_finite() && self.alpha >= 0.0) {
-            return Err(bad("alpha", self.alpha, "finite and >= 0"));
+        let alpha = self.alpha();
+        if !(alpha.is_finite() && alpha >= 0.0) {
+            return Err(bad("alpha", alpha, "finite and >= 0"));
         }
         let steps = (self.t_end / self.dt).round();
         if steps > 1e8 {
@@ -97,7 +124,9 @@ pub struct FullModelRun {
     /// `λ(t_k)` (eq. 1, sign as printed), each of length `M`: the constraint forces the
     /// integrator applies at the sample state under the input of that state.
     pub lambda: Vec<Vec<f64>>,
-    /// `max_k ‖A(q_k) q̇_k‖₂`, the velocity-constraint violation (eq. 2) along the run.
+    /// The largest velocity-constraint violation `‖A(q) q̇‖₂` (eq. 2) along the run: over the
+    /// samples, and with [`Stabilization::Projection`] over the end-of-step states *before*
+    /// each projection (the drift one step leaves; the stored samples are projected).
     pub max_constraint_drift: f64,
 }
 
@@ -153,13 +182,14 @@ fn non_finite_input<const R: usize>(
 }
 
 /// Simulates eq. (1) itself: `(q, q̇)` with `q̈` and `λ` from
-/// [`pfaff_model::constrained_acceleration_stabilized`] (Baumgarte rate `config.alpha`),
+/// [`pfaff_model::constrained_acceleration_stabilized`] and the stabilization of
+/// `config.stabilization`,
 /// `τ = actuator.torque(u_a, v)` with `v = (Sᵀ S)⁻¹ Sᵀ q̇`, `u_a = input(t, q, v)`, the
 /// disturbance `d(t, q, q̇)` on the left of eq. (1), classical RK4 with step `config.dt`.
 ///
 /// # Errors
 ///
-/// [`ControlError::InvalidSetting`] for a bad `dt`, `t_end` or `alpha`;
+/// [`ControlError::InvalidSetting`] for a bad `dt`, `t_end` or Baumgarte `alpha`;
 /// [`ControlError::NonFiniteInput`] for a non-finite `q0` or `q_dot0`;
 /// [`ControlError::Model`] (with the time) if `M`, `A M⁻¹ Aᵀ` is singular or a model matrix or
 /// the input is not finite along the run; [`ControlError::NonFinite`] if `Sᵀ S` is singular
@@ -190,7 +220,7 @@ where
         let u = input(t, q, &v);
         let tau = actuator.torque(&u, &v);
         let d = disturbance.disturbance(t, q, qd);
-        constrained_acceleration_stabilized(sys, q, qd, &tau, &d, config.alpha)
+        constrained_acceleration_stabilized(sys, q, qd, &tau, &d, config.alpha())
             .map_err(|source| ControlError::Model { t, source })
     };
     let drift = |q: &SVector<f64, N>, qd: &SVector<f64, N>| (sys.constraint_matrix(q) * qd).norm();
@@ -227,6 +257,13 @@ where
             return Err(ControlError::NonFinite {
                 what: "full-model state (q, q_dot)",
             });
+        }
+        if config.stabilization == Stabilization::Projection {
+            run.max_constraint_drift = run.max_constraint_drift.max(drift(&q, &qd));
+            qd = project_velocity(sys, &q, &qd).map_err(|source| ControlError::Model {
+                t: t + dt,
+                source,
+            })?;
         }
     }
     Ok(run)

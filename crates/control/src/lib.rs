@@ -41,7 +41,7 @@ pub use controller::{
 };
 pub use error::ControlError;
 pub use full_model::{
-    Comparison, FullModelConfig, FullModelRun, ReducedRun, compare_full_and_reduced,
+    Comparison, FullModelConfig, FullModelRun, ReducedRun, Stabilization, compare_full_and_reduced,
     simulate_full_model, simulate_reduced,
 };
 pub use gains::{Kyp, TrackingGains, solve_lyapunov};

@@ -156,6 +156,41 @@ where
     Ok((q_ddot, lambda))
 }
 
+/// The velocity on the constraint manifold closest to `q̇` in the kinetic-energy metric:
+///
+/// ```text
+/// q̇⁺ = q̇ − M⁻¹ Aᵀ (A M⁻¹ Aᵀ)⁻¹ A q̇,        A q̇⁺ = 0   (eq. 2)
+/// ```
+///
+/// It is the velocity after an impulsive constraint force `−Aᵀ Λ` (eq. 1 integrated over an
+/// impact), and minimizes `(q̇⁺ − q̇)ᵀ M (q̇⁺ − q̇)` subject to `A q̇⁺ = 0`. Used after each
+/// integration step of the full model to remove the constraint drift.
+///
+/// # Errors
+///
+/// [`ModelError::NonFinite`] (`q`, `q_dot`, `M(q)`, `A(q)`), [`ModelError::NotPositiveDefinite`]
+/// as [`constraint_forces`].
+pub fn project_velocity<Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
+) -> Result<SVector<f64, N>, ModelError>
+where
+    Sys: PfaffianSystem<N, M, K>,
+{
+    finite("q", q)?;
+    finite("q_dot", q_dot)?;
+    let m = sys.inertia_matrix(q);
+    finite("M(q)", &m)?;
+    let a = sys.constraint_matrix(q);
+    finite("A(q)", &a)?;
+    let m_inv_at = spd("M(q)", m)?.solve(&a.transpose());
+    let schur = a * m_inv_at;
+    let schur = (schur + schur.transpose()) * 0.5;
+    let impulse = spd("A M^-1 A^T", schur)?.solve(&(a * q_dot));
+    Ok(q_dot - m_inv_at * impulse)
+}
+
 /// `Err(NonFinite { what })` if any entry of `x` is not finite.
 fn finite<const R: usize, const C: usize>(
     what: &'static str,

@@ -41,7 +41,7 @@ pub use actuator::{Actuator, DcMotor, DirectTorque};
 pub use christoffel::christoffel_coriolis;
 pub use constraint::{
     PIVOT_RATIO_TOLERANCE, constrained_acceleration, constrained_acceleration_stabilized,
-    constraint_forces,
+    constraint_forces, project_velocity,
 };
 pub use control_affine::{
     ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state,

@@ -6,7 +6,8 @@
 
 use nalgebra::{SVector, Vector2, Vector3};
 use pfaff_control::{
-    Comparison, ControlError, FullModelConfig, compare_full_and_reduced, simulate_full_model,
+    Comparison, ControlError, FullModelConfig, Stabilization, compare_full_and_reduced,
+    simulate_full_model,
 };
 use pfaff_model::{DirectTorque, Disturbance, ModelError, NoDisturbance};
 use pfaff_robots::car::Car;
@@ -111,19 +112,32 @@ fn trailer_chain_full_model_agrees_with_the_reduced_model() {
 }
 
 #[test]
-fn baumgarte_keeps_the_drift_down() {
-    // Same WMR run without stabilization: the constraint still holds to the integration
-    // error, but drifts further than with α = 10 s⁻¹.
-    let free = wmr_run(&FullModelConfig {
-        alpha: 0.0,
-        ..FullModelConfig::new(1e-2, 10.0)
-    });
-    let stab = wmr_run(&FullModelConfig::new(1e-2, 10.0));
+fn every_stabilization_stays_on_the_manifold_and_projection_drifts_least() {
+    // dt = 1e-2 makes the per-step drift visible. The projected samples satisfy A q̇ = 0 to
+    // round-off; the drift one step leaves is no larger than the unstabilized drift, which
+    // accumulates.
+    let with = |stabilization| {
+        wmr_run(&FullModelConfig {
+            stabilization,
+            ..FullModelConfig::new(1e-2, 10.0)
+        })
+    };
+    let none = with(Stabilization::None);
+    let baumgarte = with(Stabilization::Baumgarte { alpha: 10.0 });
+    let proj = with(Stabilization::Projection);
     eprintln!(
-        "dt = 1e-2: drift α = 0: {:.2e}, α = 10: {:.2e}",
-        free.max_constraint_drift, stab.max_constraint_drift
+        "dt = 1e-2, 10 s: drift none {:.2e}, Baumgarte α = 10 {:.2e}, projection {:.2e}",
+        none.max_constraint_drift, baumgarte.max_constraint_drift, proj.max_constraint_drift
     );
-    assert!(stab.max_constraint_drift < free.max_constraint_drift);
+    for c in [&none, &baumgarte, &proj] {
+        assert!(c.max_constraint_drift < 1e-6 && c.max_q_difference < 1e-5);
+    }
+    assert!(proj.max_constraint_drift <= none.max_constraint_drift);
+    for (q, qd) in proj.full.q.iter().zip(&proj.full.q_dot).skip(1) {
+        let phi: f64 = q[2];
+        let residual = -phi.sin() * qd[0] + phi.cos() * qd[1]; // A = [−sin φ, cos φ, 0]
+        assert!(residual.abs() < 1e-14, "{residual:e}");
+    }
 }
 
 #[test]
@@ -141,7 +155,7 @@ fn bad_settings_and_states_are_typed_errors() {
         (FullModelConfig::new(1e-3, -1.0), "t_end"),
         (
             FullModelConfig {
-                alpha: -1.0,
+                stabilization: Stabilization::Baumgarte { alpha: -1.0 },
                 ..FullModelConfig::new(1e-3, 1.0)
             },
             "alpha",
