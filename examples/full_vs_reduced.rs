@@ -20,7 +20,12 @@ use pfaff::robots::wmr::Wmr;
 struct Viscous(f64);
 
 impl<const N: usize> Disturbance<N> for Viscous {
-    fn disturbance(&self, _t: f64, _q: &SVector<f64, N>, q_dot: &SVector<f64, N>) -> SVector<f64, N> {
+    fn disturbance(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, N>,
+        q_dot: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
         q_dot * self.0
     }
 }
@@ -31,7 +36,10 @@ type Run = fn(&FullModelConfig) -> Result<Comparison, ControlError>;
 /// The paper's WMR (eq. 52) with its DC motors (eq. 6): sinusoidal voltages, open loop.
 fn wmr(config: &FullModelConfig) -> Result<Comparison, ControlError> {
     let wmr = Wmr::paper();
-    let motor = wmr.params().motor().expect("the paper's motor constants are valid");
+    let motor = wmr
+        .params()
+        .motor()
+        .expect("the paper's motor constants are valid");
     let input = |t: f64, _q: &Vector3<f64>, _v: &Vector2<f64>| {
         Vector2::new(2.0 + 1.5 * (0.7 * t).sin(), 1.8 + 1.5 * (0.5 * t).cos())
     };
@@ -67,7 +75,10 @@ fn car(config: &FullModelConfig) -> Result<Comparison, ControlError> {
 
 /// Tractor-trailer input: speed held near 1 m/s with a sinusoid, sinusoidal yaw torque.
 fn tractor_input<const N: usize>(t: f64, _q: &SVector<f64, N>, v: &Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(40.0 * (1.0 + 0.3 * (0.5 * t).sin() - v[0]), 2.0 * (0.9 * t).sin())
+    Vector2::new(
+        40.0 * (1.0 + 0.3 * (0.5 * t).sin() - v[0]),
+        2.0 * (0.9 * t).sin(),
+    )
 }
 
 /// Two trailers.
@@ -135,7 +146,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("Stabilization: constraint drift max‖A q̇‖ and max|Δq| (full vs reduced)");
     println!(
         "{:<22} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
-        "robot", "dt", "t_end", "drift none", "Δq none", "drift B10", "Δq B10", "drift proj", "Δq proj"
+        "robot",
+        "dt",
+        "t_end",
+        "drift none",
+        "Δq none",
+        "drift B10",
+        "Δq B10",
+        "drift proj",
+        "Δq proj"
     );
     for (name, run) in ROBOTS {
         for (dt, t_end) in [(1e-3, 10.0), (1e-2, 10.0), (1e-2, 100.0)] {

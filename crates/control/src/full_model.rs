@@ -7,17 +7,23 @@
 //! solved for `q̈` and `λ` by [`pfaff_model::constrained_acceleration_stabilized`]:
 //!
 //! ```text
-//! M q̈ + C q̇ + G + d = B τ − Aᵀ λ,        A q̈ + Ȧ q̇ + 2α A q̇ = 0      (Baumgarte)
+//! M q̈ + C q̇ + G + d = B τ − Aᵀ λ,        A q̈ + Ȧ q̇ + 2α A q̇ = 0
 //! ```
+//!
+//! (`α = 0` unless [`Stabilization::Baumgarte`]).
 //!
 //! **Stabilization** ([`Stabilization`]): by default, **projection** of `q̇` onto the
 //! constraint manifold after every RK4 step, `q̇ ← q̇ − M⁻¹ Aᵀ (A M⁻¹ Aᵀ)⁻¹ A q̇`
 //! ([`pfaff_model::project_velocity`], the closest admissible velocity in the kinetic-energy
 //! metric). It leaves the RK4 stages untouched, so the step keeps its fourth order, and
-//! removes the drift the step left. Baumgarte stabilization (`A q̈ + Ȧ q̇ + 2α A q̇ = 0`) is
-//! available but measured worse with RK4 (docs/model.md, "Constraint forces and the full
-//! model"): the intermediate RK4 stages are off the manifold by `O(dt²)`, and the `2α A q̇`
-//! term turns that into an `O(α dt³)` error per step, larger than the drift it removes.
+//! removes the drift the step left. Baumgarte stabilization (`A q̈ + Ȧ q̇ + 2α A q̇ = 0`) and
+//! no stabilization are available as options. Measured (docs/model.md, "Constraint forces and
+//! the full model"; `examples/full_vs_reduced.rs`): with RK4, Baumgarte at `α = 10 s⁻¹` leaves a
+//! larger drift than projection on every robot and step tried, and on the car and trailers a
+//! larger one than no stabilization at all (its `2α A q̇` term also acts at the RK4 stages,
+//! which are off the manifold); without stabilization the drift stays small over 100 s but
+//! is not removed.
+//!
 //! The constraints of the robots here (WMR, car, trailers) are nonholonomic, so there is no
 //! position-level invariant to drift; the position-level check is the comparison of `q` with
 //! the reduced run.
@@ -260,10 +266,8 @@ where
         }
         if config.stabilization == Stabilization::Projection {
             run.max_constraint_drift = run.max_constraint_drift.max(drift(&q, &qd));
-            qd = project_velocity(sys, &q, &qd).map_err(|source| ControlError::Model {
-                t: t + dt,
-                source,
-            })?;
+            qd = project_velocity(sys, &q, &qd)
+                .map_err(|source| ControlError::Model { t: t + dt, source })?;
         }
     }
     Ok(run)

@@ -222,7 +222,9 @@ fn spd<const D: usize>(
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    if D > 0 && !(lo > PIVOT_RATIO_TOLERANCE * hi) {
+    // Written so that a NaN ratio also fails.
+    let well_conditioned = lo > PIVOT_RATIO_TOLERANCE * hi;
+    if D > 0 && !well_conditioned {
         return Err(not_pd(if hi > 0.0 { lo / hi } else { 0.0 }));
     }
     Ok(chol)

@@ -192,7 +192,9 @@ where
         let c = a * qdd + a_dot * qd;
         e_constraint = e_constraint.max(c.norm() / (1.0 + (a * qdd).norm()));
     }
-    eprintln!("N = {N}: max rel. error q̈ {e_qdd:.1e}, λ {e_lambda:.1e}, A q̈ + Ȧ q̇ {e_constraint:.1e}");
+    eprintln!(
+        "N = {N}: max rel. error q̈ {e_qdd:.1e}, λ {e_lambda:.1e}, A q̈ + Ȧ q̇ {e_constraint:.1e}"
+    );
     (e_qdd, e_lambda, e_constraint)
 }
 
@@ -304,16 +306,31 @@ fn errors_name_what_is_wrong() {
 
     let non_finite = |what| Err(ModelError::NonFinite { what });
     let nan = Vector3::new(0.0, f64::NAN, 0.0);
-    assert_eq!(constraint_forces(&good, &nan, &qd, &tau, &d), non_finite("q"));
-    assert_eq!(constraint_forces(&good, &q, &nan, &tau, &d), non_finite("q_dot"));
+    assert_eq!(
+        constraint_forces(&good, &nan, &qd, &tau, &d),
+        non_finite("q")
+    );
+    assert_eq!(
+        constraint_forces(&good, &q, &nan, &tau, &d),
+        non_finite("q_dot")
+    );
     let inf = SVector::<f64, 1>::new(f64::INFINITY);
-    assert_eq!(constraint_forces(&good, &q, &qd, &inf, &d), non_finite("tau"));
-    assert_eq!(constraint_forces(&good, &q, &qd, &tau, &nan), non_finite("d"));
+    assert_eq!(
+        constraint_forces(&good, &q, &qd, &inf, &d),
+        non_finite("tau")
+    );
+    assert_eq!(
+        constraint_forces(&good, &q, &qd, &tau, &nan),
+        non_finite("d")
+    );
     let bad_model = Toy {
         mass: f64::NAN,
         ..good
     };
-    assert_eq!(constraint_forces(&bad_model, &q, &qd, &tau, &d), non_finite("M(q)"));
+    assert_eq!(
+        constraint_forces(&bad_model, &q, &qd, &tau, &d),
+        non_finite("M(q)")
+    );
 
     let massless = Toy { mass: 0.0, ..good };
     match constraint_forces(&massless, &q, &qd, &tau, &d) {

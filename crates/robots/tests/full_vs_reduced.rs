@@ -18,7 +18,12 @@ use pfaff_robots::wmr::Wmr;
 struct Viscous(f64);
 
 impl<const N: usize> Disturbance<N> for Viscous {
-    fn disturbance(&self, _t: f64, _q: &SVector<f64, N>, q_dot: &SVector<f64, N>) -> SVector<f64, N> {
+    fn disturbance(
+        &self,
+        _t: f64,
+        _q: &SVector<f64, N>,
+        q_dot: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
         q_dot * self.0
     }
 }
@@ -30,17 +35,26 @@ fn check(name: &str, c: &Comparison) {
         "{name}: max |q_full − q_red| {:.2e}, max |q̇_full − S v_red| {:.2e}, max ‖A q̇‖ {:.2e}, max |λ| {:.3}",
         c.max_q_difference, c.max_q_dot_difference, c.max_constraint_drift, c.max_abs_lambda
     );
-    assert!(c.max_q_difference <= TOL, "{name}: q differs by {:e}", c.max_q_difference);
+    assert!(
+        c.max_q_difference <= TOL,
+        "{name}: q differs by {:e}",
+        c.max_q_difference
+    );
     assert!(
         c.max_q_dot_difference <= TOL,
         "{name}: q̇ differs by {:e}",
         c.max_q_dot_difference
     );
-    assert!(c.max_constraint_drift <= 1e-9, "{name}: drift {:e}", c.max_constraint_drift);
+    assert!(
+        c.max_constraint_drift <= 1e-9,
+        "{name}: drift {:e}",
+        c.max_constraint_drift
+    );
     assert_eq!(c.full.t.len(), 10_001);
     assert!((c.full.t[10_000] - 10.0).abs() < 1e-12);
     // The run moved: the comparison is not between two resting robots.
-    let travelled = (c.full.q[10_000][0] - c.full.q[0][0]).hypot(c.full.q[10_000][1] - c.full.q[0][1]);
+    let travelled =
+        (c.full.q[10_000][0] - c.full.q[0][0]).hypot(c.full.q[10_000][1] - c.full.q[0][1]);
     assert!(travelled > 1.0, "{name}: travelled only {travelled} m");
     assert!(c.max_abs_lambda > 0.1, "{name}: no constraint force");
 }
@@ -96,7 +110,10 @@ fn car_full_model_agrees_with_the_reduced_model() {
 fn trailer_chain_full_model_agrees_with_the_reduced_model() {
     let robot = NTrailer2::typical();
     let input = |t: f64, _q: &SVector<f64, 5>, v: &Vector2<f64>| {
-        Vector2::new(40.0 * (1.0 + 0.3 * (0.5 * t).sin() - v[0]), 2.0 * (0.9 * t).sin())
+        Vector2::new(
+            40.0 * (1.0 + 0.3 * (0.5 * t).sin() - v[0]),
+            2.0 * (0.9 * t).sin(),
+        )
     };
     let c = compare_full_and_reduced::<_, _, _, _, 5, 3, 2, 7>(
         &robot,
@@ -147,7 +164,15 @@ fn bad_settings_and_states_are_typed_errors() {
     let input = |_t: f64, _q: &Vector3<f64>, _v: &Vector2<f64>| Vector2::new(1.0, 1.0);
     let q0 = Vector3::zeros();
     let run = |config: FullModelConfig, q0: Vector3<f64>| {
-        simulate_full_model(&wmr, &motor, &NoDisturbance, &q0, &Vector3::zeros(), input, &config)
+        simulate_full_model(
+            &wmr,
+            &motor,
+            &NoDisturbance,
+            &q0,
+            &Vector3::zeros(),
+            input,
+            &config,
+        )
     };
     for (config, name) in [
         (FullModelConfig::new(0.0, 1.0), "dt"),
@@ -170,7 +195,11 @@ fn bad_settings_and_states_are_typed_errors() {
     let nan = Vector3::new(0.0, 0.0, f64::NAN);
     assert!(matches!(
         run(FullModelConfig::new(1e-3, 1.0), nan),
-        Err(ControlError::NonFiniteInput { what: "q0", index: 2, .. })
+        Err(ControlError::NonFiniteInput {
+            what: "q0",
+            index: 2,
+            ..
+        })
     ));
     // An input that turns infinite at t = 0.5 s: reported with the time, naming tau.
     let blow_up = |t: f64, _q: &Vector3<f64>, _v: &Vector2<f64>| {
