@@ -1,6 +1,7 @@
 //! The hot paths allocate nothing: one evaluation of `f`, `g`, `L_f h`, `L_f²h`, `D`
 //! (on the θ-parametrized WMR and on the generic reduction), one `AdaptiveController::step`,
-//! and one regressor evaluation (hand-written and AD).
+//! one regressor evaluation (hand-written and AD), and the constraint forces `λ`, the
+//! constrained acceleration and the velocity projection of eq. (1) on the WMR and the car.
 //!
 //! A counting global allocator wraps `System`; it counts only on the thread that opened a
 //! measurement and only while it is open (thread-local flag), so the test harness's own
@@ -132,6 +133,46 @@ fn generic_reduction_evaluations_do_not_allocate() {
         allocations(|| lie_derivatives(&sys, &out, black_box(&x)).unwrap()),
         0,
         "Lie"
+    );
+}
+
+#[test]
+fn constraint_forces_do_not_allocate() {
+    use nalgebra::{Vector3, Vector4};
+    use pfaff::model::{
+        constrained_acceleration, constrained_acceleration_stabilized, constraint_forces,
+        project_velocity,
+    };
+    let wmr = Wmr::paper();
+    let (q, qd) = (Vector3::new(1.0, 2.0, 0.3), Vector3::new(0.4, 0.1, -0.2));
+    let (tau, d) = (Vector2::new(1.0, -0.5), Vector3::new(0.1, 0.0, 0.2));
+    assert_eq!(
+        allocations(|| constraint_forces(&wmr, black_box(&q), &qd, &tau, &d).unwrap()),
+        0,
+        "λ (WMR)"
+    );
+    assert_eq!(
+        allocations(|| constrained_acceleration(&wmr, black_box(&q), &qd, &tau, &d).unwrap()),
+        0,
+        "q̈ (WMR)"
+    );
+    assert_eq!(
+        allocations(|| project_velocity(&wmr, black_box(&q), &qd).unwrap()),
+        0,
+        "projection (WMR)"
+    );
+    let car = pfaff::robots::car::Car::typical();
+    let (q, qd) = (
+        Vector4::new(1.0, 2.0, 0.3, 0.2),
+        Vector4::new(0.4, 0.1, -0.2, 0.3),
+    );
+    let d = Vector4::zeros();
+    assert_eq!(
+        allocations(|| {
+            constrained_acceleration_stabilized(&car, black_box(&q), &qd, &tau, &d, 5.0).unwrap()
+        }),
+        0,
+        "q̈ (car, Baumgarte)"
     );
 }
 

@@ -251,6 +251,43 @@ fn baumgarte_term_acts_only_off_the_manifold() {
     assert!((rate - (-2.0 * alpha * 0.01)).abs() < 1e-12, "{rate}");
 }
 
+#[test]
+fn projection_lands_on_the_manifold_along_the_kinetic_energy_normal() {
+    // q̇⁺ = project_velocity(q̇) must satisfy A q̇⁺ = 0, and q̇ − q̇⁺ must be M-orthogonal to
+    // every admissible velocity: Sᵀ M (q̇ − q̇⁺) = 0 (checked with S, which the projection
+    // does not use). An admissible q̇ is left as it is.
+    fn check<Sys: PfaffianSystem<N, M, K>, const N: usize, const M: usize, const K: usize>(
+        sys: &Sys,
+        seed: u64,
+    ) {
+        let mut rng = Rng(seed);
+        for _ in 0..50 {
+            let mut q = rng.vector::<N>(-1.2, 1.2);
+            q[0] = rng.uniform(-5.0, 5.0);
+            let qd = rng.vector::<N>(-2.0, 2.0);
+            let p = pfaff_model::project_velocity(sys, &q, &qd).unwrap();
+            let (a, s, m) = (
+                sys.constraint_matrix(&q),
+                sys.null_space_basis(&q),
+                sys.inertia_matrix(&q),
+            );
+            assert!(
+                (a * p).norm() < 1e-12 * (1.0 + qd.norm()),
+                "A q̇⁺ = {}",
+                a * p
+            );
+            let normal = s.transpose() * (m * (qd - p));
+            assert!(normal.norm() < 1e-11 * (1.0 + (m * qd).norm()), "{normal}");
+            let on = s * rng.vector::<K>(-1.0, 1.0);
+            let kept = pfaff_model::project_velocity(sys, &q, &on).unwrap();
+            assert!((kept - on).norm() < 1e-13 * (1.0 + on.norm()));
+        }
+    }
+    check(&Wmr::paper(), 11);
+    check(&Car::typical(), 12);
+    check(&NTrailer3::typical(), 13);
+}
+
 /// A toy system for the error paths: `q = [x, y, φ]`, `M = diag(m, m, I)`, constraints
 /// `[−s, c, 0]` and either `[0, 0, 1]` or (rank deficient) the first row again.
 struct Toy {
