@@ -140,13 +140,7 @@ fn summary_json_has_exactly_the_agreed_keys() {
 #[test]
 fn turtlebot3_burger_loads_with_hand_checked_values() {
     let wmr = load(&real_urdf("turtlebot3_burger.urdf"));
-    assert_eq!(
-        wmr.wheel_joints,
-        [
-            "${namespace}wheel_right_joint",
-            "${namespace}wheel_left_joint"
-        ]
-    );
+    assert_eq!(wmr.wheel_joints, ["wheel_right_joint", "wheel_left_joint"]);
     // Wheels: collision cylinder radius 0.033; origins (0, ∓0.080, 0.023) → b = 0.08.
     assert!(close(wmr.r, 0.033, TOL));
     assert!(close(wmr.b, 0.08, TOL));
@@ -189,7 +183,7 @@ fn turtlebot3_burger_loads_with_hand_checked_values() {
     assert!(close(wmr.i_c, own + steiner, TOL));
 
     let diag = &wmr.diagnostics;
-    assert_eq!(diag.base_link, "${namespace}base_footprint");
+    assert_eq!(diag.base_link, "base_footprint");
     assert_eq!(diag.chassis_links.len(), 5, "{:?}", diag.chassis_links);
     assert!(close(diag.com_lateral_offset, 0.0, TOL));
     assert!(diag.ignored.is_empty());
@@ -206,13 +200,7 @@ fn turtlebot3_burger_loads_with_hand_checked_values() {
 #[test]
 fn turtlebot3_waffle_pi_loads_with_plausible_values() {
     let wmr = load(&real_urdf("turtlebot3_waffle_pi.urdf"));
-    assert_eq!(
-        wmr.wheel_joints,
-        [
-            "${namespace}wheel_right_joint",
-            "${namespace}wheel_left_joint"
-        ]
-    );
+    assert_eq!(wmr.wheel_joints, ["wheel_right_joint", "wheel_left_joint"]);
     assert!(close(wmr.r, 0.033, TOL));
     assert!(close(wmr.b, 0.144, TOL));
     assert!(close(wmr.m_w, 2.8498940e-02, TOL));

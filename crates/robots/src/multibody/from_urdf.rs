@@ -54,8 +54,14 @@ fn unit_axis(joint: &urdf_rs::Joint, has_axis: bool) -> Result<Vector3<f64>, Mul
         })
 }
 
-/// See [`MultibodyModel::from_urdf_str`].
-pub(crate) fn build(xml: &str, opts: &MultibodyOptions) -> Result<MultibodyModel, MultibodyError> {
+/// See [`MultibodyModel::from_urdf_str`]; `source_name` (the path, or `URDF text`) names the
+/// input in the xacro error.
+pub(crate) fn build(
+    xml: &str,
+    opts: &MultibodyOptions,
+    source_name: &str,
+) -> Result<MultibodyModel, MultibodyError> {
+    xml_scan::reject_xacro(xml, source_name)?;
     let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
     })?;

@@ -52,7 +52,8 @@
 //!
 //! `<visual>`, `<collision>`, `<material>`, `<gazebo>`, `<transmission>`, `<ros2_control>`,
 //! joint `<limit>` (no clamping of `q`), `<dynamics>` (damping, friction), `<calibration>`,
-//! `<safety_controller>`; xacro is not expanded.
+//! `<safety_controller>`. xacro source is refused with [`UrdfError::Xacro`] (expand it first), as
+//! in the [WMR loader](crate::urdf).
 
 mod com;
 mod crba;
@@ -122,8 +123,11 @@ impl<'a, const NV: usize> Multibody<'a, NV> {
 
 impl MultibodyModel {
     /// Reads URDF text as a rigid-body tree (see the [module docs](self)).
+    ///
+    /// Never panics: any text, including xacro source (refused with [`UrdfError::Xacro`]),
+    /// gives `Ok` or a typed error (`crates/robots/tests/fuzz_urdf.rs`).
     pub fn from_urdf_str(xml: &str, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
-        from_urdf::build(xml, opts)
+        from_urdf::build(xml, opts, crate::urdf::URDF_TEXT)
     }
 
     /// Reads the URDF file at `path` as a rigid-body tree (see the [module docs](self)).
@@ -132,6 +136,6 @@ impl MultibodyModel {
             path: path.to_owned(),
             message: e.to_string(),
         })?;
-        Self::from_urdf_str(&xml, opts)
+        from_urdf::build(&xml, opts, &path.display().to_string())
     }
 }

@@ -24,6 +24,22 @@ pub enum UrdfError {
         /// The parser's message.
         message: String,
     },
+    /// The text is xacro source, not URDF: its `<robot>` declares the xacro namespace, or it
+    /// holds a `<xacro:…>` element or a `${…}`/`$(…)` substitution in an attribute. The
+    /// loaders do not expand xacro (macros, includes, properties and arguments would be
+    /// silently dropped or kept as literal text), so the file must be expanded first.
+    #[error(
+        "{source_name} is a xacro file (line {line}: {construct}); expand it first: \
+         `xacro in.urdf.xacro > out.urdf`"
+    )]
+    Xacro {
+        /// The file's path, or `URDF text` for text given directly.
+        source_name: String,
+        /// The 1-based line of the first xacro construct found.
+        line: usize,
+        /// That construct, e.g. `<xacro:macro>` or `${namespace} in attribute name`.
+        construct: String,
+    },
     /// An option has an invalid value.
     #[error("invalid option {name} = {value}: {requirement}")]
     InvalidOption {

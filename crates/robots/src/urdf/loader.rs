@@ -24,8 +24,13 @@ fn line_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.dot(b).abs().min(1.0).acos()
 }
 
-/// See [`super::parse_wmr_urdf`].
-pub(crate) fn build(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
+/// See [`super::parse_wmr_urdf`]; `source_name` (the path, or `URDF text`) names the input in
+/// the xacro error.
+pub(crate) fn build(
+    xml: &str,
+    opts: &UrdfOptions,
+    source_name: &str,
+) -> Result<UrdfWmr, UrdfError> {
     let tol = opts.axis_tolerance_rad;
     if !(tol.is_finite() && (0.0..std::f64::consts::FRAC_PI_2).contains(&tol)) {
         return Err(UrdfError::InvalidOption {
@@ -34,6 +39,7 @@ pub(crate) fn build(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError>
             requirement: "finite, >= 0 and < pi/2",
         });
     }
+    xml_scan::reject_xacro(xml, source_name)?;
     let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
     })?;

@@ -29,6 +29,15 @@
 //! continuous with an `<axis>` actually written (urdf-rs silently defaults it to `1 0 0`),
 //! coaxial, with equal radii and masses.
 //!
+//! # What is refused
+//!
+//! xacro source: a `<robot>` (or any element) declaring the xacro namespace, any `<xacro:…>`
+//! element, or a `${…}`/`$(…)` substitution in an attribute is [`UrdfError::Xacro`], whose
+//! message says to expand the file first (`xacro in.urdf.xacro > out.urdf`). The loader does
+//! not expand macros, includes, properties or arguments; reading such a file literally would
+//! drop what its macros hold. Real xacro output carries none of these (xacro removes its
+//! namespace declaration), and `$(…)` inside comments is not looked at.
+//!
 //! # What is ignored
 //!
 //! The loader reads only link names, `<inertial>`, wheel `<collision>` cylinders, and joint
@@ -37,9 +46,6 @@
 //! * `<visual>` elements: meshes, materials, colours, textures; top-level `<material>`;
 //! * `<collision>` geometry of every link except the wheel cylinders;
 //! * `<gazebo>` tags, sensors and plugins, `<transmission>`, `<ros2_control>`;
-//! * xacro: `xacro:` elements (`xacro:arg`, `xacro:property`, `xacro:include`,
-//!   `xacro:macro` and whatever a macro body holds) are not expanded, and `${...}` text in
-//!   names is kept literally (`${namespace}base_link` is just a name);
 //! * joint `<limit>`, `<dynamics>` (damping, friction), `<calibration>`, `<mimic>`,
 //!   `<safety_controller>`;
 //! * movable non-wheel joints (casters on `continuous` joints, arms, ...) and the links below
@@ -62,6 +68,9 @@ pub(crate) mod xml_scan;
 use std::path::Path;
 
 pub use error::UrdfError;
+
+/// How [`UrdfError::Xacro`] names text given directly rather than as a file.
+pub(crate) const URDF_TEXT: &str = "URDF text";
 pub use options::UrdfOptions;
 pub use wmr::{Ignored, IgnoredKind, UrdfDiagnostics, UrdfSummary, UrdfWmr};
 
@@ -71,10 +80,13 @@ pub fn load_wmr_urdf(path: &Path, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfErr
         path: path.to_owned(),
         message: e.to_string(),
     })?;
-    parse_wmr_urdf(&xml, opts)
+    loader::build(&xml, opts, &path.display().to_string())
 }
 
 /// Reads URDF text as the spec S-4 WMR (see the [module docs](self)).
+///
+/// Never panics: any text, including xacro source (refused with [`UrdfError::Xacro`]) and
+/// non-finite or huge numbers, gives `Ok` or a typed error (`crates/robots/tests/fuzz_urdf.rs`).
 pub fn parse_wmr_urdf(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
-    loader::build(xml, opts)
+    loader::build(xml, opts, URDF_TEXT)
 }
