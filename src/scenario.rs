@@ -282,6 +282,60 @@ impl Default for Scenario {
 /// The built-in scenario names.
 pub const BUILT_IN: [&str; 2] = ["paper-text", "paper-figure"];
 
+/// The most controller periods `round(t_end / dt)` a scenario may ask for (10⁷: 55 hours at the
+/// paper's `dt = 0.02` s). The trajectory is stored in memory; beyond this the step count
+/// overflows or the allocation fails.
+pub const MAX_STEPS: f64 = 1e7;
+
+/// The most integration steps per controller period (`substeps`).
+pub const MAX_SUBSTEPS: usize = 10_000;
+
+/// `name` non-empty and free of path separators (it names the output folder).
+pub(crate) fn check_name(name: &str) -> Result<(), ScenarioError> {
+    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+        return Err(ScenarioError::Invalid {
+            field: "name".into(),
+            reason: format!(
+                "{name:?} must be non-empty, not . or .., and contain no path separators"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// `t_end`, `dt` finite and positive, `dt <= t_end`, at most [`MAX_STEPS`] periods and
+/// `1..=`[`MAX_SUBSTEPS`] substeps.
+pub(crate) fn check_time(t_end: f64, dt: f64, substeps: usize) -> Result<(), ScenarioError> {
+    let bad = |field: &str, reason: String| {
+        Err(ScenarioError::Invalid {
+            field: field.into(),
+            reason,
+        })
+    };
+    for (field, v) in [("t_end", t_end), ("dt", dt)] {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(field, format!("{v} must be finite and > 0"));
+        }
+    }
+    if dt > t_end {
+        return bad("dt", format!("{dt} exceeds t_end = {t_end}"));
+    }
+    let steps = (t_end / dt).round();
+    if !(steps <= MAX_STEPS) {
+        return bad(
+            "dt",
+            format!("t_end / dt = {steps:e} controller periods, at most {MAX_STEPS:e}"),
+        );
+    }
+    if !(1..=MAX_SUBSTEPS).contains(&substeps) {
+        return bad(
+            "substeps",
+            format!("{substeps} must be 1 to {MAX_SUBSTEPS}"),
+        );
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// `paper-text`: the text's reference `(x_g, y_g, R) = (10, 25, 7.5)`, everything per S-6.
     pub fn paper_text() -> Self {
@@ -364,23 +418,8 @@ impl Scenario {
                 bad(field, format!("{v} must be finite and > 0"))
             }
         };
-        if self.name.is_empty() || self.name.contains(['/', '\\']) {
-            return bad(
-                "name",
-                format!(
-                    "{:?} must be non-empty and contain no path separators",
-                    self.name
-                ),
-            );
-        }
-        pos("t_end", self.t_end)?;
-        pos("dt", self.dt)?;
-        if self.dt > self.t_end {
-            return bad("dt", format!("{} exceeds t_end = {}", self.dt, self.t_end));
-        }
-        if self.substeps == 0 {
-            return bad("substeps", "must be >= 1".into());
-        }
+        check_name(&self.name)?;
+        check_time(self.t_end, self.dt, self.substeps)?;
         for (i, v) in self.initial_state.iter().enumerate() {
             if !v.is_finite() {
                 return bad(&format!("initial_state[{i}]"), format!("{v} is not finite"));

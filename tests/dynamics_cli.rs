@@ -101,3 +101,22 @@ fn human_summary_lists_the_coordinates() {
         "{text}"
     );
 }
+
+/// xacro source is refused with the "expand it first" message, exit code non-zero, no panic.
+#[test]
+fn xacro_file_is_refused_with_expand_it_first() {
+    let xacro = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/crates/robots/tests/data/diff_drive.urdf.xacro"
+    );
+    let o = pfaff(&["dynamics", xacro]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.contains(
+            "diff_drive.urdf.xacro is a xacro file (line 8: xmlns:xacro declared on <robot>)"
+        ) && err.contains("expand it first"),
+        "{err}"
+    );
+}

@@ -129,3 +129,28 @@ fn malformed_urdf_is_a_typed_error_not_a_panic() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// xacro source (the real ROBOTIS Burger original) is refused with the "expand it first"
+/// message, naming the file, by `pfaff urdf` and by `--urdf`; exit code non-zero, no panic.
+#[test]
+fn xacro_file_is_refused_with_expand_it_first() {
+    let xacro = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/urdf/turtlebot3_burger.urdf.xacro"
+    );
+    for args in [
+        vec!["urdf", xacro],
+        vec!["urdf", xacro, "--json"],
+        vec!["eval", "--state", "0,0,0,0,0", "--urdf", xacro],
+    ] {
+        let o = pfaff(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            err.contains("turtlebot3_burger.urdf.xacro is a xacro file (line 2")
+                && err.contains("expand it first: `xacro in.urdf.xacro > out.urdf`"),
+            "{args:?}: {err}"
+        );
+    }
+}

@@ -245,17 +245,13 @@ impl MmScenario {
                     path: path.display().to_string(),
                     message: e.to_string(),
                 })?;
-                let mut s: Self = toml::from_str(&text).map_err(|e| ScenarioError::Toml {
-                    source_name: path.display().to_string(),
-                    message: e.to_string(),
-                })?;
+                let mut s = Self::from_toml(&text, &path.display().to_string())?;
                 if let Some(u) = &s.urdf
                     && u.is_relative()
                     && let Some(dir) = path.parent()
                 {
                     s.urdf = Some(dir.join(u));
                 }
-                s.validate()?;
                 Ok(s)
             }
             other => Err(ScenarioError::Unknown {
@@ -263,6 +259,17 @@ impl MmScenario {
                 known: BUILT_IN.to_vec(),
             }),
         }
+    }
+
+    /// Parses and validates TOML text ([`Self::validate`]); `source_name` names it in errors.
+    /// Never panics (fuzzed in `tests/fuzz_inputs.rs`).
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let s: Self = toml::from_str(text).map_err(|e| ScenarioError::Toml {
+            source_name: source_name.into(),
+            message: e.to_string(),
+        })?;
+        s.validate()?;
+        Ok(s)
     }
 
     /// Checks the values that do not depend on the robot.
@@ -281,11 +288,8 @@ impl MmScenario {
                 Err(invalid(field, format!("{v} must be finite and >= 0")))
             }
         };
-        pos("t_end", self.t_end)?;
-        pos("dt", self.dt)?;
-        if self.substeps == 0 {
-            return Err(invalid("substeps", "must be >= 1"));
-        }
+        crate::scenario::check_name(&self.name)?;
+        crate::scenario::check_time(self.t_end, self.dt, self.substeps)?;
         if !(self.look_ahead.is_finite() && self.look_ahead != 0.0) {
             return Err(invalid("look_ahead", "must be finite and non-zero"));
         }
@@ -300,7 +304,38 @@ impl MmScenario {
         }
         nonneg("reference.r", r.r)?;
         nonneg("reference.wr", r.wr)?;
+        // The per-joint lists' lengths depend on the robot (checked by `arm_reference`,
+        // `initial_arm`); their entries must be finite whatever the robot.
+        for (field, list) in [
+            ("reference.arm_offset", &r.arm_offset),
+            ("reference.arm_amplitude", &r.arm_amplitude),
+            ("reference.arm_frequency", &r.arm_frequency),
+            ("initial_arm", &self.initial_arm),
+        ] {
+            if let Some(i) = list.iter().flatten().position(|x| !x.is_finite()) {
+                return Err(invalid(field, format!("entry {i} is not finite")));
+            }
+        }
         let c = &self.controller;
+        for (field, [beta1, beta2, alpha]) in [
+            ("controller.base_gains", c.base_gains),
+            ("controller.arm_gains", c.arm_gains),
+        ] {
+            // T(s) = (s + alpha)/(s² + beta1 s + beta2) strictly positive real (eq. 23).
+            if !(beta1.is_finite()
+                && beta2.is_finite()
+                && beta2 > 0.0
+                && 0.0 < alpha
+                && alpha < beta1)
+            {
+                return Err(invalid(
+                    field,
+                    format!(
+                        "[{beta1}, {beta2}, {alpha}]: need finite beta1, beta2 > 0 and 0 < alpha < beta1"
+                    ),
+                ));
+            }
+        }
         pos("controller.gamma", c.gamma)?;
         nonneg("controller.sigma", c.sigma)?;
         pos("controller.theta_hat0", c.theta_hat0)?;

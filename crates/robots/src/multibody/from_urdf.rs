@@ -8,11 +8,11 @@ use urdf_rs::JointType;
 
 use super::model::{Body, JointCoord, JointKind, Link, MultibodyModel};
 use super::{MAX_BODIES, MultibodyError, MultibodyOptions, RootJoint};
-use crate::urdf::UrdfError;
 use crate::urdf::inertial::{LinkMass, link_masses};
 use crate::urdf::spatial::{MassProps, Pose, rotation_matrix};
 use crate::urdf::tree::{Tree, joint_kind, joint_pose};
 use crate::urdf::xml_scan;
+use crate::urdf::{UrdfError, check_magnitude};
 
 /// A body before its mass is known.
 fn body(
@@ -48,6 +48,8 @@ fn unit_axis(joint: &urdf_rs::Joint, has_axis: bool) -> Result<Vector3<f64>, Mul
             joint: joint.name.clone(),
         });
     }
+    // A huge component would overflow the norm and normalise to the zero vector.
+    check_magnitude(&joint.name, "axis xyz", a.as_slice())?;
     a.try_normalize(1e-12)
         .ok_or_else(|| MultibodyError::DegenerateAxis {
             joint: joint.name.clone(),
@@ -142,6 +144,11 @@ pub(crate) fn build(
                 joint: joint.name.clone(),
             });
         }
+        check_magnitude(
+            &joint.name,
+            "mimic multiplier and offset",
+            &[multiplier, offset],
+        )?;
         mimic.insert(j, (leader, multiplier, offset));
     }
 

@@ -107,6 +107,20 @@ pub enum UrdfError {
         /// Which value (e.g. `origin xyz`, `mass`).
         field: &'static str,
     },
+    /// A length, mass, inertia or axis component (or a mimic factor) is finite but larger in
+    /// size than [`super::MAX_MAGNITUDE`]: the mass properties and matrices composed from it
+    /// would overflow to infinity or NaN.
+    #[error("{owner}: {field} has {value:e}, beyond the largest magnitude accepted, {limit:e}")]
+    TooLarge {
+        /// The link or joint holding it.
+        owner: String,
+        /// Which value (e.g. `origin xyz`, `mass`).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+        /// [`super::MAX_MAGNITUDE`].
+        limit: f64,
+    },
     /// A link's `<inertial><mass>` is negative (chassis), or not positive (wheel).
     #[error("link '{link}' has mass {mass}, must be positive")]
     NonPositiveMass {

@@ -28,16 +28,7 @@ impl LinkMass {
     }
 }
 
-fn finite(owner: &str, field: &'static str, values: &[f64]) -> Result<(), UrdfError> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(UrdfError::NonFinite {
-            owner: owner.to_owned(),
-            field,
-        })
-    }
-}
+use super::check_magnitude as finite;
 
 /// The symmetric tensor of a URDF `<inertia>` element.
 pub(crate) fn inertia_matrix(i: &urdf_rs::Inertia) -> Matrix3<f64> {
@@ -49,7 +40,8 @@ pub(crate) fn inertia_matrix(i: &urdf_rs::Inertia) -> Matrix3<f64> {
 /// Validates `link`'s inertial block and returns its mass properties in the link frame.
 ///
 /// `has_inertial` says whether the XML actually holds an `<inertial>` element (urdf-rs fills a
-/// missing one with zeros). Rules: mass finite; negative mass is an error; mass 0 is a
+/// missing one with zeros). Rules: mass, inertial origin `xyz` and tensor finite and within
+/// [`super::MAX_MAGNITUDE`]; negative mass is an error; mass 0 is a
 /// massless frame; positive mass needs a finite origin and a positive-definite tensor. A
 /// tensor that breaks the triangle inequality (`I_a ≤ I_b + I_c`, necessary for a real body)
 /// is accepted with a warning pushed to `warnings`.
@@ -74,7 +66,12 @@ pub(crate) fn link_mass(
         return Ok(LinkMass::ZeroMass);
     }
     finite(&link.name, "inertial origin xyz", &inertial.origin.xyz.0)?;
-    finite(&link.name, "inertial origin rpy", &inertial.origin.rpy.0)?;
+    if !inertial.origin.rpy.0.iter().all(|v| v.is_finite()) {
+        return Err(UrdfError::NonFinite {
+            owner: link.name.clone(),
+            field: "inertial origin rpy",
+        });
+    }
     let tensor = inertia_matrix(&inertial.inertia);
     finite(&link.name, "inertia", tensor.as_slice())?;
     let eigen = tensor.symmetric_eigenvalues();

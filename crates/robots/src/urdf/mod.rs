@@ -69,6 +69,38 @@ use std::path::Path;
 
 pub use error::UrdfError;
 
+/// The largest magnitude the loaders accept for a length (m), mass (kg), inertia (kg m²), axis
+/// component or mimic factor: 10⁹. Beyond it, finite inputs overflow in the composed mass
+/// properties (`1e308` in an origin gives an infinite chassis inertia); no real robot comes
+/// near it. Larger values are [`UrdfError::TooLarge`].
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+/// Checks that every value is finite ([`UrdfError::NonFinite`]) and within
+/// [`MAX_MAGNITUDE`] ([`UrdfError::TooLarge`]).
+pub(crate) fn check_magnitude(
+    owner: &str,
+    field: &'static str,
+    values: &[f64],
+) -> Result<(), UrdfError> {
+    for &value in values {
+        if !value.is_finite() {
+            return Err(UrdfError::NonFinite {
+                owner: owner.to_owned(),
+                field,
+            });
+        }
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(UrdfError::TooLarge {
+                owner: owner.to_owned(),
+                field,
+                value,
+                limit: MAX_MAGNITUDE,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// How [`UrdfError::Xacro`] names text given directly rather than as a file.
 pub(crate) const URDF_TEXT: &str = "URDF text";
 pub use options::UrdfOptions;

@@ -25,14 +25,14 @@ pub(crate) struct Tree<'a> {
     pose: Vec<Option<Pose>>,
 }
 
+/// A joint origin: `xyz` finite and within [`super::MAX_MAGNITUDE`], `rpy` finite.
 fn check_origin(owner: &str, origin: &urdf_rs::Pose) -> Result<(), UrdfError> {
-    for (field, v) in [("origin xyz", origin.xyz.0), ("origin rpy", origin.rpy.0)] {
-        if !v.iter().all(|x| x.is_finite()) {
-            return Err(UrdfError::NonFinite {
-                owner: owner.to_owned(),
-                field,
-            });
-        }
+    super::check_magnitude(owner, "origin xyz", &origin.xyz.0)?;
+    if !origin.rpy.0.iter().all(|x| x.is_finite()) {
+        return Err(UrdfError::NonFinite {
+            owner: owner.to_owned(),
+            field: "origin rpy",
+        });
     }
     Ok(())
 }

@@ -149,12 +149,7 @@ pub(crate) fn analyse(
         });
     }
     let axis_child = Vector3::from(joint.axis.xyz.0);
-    if !axis_child.iter().all(|v| v.is_finite()) {
-        return Err(UrdfError::NonFinite {
-            owner: joint.name.clone(),
-            field: "axis xyz",
-        });
-    }
+    super::check_magnitude(&joint.name, "axis xyz", axis_child.as_slice())?;
     let Some(axis_child) = axis_child.try_normalize(0.0) else {
         return Err(UrdfError::DegenerateAxis {
             joint: joint.name.clone(),
@@ -166,12 +161,7 @@ pub(crate) fn analyse(
             link: link.name.clone(),
         });
     };
-    if !radius.is_finite() {
-        return Err(UrdfError::NonFinite {
-            owner: link.name.clone(),
-            field: "cylinder radius",
-        });
-    }
+    super::check_magnitude(&link.name, "cylinder radius", &[radius])?;
     if radius <= 0.0 {
         return Err(UrdfError::NonPositiveRadius {
             link: link.name.clone(),
