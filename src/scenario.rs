@@ -321,7 +321,8 @@ pub(crate) fn check_time(t_end: f64, dt: f64, substeps: usize) -> Result<(), Sce
         return bad("dt", format!("{dt} exceeds t_end = {t_end}"));
     }
     let steps = (t_end / dt).round();
-    if !(steps <= MAX_STEPS) {
+    // Finite, positive t_end and dt: the ratio is positive, at worst +inf (never NaN).
+    if steps > MAX_STEPS {
         return bad(
             "dt",
             format!("t_end / dt = {steps:e} controller periods, at most {MAX_STEPS:e}"),

@@ -235,7 +235,7 @@ pub(crate) fn apply_one(b: &[u8], m: &Mutation) -> Vec<u8> {
             None => b.to_vec(),
         },
         Mutation::DuplicateLine(which) => match pick(&lines(b), which) {
-            Some(span) => splice(b, (span.1, span.1), &b[span.0..span.1].to_vec()),
+            Some(span) => splice(b, (span.1, span.1), &b[span.0..span.1]),
             None => b.to_vec(),
         },
         Mutation::Quoted(which, text) => match pick(&quoted(b), which) {
