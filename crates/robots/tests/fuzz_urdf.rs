@@ -4,7 +4,8 @@
 //!
 //! Inputs, [`CASES`] each per target and run: arbitrary strings, arbitrary bytes (lossy UTF-8),
 //! small URDFs assembled from random pieces (interesting numbers, dangling names, every joint
-//! type), and the real files of `data/urdf/` and `data/robots/` mutated (`support/mutate.rs`).
+//! type), and the real files of `data/urdf/` and `data/robots/` mutated (`support/mutate.rs`);
+//! the mobile-manipulator builder on the mutated TurtleBot3 manipulator.
 //! Run: `cargo test -p pfaff-robots --test fuzz_urdf -- --nocapture` (each target prints its
 //! case count and time). The named `#[test]`s at the end are the minimal inputs of the faults
 //! this fuzzing found, one per fault class.
@@ -16,6 +17,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use nalgebra::SVector;
+use pfaff_robots::mobile_manipulator::{
+    MobileManipulator, MobileManipulatorOptions, arm_joint_names,
+};
 use pfaff_robots::multibody::{MAX_BODIES, MultibodyModel, MultibodyOptions};
 use pfaff_robots::urdf::{UrdfError, UrdfOptions, UrdfWmr, parse_wmr_urdf};
 use pfaff_robots::wmr::WheelSpin;
@@ -267,6 +271,44 @@ fn mutated_real_files() {
     fuzz("mutated real files", input, |(k, ms)| {
         mutate::apply(FILES[k], &ms)
     });
+}
+
+/// The mobile-manipulator builder (WMR loader + multibody loader + arm selection) on mutated
+/// copies of the TurtleBot3 manipulator: `Ok` or a typed error; a 4-joint arm builds the
+/// `N = 7` model, whose wheel radius and half track are finite and positive.
+#[test]
+fn mutated_manipulator_as_mobile_manipulator() {
+    let opts = MobileManipulatorOptions::default();
+    let (cases, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let start = Instant::now();
+    let result = proptest::test_runner::TestRunner::new(config()).run(&mutate::mutations(), |ms| {
+        cases.fetch_add(1, Ordering::Relaxed);
+        let xml = mutate::apply(FILES[3], &ms);
+        match arm_joint_names(&xml, &opts) {
+            Ok(arm) if arm.len() == 4 => {
+                if let Ok(mm) = MobileManipulator::<7, 6, 9>::from_urdf_str(&xml, &opts) {
+                    let (r, b) = (mm.wheel_radius(), mm.half_track());
+                    assert!(
+                        r.is_finite() && r > 0.0 && b.is_finite() && b > 0.0,
+                        "{r} {b}"
+                    );
+                    accepted.fetch_add(1, Ordering::Relaxed);
+                }
+            }
+            Ok(_) => {}
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+        Ok(())
+    });
+    eprintln!(
+        "fuzz_urdf mobile manipulator (mutated): {} inputs ({} built), {:.2} s",
+        cases.load(Ordering::Relaxed),
+        accepted.load(Ordering::Relaxed),
+        start.elapsed().as_secs_f64()
+    );
+    if let Err(e) = result {
+        panic!("mobile manipulator: {e}");
+    }
 }
 
 #[test]
