@@ -8,11 +8,11 @@ use urdf_rs::JointType;
 
 use super::model::{Body, JointCoord, JointKind, Link, MultibodyModel};
 use super::{MAX_BODIES, MultibodyError, MultibodyOptions, RootJoint};
-use crate::urdf::UrdfError;
 use crate::urdf::inertial::{LinkMass, link_masses};
 use crate::urdf::spatial::{MassProps, Pose, rotation_matrix};
 use crate::urdf::tree::{Tree, joint_kind, joint_pose};
 use crate::urdf::xml_scan;
+use crate::urdf::{UrdfError, check_magnitude};
 
 /// A body before its mass is known.
 fn body(
@@ -48,14 +48,22 @@ fn unit_axis(joint: &urdf_rs::Joint, has_axis: bool) -> Result<Vector3<f64>, Mul
             joint: joint.name.clone(),
         });
     }
+    // A huge component would overflow the norm and normalise to the zero vector.
+    check_magnitude(&joint.name, "axis xyz", a.as_slice())?;
     a.try_normalize(1e-12)
         .ok_or_else(|| MultibodyError::DegenerateAxis {
             joint: joint.name.clone(),
         })
 }
 
-/// See [`MultibodyModel::from_urdf_str`].
-pub(crate) fn build(xml: &str, opts: &MultibodyOptions) -> Result<MultibodyModel, MultibodyError> {
+/// See [`MultibodyModel::from_urdf_str`]; `source_name` (the path, or `URDF text`) names the
+/// input in the xacro error.
+pub(crate) fn build(
+    xml: &str,
+    opts: &MultibodyOptions,
+    source_name: &str,
+) -> Result<MultibodyModel, MultibodyError> {
+    xml_scan::reject_xacro(xml, source_name)?;
     let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
     })?;
@@ -136,6 +144,11 @@ pub(crate) fn build(xml: &str, opts: &MultibodyOptions) -> Result<MultibodyModel
                 joint: joint.name.clone(),
             });
         }
+        check_magnitude(
+            &joint.name,
+            "mimic multiplier and offset",
+            &[multiplier, offset],
+        )?;
         mimic.insert(j, (leader, multiplier, offset));
     }
 

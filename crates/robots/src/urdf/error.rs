@@ -24,6 +24,22 @@ pub enum UrdfError {
         /// The parser's message.
         message: String,
     },
+    /// The text is xacro source, not URDF: its `<robot>` declares the xacro namespace, or it
+    /// holds a `<xacro:…>` element or a `${…}`/`$(…)` substitution in an attribute. The
+    /// loaders do not expand xacro (macros, includes, properties and arguments would be
+    /// silently dropped or kept as literal text), so the file must be expanded first.
+    #[error(
+        "{source_name} is a xacro file (line {line}: {construct}); expand it first: \
+         `xacro in.urdf.xacro > out.urdf`"
+    )]
+    Xacro {
+        /// The file's path, or `URDF text` for text given directly.
+        source_name: String,
+        /// The 1-based line of the first xacro construct found.
+        line: usize,
+        /// That construct, e.g. `<xacro:macro>` or `${namespace} in attribute name`.
+        construct: String,
+    },
     /// An option has an invalid value.
     #[error("invalid option {name} = {value}: {requirement}")]
     InvalidOption {
@@ -90,6 +106,20 @@ pub enum UrdfError {
         owner: String,
         /// Which value (e.g. `origin xyz`, `mass`).
         field: &'static str,
+    },
+    /// A length, mass, inertia or axis component (or a mimic factor) is finite but larger in
+    /// size than [`super::MAX_MAGNITUDE`]: the mass properties and matrices composed from it
+    /// would overflow to infinity or NaN.
+    #[error("{owner}: {field} has {value:e}, beyond the largest magnitude accepted, {limit:e}")]
+    TooLarge {
+        /// The link or joint holding it.
+        owner: String,
+        /// Which value (e.g. `origin xyz`, `mass`).
+        field: &'static str,
+        /// The value found.
+        value: f64,
+        /// [`super::MAX_MAGNITUDE`].
+        limit: f64,
     },
     /// A link's `<inertial><mass>` is negative (chassis), or not positive (wheel).
     #[error("link '{link}' has mass {mass}, must be positive")]
