@@ -22,6 +22,7 @@ use pfaff::cli::parse::parse_vector;
 use pfaff::mm::MmScenario;
 use pfaff::robots::multibody::{MultibodyModel, MultibodyOptions};
 use pfaff::scenario::{MAX_STEPS, MAX_SUBSTEPS, Overrides, Scenario, ScenarioError};
+use pfaff::vehicle::VehicleScenario;
 use proptest::prelude::*;
 use proptest::test_runner::TestRunner;
 
@@ -113,6 +114,29 @@ fn check_mm_scenario(text: &str) -> bool {
             }
             let again = toml::to_string(&s).expect("an accepted scenario serializes");
             assert_eq!(MmScenario::from_toml(&again, "round trip"), Ok(s));
+            true
+        }
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            false
+        }
+    }
+}
+
+/// A car / trailer scenario: accepted ones have a known robot, a bounded step count and
+/// an initial configuration of the robot's size, and read back equal.
+fn check_vehicle_scenario(text: &str) -> bool {
+    match VehicleScenario::from_toml(text, "fuzz.toml", "car") {
+        Ok(s) => {
+            assert!((s.t_end / s.dt).round() <= MAX_STEPS);
+            assert!((1..=MAX_SUBSTEPS).contains(&s.substeps));
+            let n = s.configuration_size().expect("validated");
+            assert_eq!(s.initial_configuration().expect("validated").len(), n);
+            let again = toml::to_string(&s).expect("an accepted scenario serializes");
+            assert_eq!(
+                VehicleScenario::from_toml(&again, "round trip", "car"),
+                Ok(s)
+            );
             true
         }
         Err(e) => {
@@ -272,6 +296,25 @@ fn scenario_mutated() {
     let input = (0..seeds.len(), mutate::mutations());
     fuzz("Scenario: mutated files", input, |(k, ms)| {
         check_scenario(&mutate::apply(&seeds[k], &ms))
+    });
+}
+
+#[test]
+fn vehicle_scenario_arbitrary_strings() {
+    fuzz("VehicleScenario: arbitrary strings", any::<String>(), |s| {
+        check_vehicle_scenario(&s)
+    });
+}
+
+#[test]
+fn vehicle_scenario_mutated() {
+    let seeds: Vec<String> = ["car", "trailers-1", "trailers-3", "trailers-10"]
+        .iter()
+        .map(|r| toml::to_string(&VehicleScenario::for_robot(r).unwrap()).unwrap())
+        .collect();
+    let input = (0..seeds.len(), mutate::mutations());
+    fuzz("VehicleScenario: mutated files", input, |(k, ms)| {
+        check_vehicle_scenario(&mutate::apply(&seeds[k], &ms))
     });
 }
 

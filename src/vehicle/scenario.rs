@@ -333,27 +333,9 @@ impl VehicleScenario {
                 Err(invalid(field, format!("{v} is not finite")))
             }
         };
-        if self.name.is_empty() || self.name.contains(['/', '\\']) {
-            return Err(invalid(
-                "name",
-                format!(
-                    "{:?} must be non-empty and contain no path separators",
-                    self.name
-                ),
-            ));
-        }
+        crate::scenario::check_name(&self.name)?;
         self.initial_configuration()?;
-        pos("t_end", self.t_end)?;
-        pos("dt", self.dt)?;
-        if self.dt > self.t_end {
-            return Err(invalid(
-                "dt",
-                format!("{} exceeds t_end = {}", self.dt, self.t_end),
-            ));
-        }
-        if self.substeps == 0 {
-            return Err(invalid("substeps", "must be >= 1"));
-        }
+        crate::scenario::check_time(self.t_end, self.dt, self.substeps)?;
         pos("look_ahead", self.look_ahead)?;
         for (i, v) in self.initial_v.iter().enumerate() {
             fin(&format!("initial_v[{i}]"), *v)?;
