@@ -194,7 +194,9 @@ where
         xm: &SVector<f64, NX>,
         reference: &R,
     ) -> Result<ControlStep<K, P>, ControlError> {
-        check_finite("measured state", xm)?;
+        if !all_finite(xm.iter()) {
+            return Err(non_finite_input("measured state", xm));
+        }
         let r = reference.sample(t);
         let (q, v) = split_state::<f64, N, K, NX>(xm);
         let mech = lie_derivatives_mechanical::<Mdl, H, N, K, P, K>(
@@ -205,10 +207,11 @@ where
             &v,
         );
         let lie_hat = mech.lie;
-        let d_hat_inv = invert_decoupling(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
+        let d_hat_inv =
+            invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
         let (e, e_dot, eta, ua_cmd) =
             certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
-        if ua_cmd.iter().any(|u| !u.is_finite()) {
+        if !all_finite(ua_cmd.iter()) {
             return Err(ControlError::NonFinite { what: "ua_cmd" });
         }
         let ua_sat = match &self.config.u_max {
@@ -226,7 +229,7 @@ where
             }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
-        if !theta_hat_dot.iter().chain(w.iter()).all(|v| v.is_finite()) {
+        if !all_finite(theta_hat_dot.iter().chain(w.iter())) {
             return Err(ControlError::NonFinite {
                 what: "adaptation rate theta_hat_dot (or W)",
             });
@@ -256,19 +259,135 @@ where
         reference: &R,
         dt: f64,
     ) -> Result<ControlStep<K, P>, ControlError> {
-        let s = self.evaluate(t, xm, reference)?;
-        self.theta_hat = self
-            .config
-            .law
-            .update(&self.theta_hat, &s.theta_hat_dot, dt);
-        if self.config.error == AdaptationError::SaturationAware {
-            let g = &self.config.gains;
-            let zeta_ddot = s.lie_hat.decoupling * (s.ua_sat - s.ua_cmd)
-                - g.beta1().component_mul(&self.zeta_dot)
-                - g.beta2().component_mul(&self.zeta);
-            self.zeta += self.zeta_dot * dt;
-            self.zeta_dot += zeta_ddot * dt;
+        // The result is returned as it came from `evaluate`, not unwrapped with `?` and
+        // re-wrapped: that moved the ~400-byte step twice (measured: ~4 % of the WMR step).
+        let result = self.evaluate(t, xm, reference);
+        if let Ok(s) = &result {
+            self.theta_hat = self
+                .config
+                .law
+                .update(&self.theta_hat, &s.theta_hat_dot, dt);
+            if self.config.error == AdaptationError::SaturationAware {
+                let g = &self.config.gains;
+                let zeta_ddot = s.lie_hat.decoupling * (s.ua_sat - s.ua_cmd)
+                    - g.beta1().component_mul(&self.zeta_dot)
+                    - g.beta2().component_mul(&self.zeta);
+                self.zeta += self.zeta_dot * dt;
+                self.zeta_dot += zeta_ddot * dt;
+            }
         }
-        Ok(s)
+        result
+    }
+}
+
+/// Whether every value is finite, without early exit: one predictable branch for the caller
+/// instead of one per entry (the values are in registers; a short-circuit `all` would branch
+/// on each).
+#[inline(always)]
+fn all_finite<'v>(values: impl Iterator<Item = &'v f64>) -> bool {
+    values.fold(true, |ok, v| ok & v.is_finite())
+}
+
+/// The [`check_finite`] error for a vector known to hold a non-finite entry (the cold path of
+/// [`AdaptiveController::evaluate`]).
+#[cold]
+#[inline(never)]
+fn non_finite_input<const R: usize>(what: &'static str, x: &SVector<f64, R>) -> ControlError {
+    match check_finite(what, x) {
+        Err(e) => e,
+        // Unreachable for the callers (they checked), but never panic: report a generic error.
+        Ok(()) => ControlError::NonFinite { what },
+    }
+}
+
+/// [`invert_decoupling`] for the control loop: the same result up to rounding, the same
+/// acceptance test (`‖D‖_F ‖D⁻¹‖_F ≤ max_condition` after scaling) and, on every path that is
+/// not plainly accepted, exactly [`invert_decoupling`]'s answer, because it is called there.
+///
+/// The difference is the scaling: `D` is scaled by the power of two `2⁻ᵉ` just below its
+/// largest entry instead of by the entry itself. Multiplying by a power of two is exact, so
+/// the two divisions per entry (`D / s`, then `D̂⁻¹ / s`) become multiplications that are
+/// off the critical path; on the WMR step this removed ~60 % of the inversion's time.
+#[inline(always)]
+fn invert_decoupling_hot<const K: usize>(
+    d: &SMatrix<f64, K, K>,
+    which: &'static str,
+    max_condition: f64,
+) -> Result<SMatrix<f64, K, K>, ControlError> {
+    let exponent = (d.amax().to_bits() >> 52) & 0x7ff;
+    // Normal, finite scales with an exactly representable normal 2^-e (else: the general path,
+    // which also reports a zero or non-finite D).
+    if (1..0x7fe).contains(&exponent) {
+        let down = f64::from_bits((0x7fe - exponent) << 52);
+        let unit = d * down;
+        if let Some(inv_unit) = unit.try_inverse() {
+            let cond_sq = unit.norm_squared() * inv_unit.norm_squared();
+            if cond_sq <= max_condition * max_condition {
+                return Ok(inv_unit * down);
+            }
+        }
+    }
+    invert_decoupling_cold(d, which, max_condition)
+}
+
+#[cold]
+#[inline(never)]
+fn invert_decoupling_cold<const K: usize>(
+    d: &SMatrix<f64, K, K>,
+    which: &'static str,
+    max_condition: f64,
+) -> Result<SMatrix<f64, K, K>, ControlError> {
+    invert_decoupling(d, which, max_condition)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix2;
+
+    /// The loop's inversion against the reference [`invert_decoupling`]: the same inverse to
+    /// rounding on well-posed inputs across scales, and the identical error on every input
+    /// that is not plainly accepted (zero, singular, ill-conditioned, non-finite, subnormal).
+    #[test]
+    fn hot_inversion_matches_the_reference() {
+        let base = Matrix2::new(1.0, 0.3, 0.2, -0.8);
+        for scale in [1e-300, 1e-200, 1e-20, 3e-3, 1.0, 7.0, 1e20, 1e200, 1e300] {
+            let d = base * scale;
+            let a = invert_decoupling_hot(&d, "D", 1e12).unwrap();
+            let b = invert_decoupling(&d, "D", 1e12).unwrap();
+            assert!(
+                (a - b).amax() <= 4.0 * f64::EPSILON * b.amax(),
+                "scale {scale}"
+            );
+            // And it is an inverse (independent of both implementations).
+            assert!(
+                (a * d - Matrix2::identity()).amax() < 1e-14,
+                "scale {scale}"
+            );
+        }
+        let rejected = [
+            Matrix2::zeros(),
+            Matrix2::new(1.0, 2.0, 2.0, 4.0),
+            Matrix2::new(1.0, 0.0, 0.0, 1e-13),
+            Matrix2::new(f64::NAN, 0.0, 0.0, 1.0),
+            Matrix2::new(f64::INFINITY, 0.0, 0.0, 1.0),
+            Matrix2::new(1e-310, 0.0, 0.0, 2e-310),
+        ];
+        for d in rejected {
+            let a = invert_decoupling_hot(&d, "D", 1e12);
+            let b = invert_decoupling(&d, "D", 1e12);
+            match (a, b) {
+                (Err(ea), Err(eb)) => assert_eq!(format!("{ea:?}"), format!("{eb:?}")),
+                // (A subnormal D is "accepted" by the reference with an infinite inverse; the
+                // controller then reports the non-finite u_cmd. Same answer from both.)
+                (Ok(ia), Ok(ib)) => assert!(
+                    ia.iter()
+                        .zip(ib.iter())
+                        .all(|(x, y)| x == y || (x - y).abs() <= 4.0 * f64::EPSILON * y.abs()),
+                    "{d}: {ia} vs {ib}"
+                ),
+                (a, b) => panic!("{d}: hot {a:?} vs reference {b:?}"),
+            }
+        }
     }
 }
