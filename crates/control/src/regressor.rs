@@ -41,17 +41,20 @@ where
 {
     let qd = q.map(Dual64::from);
     let vd = v.map(Dual64::from);
-    let ud = ua.map(Dual64::from);
     let mut y = SMatrix::<f64, K, P>::zeros();
     let mut vdot_re = SVector::<f64, K>::zeros();
     for p in 0..P {
         let th = SVector::<Dual64, P>::from_fn(|i, _| {
             Dual64::new(theta[i], if i == p { 1.0 } else { 0.0 })
         });
-        let vdot =
-            model.drift_acceleration(&th, &qd, &vd) + model.input_acceleration(&th, &qd) * ud;
-        y.set_column(p, &vdot.map(|d| d.eps));
-        vdot_re = vdot.map(|d| d.re);
+        // v̇ = a + G u with u constant: the θ-derivative of G u is (∂G/∂θ_p) u, a real
+        // matrix-vector product (a dual one would also multiply the zero derivative parts
+        // of u, which the optimizer must keep: 0 · x is not 0 for every float x).
+        let a = model.drift_acceleration(&th, &qd, &vd);
+        let g = model.input_acceleration(&th, &qd);
+        let (g_re, g_eps) = (g.map(|d| d.re), g.map(|d| d.eps));
+        y.set_column(p, &(a.map(|d| d.eps) + g_eps * ua));
+        vdot_re = a.map(|d| d.re) + g_re * ua;
     }
     (vdot_re, y)
 }
