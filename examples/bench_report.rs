@@ -145,9 +145,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || {
             let r = reference.sample(black_box(t));
-            let s =
-                closed.control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings);
-            th_cf = black_box(s.theta_hat_next);
+            // The whole result is observed, as the AD side's `ControlStep` is: otherwise the
+            // optimizer may drop closed-form work whose result is unused.
+            let s = black_box(closed.control_step(
+                black_box(&x),
+                &[r.y, r.y_dot, r.y_ddot],
+                &th_cf,
+                &settings,
+            ));
+            th_cf = s.theta_hat_next;
         },
         pairs,
         ms,
@@ -158,11 +164,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || {
             let r = reference.sample(black_box(t));
-            th_cf = black_box(
-                closed
-                    .control_step(black_box(&x), &[r.y, r.y_dot, r.y_ddot], &th_cf, &settings)
-                    .theta_hat_next,
-            );
+            th_cf = black_box(closed.control_step(
+                black_box(&x),
+                &[r.y, r.y_dot, r.y_ddot],
+                &th_cf,
+                &settings,
+            ))
+            .theta_hat_next;
         },
         pairs,
         ms,
