@@ -5,7 +5,7 @@
 //! decoupling matrix, and the robust adaptive feedback-linearizing tracking controller
 //! ([`control`]) of Shojaei, Tarakameh & Mohammad Shahri (ISME2010), and robots ([`robots`]).
 //!
-//! This facade re-exports the three crates and holds the command-line tool's building blocks.
+//! This facade re-exports the four crates (with [`symbolic`], the expression export) and holds the command-line tool's building blocks.
 //!
 //! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
 //! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
@@ -14,11 +14,13 @@
 pub use pfaff_control as control;
 pub use pfaff_model as model;
 pub use pfaff_robots as robots;
+pub use pfaff_symbolic as symbolic;
 
 pub mod bench;
 pub mod cli;
 mod error;
 pub mod eval;
+pub mod export;
 pub mod json;
 pub mod mm;
 pub mod paper;

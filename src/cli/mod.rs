@@ -23,6 +23,7 @@ macro_rules! out {
 
 pub mod dynamics_cmd;
 pub mod eval_cmd;
+pub mod export_cmd;
 pub mod mm_cmd;
 pub mod paper_cmd;
 pub mod parse;
@@ -51,6 +52,9 @@ pub enum Command {
     /// Print the model, Lie-derivative and control quantities at one state as JSON
     /// (keys and conventions of the spec's reference file, tests/data/wmr_reference.json).
     Eval(eval_cmd::EvalArgs),
+    /// A robot's model and Lie-derivative quantities as expressions (SymPy, LaTeX or Rust),
+    /// traced from its own trait impls.
+    Export(export_cmd::ExportArgs),
     /// The paper's experiment: both set-ups × both controllers, CSV/JSON per run, Fig. 2, Fig. 3
     /// and θ̂(t) as PNG and SVG, and a comparison table.
     Paper(paper_cmd::PaperArgs),
@@ -69,6 +73,7 @@ pub fn run(cli: Cli) -> Result<(), crate::Error> {
     match cli.command {
         Command::Dynamics(args) => dynamics_cmd::run(&args),
         Command::Eval(args) => eval_cmd::run(&args),
+        Command::Export(args) => export_cmd::run(&args),
         Command::Paper(args) => paper_cmd::run(&args),
         Command::Simulate(args) => sim_cmd::run(&args),
         Command::Sweep(args) => sweep_cmd::run(&args),

@@ -305,3 +305,44 @@ where
         decoupling,
     }
 }
+
+/// `(h, L_f h, L_f²h, D)` at `x` for any scalar `T` (eqs. 11–12): the same `NU + 1` outer
+/// passes as [`lie_derivatives_unchecked`], with `Dual<T>` around the inner `Dual<Dual<T>>`,
+/// so the engine can itself be traced (`T = pfaff_symbolic::Traced`) or differentiated again.
+/// No finiteness checks; allocation-free.
+#[inline(always)]
+#[expect(clippy::type_complexity, reason = "the four quantities of eqs. 11-12")]
+pub fn lie_derivatives_generic<T, S, O, const NX: usize, const NU: usize, const NY: usize>(
+    sys: &S,
+    out: &O,
+    x: &SVector<T, NX>,
+) -> (
+    SVector<T, NY>,
+    SVector<T, NY>,
+    SVector<T, NY>,
+    SMatrix<T, NY, NU>,
+)
+where
+    T: Scalar,
+    S: ControlAffine<NX, NU>,
+    O: Output<NX, NY>,
+{
+    let f = sys.drift(x);
+    let g = sys.input_fields(x);
+    let pass = |dir: &SVector<T, NX>| {
+        let xs = x.zip_map(dir, Dual::new);
+        lie_f_h_generic::<Dual<T>, S, O, NX, NU, NY>(sys, out, &xs)
+    };
+    let (h, lf_h) = pass(&f);
+    let mut decoupling = SMatrix::<T, NY, NU>::zeros();
+    for k in 0..NU {
+        let (_, lk) = pass(&g.column(k).into_owned());
+        decoupling.set_column(k, &lk.map(|d| d.eps));
+    }
+    (
+        h.map(|d| d.re),
+        lf_h.map(|d| d.re),
+        lf_h.map(|d| d.eps),
+        decoupling,
+    )
+}

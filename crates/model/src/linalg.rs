@@ -9,7 +9,9 @@ use crate::Scalar;
 ///
 /// Returns `None` when a pivot's real part is zero or not finite (singular `A`). The pivot
 /// order depends only on real parts, so `f64` and dual evaluations take the same path and the
-/// derivative parts are those of `A⁻¹ B`.
+/// derivative parts are those of `A⁻¹ B`. The pivot is the entry of largest square, compared
+/// with the scalar's own `>` (not through `re()`), so a tracing scalar records the pivot
+/// choices as conditions instead of an opaque read of the numbers.
 pub fn solve<T: Scalar, const K: usize, const C: usize>(
     a: &SMatrix<T, K, K>,
     b: &SMatrix<T, K, C>,
@@ -18,15 +20,19 @@ pub fn solve<T: Scalar, const K: usize, const C: usize>(
     let mut x = *b;
     for col in 0..K {
         let mut piv = col;
-        let mut best = a[(col, col)].re().abs();
+        let square = |x: T| x * x;
+        let mut best = square(a[(col, col)]);
         for row in col + 1..K {
-            let v = a[(row, col)].re().abs();
+            let v = square(a[(row, col)]);
             if v > best {
                 best = v;
                 piv = row;
             }
         }
-        if best == 0.0 || !best.is_finite() {
+        // Zero, infinite or NaN pivot (the square of a finite non-zero pivot is > 0 and < ∞
+        // unless it over- or underflows, far outside any model's range).
+        let usable = best > 0.0 && best < f64::INFINITY;
+        if !usable {
             return None;
         }
         if piv != col {
