@@ -1,0 +1,250 @@
+//! `pfaff export` (issue 10, part 6): trace-then-evaluate equals pfaff's direct `f64`
+//! evaluation for every robot and key; the committed SymPy values
+//! (`tests/data/export_sympy_values.json`, written by `scripts/check_export.py`) equal pfaff's
+//! numbers; the committed generated Rust (`tests/generated/wmr_lie.rs`) is what the emitter
+//! prints today and evaluates equal to pfaff; typed errors name the flag.
+
+use pfaff::export::{
+    DirectValue, ExportFormat, ExportRequest, ExportRobot, ExportWhat, direct_values, export_text,
+    state_names, trace_robot,
+};
+
+mod generated {
+    include!("generated/wmr_lie.rs");
+}
+
+const TOL: f64 = 1e-12;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TOL * b.abs().max(1.0)
+}
+
+/// SplitMix64, uniform in [lo, hi).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn random_state(robot: ExportRobot, names: &[String], rng: &mut Rng) -> Vec<f64> {
+    names
+        .iter()
+        .map(|n| {
+            if robot == ExportRobot::Car && n == "phi" {
+                rng.next(-1.0, 1.0)
+            } else if n == "v" || n == "omega" || n == "v_r" || n.ends_with("_dot") {
+                rng.next(-2.0, 2.0)
+            } else {
+                rng.next(-std::f64::consts::PI, std::f64::consts::PI)
+            }
+        })
+        .collect()
+}
+
+fn robots() -> Vec<ExportRobot> {
+    let mut r = vec![ExportRobot::PaperWmr, ExportRobot::Car];
+    r.extend((1..=10).map(ExportRobot::Trailers));
+    r.push(ExportRobot::MobileManipulator);
+    r
+}
+
+fn compare(what: &str, got: &[Vec<f64>], names: &[&str], want: &[DirectValue]) {
+    for (k, name) in names.iter().enumerate() {
+        let w = want
+            .iter()
+            .find(|d| d.name == *name)
+            .unwrap_or_else(|| panic!("{what}: no direct value for {name}"));
+        assert_eq!(got[k].len(), w.values.len(), "{what} {name}");
+        for (i, (a, b)) in got[k].iter().zip(&w.values).enumerate() {
+            assert!(
+                close(*a, *b),
+                "{what} {name}[{i}]: traced {a} vs direct {b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn trace_then_evaluate_equals_direct_evaluation_for_every_robot_and_key() {
+    for robot in robots() {
+        let mut req = ExportRequest::new(robot);
+        if robot == ExportRobot::PaperWmr {
+            req.theta_hat = Some(vec![0.5, 0.01, 0.2, 0.9, 0.3, 0.02]);
+        }
+        let t = trace_robot(&req, None).unwrap();
+        assert_eq!(t.state_names, state_names(&req).unwrap(), "{robot:?}");
+        let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
+        for key in ["M2", "C2", "B2", "f_x", "g_x", "h", "Lf_h", "Lf2_h", "D"] {
+            assert!(
+                names.contains(&key),
+                "{robot:?}: {key} missing from {names:?}"
+            );
+        }
+        let mut rng = Rng(42);
+        for _ in 0..20 {
+            let x = random_state(robot, &t.state_names, &mut rng);
+            let got = t.export.eval(&x).unwrap();
+            let want = direct_values(&req, &x).unwrap();
+            compare(&format!("{robot:?} at {x:?}"), &got, &names, &want);
+        }
+    }
+}
+
+#[test]
+fn the_paper_wmr_export_has_exactly_the_contract_keys() {
+    let t = trace_robot(&ExportRequest::new(ExportRobot::PaperWmr), None).unwrap();
+    let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["M2", "C2", "B2", "f_x", "g_x", "h", "Lf_h", "Lf2_h", "D"]
+    );
+    assert_eq!(t.state_names, ["x0", "y0", "phi", "v", "omega"]);
+    assert!(t.export.value_reads().is_empty());
+    let py = export_text(
+        &ExportRequest::new(ExportRobot::PaperWmr),
+        ExportFormat::Sympy,
+    )
+    .unwrap();
+    assert!(py.contains("state = [x0, y0, phi, v, omega]\n"));
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.what = ExportWhat::Model;
+    let t = trace_robot(&req, None).unwrap();
+    let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["M2", "C2", "B2"],
+        "G2 = 0 for the paper's WMR is left out"
+    );
+}
+
+#[test]
+fn committed_sympy_values_equal_pfaffs_numbers() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/export_sympy_values.json"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(doc["provenance"]["script"], "scripts/check_export.py");
+    let robots = doc["robots"].as_object().unwrap();
+    assert_eq!(
+        robots.len(),
+        13,
+        "paper-wmr, car, trailers-1..10, mobile-manipulator"
+    );
+    for (name, r) in robots {
+        let robot = ExportRobot::parse(name).unwrap();
+        let mut req = ExportRequest::new(robot);
+        let args: Vec<&str> = r["args"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a.as_str().unwrap())
+            .collect();
+        if let Some(i) = args.iter().position(|a| *a == "--theta-hat") {
+            req.theta_hat = Some(args[i + 1].split(',').map(|v| v.parse().unwrap()).collect());
+        }
+        let names: Vec<String> = r["state_names"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap().to_owned())
+            .collect();
+        assert_eq!(names, state_names(&req).unwrap(), "{name}");
+        let values = r["values"].as_object().unwrap();
+        for (i, x) in r["states"].as_array().unwrap().iter().enumerate() {
+            let x: Vec<f64> = x
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            let want = direct_values(&req, &x).unwrap();
+            for (key, per_state) in values {
+                let got: Vec<f64> = per_state[i]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
+                let w = want.iter().find(|d| d.name == *key).unwrap();
+                assert_eq!(got.len(), w.values.len(), "{name} {key}");
+                for (a, b) in got.iter().zip(&w.values) {
+                    assert!(
+                        close(*a, *b),
+                        "{name} {key} state {i}: sympy {a} vs pfaff {b}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn committed_generated_rust_is_current_and_evaluates_like_pfaff() {
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.what = ExportWhat::Lie;
+    let now = export_text(&req, ExportFormat::Rust).unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/generated/wmr_lie.rs");
+    let committed = std::fs::read_to_string(path).unwrap();
+    assert!(
+        committed == now,
+        "tests/generated/wmr_lie.rs is stale: regenerate with \
+         `pfaff export --robot paper-wmr --what lie --format rust --out tests/generated/wmr_lie.rs`"
+    );
+    let names = ["f_x", "g_x", "h", "Lf_h", "Lf2_h", "D"];
+    let mut rng = Rng(3);
+    let state = state_names(&req).unwrap();
+    for _ in 0..20 {
+        let x = random_state(ExportRobot::PaperWmr, &state, &mut rng);
+        let mut out = [0.0; 25];
+        let valid = generated::paper_wmr_lie(&x.clone().try_into().unwrap(), &mut out);
+        assert!(valid, "the WMR's pivot conditions hold everywhere");
+        let want = direct_values(&req, &x).unwrap();
+        let mut got = Vec::new();
+        let mut off = 0;
+        for n in names {
+            let len = want.iter().find(|d| d.name == n).unwrap().values.len();
+            got.push(out[off..off + len].to_vec());
+            off += len;
+        }
+        assert_eq!(off, 25);
+        compare("generated paper_wmr_lie", &got, &names, &want);
+    }
+}
+
+#[test]
+fn bad_requests_are_typed_errors_naming_the_flag() {
+    let msg = |e: pfaff::Error| e.to_string();
+    assert!(msg(ExportRobot::parse("tank").unwrap_err()).contains("--robot"));
+    for bad in ["trailers-0", "trailers-11", "trailers-x"] {
+        let m = msg(ExportRobot::parse(bad).unwrap_err());
+        assert!(m.contains("--robot") && m.contains("1..=10"), "{m}");
+    }
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.theta_hat = Some(vec![1.0, 2.0]);
+    let m = msg(trace_robot(&req, None).unwrap_err());
+    assert!(m.contains("--theta-hat") && m.contains("6"), "{m}");
+    let mut req = ExportRequest::new(ExportRobot::Car);
+    req.theta_hat = Some(vec![1.0; 6]);
+    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--theta-hat"));
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.what = ExportWhat::Control;
+    let m = msg(export_text(&req, ExportFormat::Sympy).unwrap_err());
+    assert!(
+        m.contains("--what") && m.contains("not available yet"),
+        "{m}"
+    );
+    let mut req = ExportRequest::new(ExportRobot::Trailers(2));
+    req.urdf = Some("robot.urdf".into());
+    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--urdf"));
+    let mut req = ExportRequest::new(ExportRobot::Car);
+    req.look_ahead = Some(-1.0);
+    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--look-ahead"));
+}
