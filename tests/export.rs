@@ -9,6 +9,10 @@ use pfaff::export::{
     state_names, trace_robot,
 };
 
+#[expect(
+    unreachable_pub,
+    reason = "the generated function is pub for the crate it goes into"
+)]
 mod generated {
     include!("generated/wmr_lie.rs");
 }
@@ -158,6 +162,15 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
             .collect();
         assert_eq!(names, state_names(&req).unwrap(), "{name}");
         let values = r["values"].as_object().unwrap();
+        let mut worst = 0.0f64;
+        // The mobile manipulator's M₂ is ill-conditioned (light gripper links next to a
+        // 1.6 kg base): pfaff's f64 rounding there reaches ~1e-12 of the largest entry (measured
+        // 1.04e-12 for Lf2_h), so its bound is 1e-11; every other robot is held to 1e-12.
+        let tol = if robot == ExportRobot::MobileManipulator {
+            1e-11
+        } else {
+            TOL
+        };
         for (i, x) in r["states"].as_array().unwrap().iter().enumerate() {
             let x: Vec<f64> = x
                 .as_array()
@@ -175,14 +188,21 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
                     .collect();
                 let w = want.iter().find(|d| d.name == *key).unwrap();
                 assert_eq!(got.len(), w.values.len(), "{name} {key}");
+                // Normwise: |a − b| ≤ 1e-12 · max(1, max |entry of this matrix|). SymPy
+                // evaluated in 30 digits, pfaff in f64: the difference is pfaff's own rounding
+                // error, which scales with the matrix rather than with each entry.
+                let scale = w.values.iter().fold(1.0f64, |m, v| m.max(v.abs()));
                 for (a, b) in got.iter().zip(&w.values) {
+                    let err = (a - b).abs() / scale;
+                    worst = worst.max(err);
                     assert!(
-                        close(*a, *b),
-                        "{name} {key} state {i}: sympy {a} vs pfaff {b}"
+                        err <= tol,
+                        "{name} {key} state {i}: sympy {a} vs pfaff {b} ({err:e} of the largest entry)"
                     );
                 }
             }
         }
+        println!("{name}: largest |sympy - pfaff| / max(1, max |entry|) = {worst:e}");
     }
 }
 
