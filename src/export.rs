@@ -223,7 +223,6 @@ fn check_request(req: &ExportRequest) -> Result<(), Error> {
 /// Keys, shapes and values of the quantities of one mechanical robot at `x`, generic over the
 /// scalar: the reduction (eq. 7) by [`reduced_matrices`], `f`, `g` (eq. 8) by [`Reduced`],
 /// and the Lie derivatives by [`lie_derivatives_generic`] (with `T = Traced` for the trace).
-#[expect(clippy::type_complexity, reason = "(key, rows, cols, entries)")]
 fn quantities<T, Sys, Act, O, const N: usize, const M: usize, const K: usize, const NX: usize>(
     sys: &Sys,
     act: &Act,
@@ -437,7 +436,7 @@ pub fn trace_robot(req: &ExportRequest, sample: Option<&[f64]>) -> Result<RobotT
         ExportRobot::Trailers(n) => trailers_dispatch(n, req.what, l, Mode::Trace(sample))
             .and_then(|r| match r {
                 Dispatched::Trace(t) => Ok(t),
-                Dispatched::Direct(_) => unreachable!("trace mode"),
+                Dispatched::Direct(_) => Err(mode_mismatch()),
             }),
         ExportRobot::MobileManipulator => {
             let xml = crate::mm::urdf_text(req.urdf.as_deref())?;
@@ -446,9 +445,9 @@ pub fn trace_robot(req: &ExportRequest, sample: Option<&[f64]>) -> Result<RobotT
             let what = req.what;
             let r: Result<Dispatched, Error> =
                 crate::with_arm_size!(n, mm_n(&xml, &opts, l, what, Mode::Trace(sample)));
-            r.map(|d| match d {
-                Dispatched::Trace(t) => t,
-                Dispatched::Direct(_) => unreachable!("trace mode"),
+            r.and_then(|d| match d {
+                Dispatched::Trace(t) => Ok(t),
+                Dispatched::Direct(_) => Err(mode_mismatch()),
             })
         }
     }
@@ -507,7 +506,7 @@ pub fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>,
         ExportRobot::Trailers(n) => {
             trailers_dispatch(n, req.what, l, Mode::Direct(x)).and_then(|r| match r {
                 Dispatched::Direct(d) => Ok(d),
-                Dispatched::Trace(_) => unreachable!("direct mode"),
+                Dispatched::Trace(_) => Err(mode_mismatch()),
             })
         }
         ExportRobot::MobileManipulator => {
@@ -517,9 +516,9 @@ pub fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>,
             let what = req.what;
             let r: Result<Dispatched, Error> =
                 crate::with_arm_size!(n, mm_n(&xml, &opts, l, what, Mode::Direct(x)));
-            r.map(|d| match d {
-                Dispatched::Direct(d) => d,
-                Dispatched::Trace(_) => unreachable!("direct mode"),
+            r.and_then(|d| match d {
+                Dispatched::Direct(d) => Ok(d),
+                Dispatched::Trace(_) => Err(mode_mismatch()),
             })
         }
     }
@@ -542,6 +541,14 @@ pub fn state_names(req: &ExportRequest) -> Result<Vec<String>, Error> {
             Ok(s)
         }
     }
+}
+
+/// A dispatcher returned the other mode's result (cannot happen: kept typed, not a panic).
+fn mode_mismatch() -> Error {
+    invalid(
+        "export",
+        "internal error: the robot dispatcher answered in the wrong mode",
+    )
 }
 
 enum Mode<'a> {

@@ -311,7 +311,6 @@ where
 /// so the engine can itself be traced (`T = pfaff_symbolic::Traced`) or differentiated again.
 /// No finiteness checks; allocation-free.
 #[inline(always)]
-#[expect(clippy::type_complexity, reason = "the four quantities of eqs. 11-12")]
 pub fn lie_derivatives_generic<T, S, O, const NX: usize, const NU: usize, const NY: usize>(
     sys: &S,
     out: &O,
