@@ -36,11 +36,11 @@ fn mobile_manipulator_lambda_is_minus_m_times_lateral_com_acceleration() {
         &MobileManipulatorOptions::default(),
     )
     .unwrap();
-    let mut friction = [SVector::<f64, 9>::zeros(), SVector::<f64, 9>::zeros()];
-    for i in 3..9 {
-        friction[0][i] = 0.002 * i as f64;
-        friction[1][i] = 0.001;
-    }
+    // Viscous 0.002 i and Coulomb 0.001 on every wheel and arm coordinate (i ≥ 3).
+    let friction = [
+        SVector::<f64, 9>::from_fn(|i, _| if i >= 3 { 0.002 * i as f64 } else { 0.0 }),
+        SVector::<f64, 9>::from_fn(|i, _| if i >= 3 { 0.001 } else { 0.0 }),
+    ];
     let plant = MmPlantModel {
         robot: &robot,
         theta: SVector::<f64, 6>::from_column_slice(&[0.8, 0.9, 1.1, 0.7, 1.0, 1.2]),
