@@ -31,9 +31,11 @@ use crate::Error;
 pub enum ExportRobot {
     /// The paper's WMR (eq. 52), output the look-ahead point `L = 0.1` (eq. 49).
     PaperWmr,
-    /// The front-steered car (`Car::typical()`, `SteeredLookAhead`, direct torques).
+    /// The front-steered car (`Car::typical()`, `SteeredLookAhead`, the DC drives of
+    /// `pfaff eval` / `simulate`).
     Car,
-    /// A tractor with `N` trailers, `N` = 1..=10 (`NTrailerN::typical()`, direct torques).
+    /// A tractor with `N` trailers, `N` = 1..=10 (`NTrailerN::typical()`, the DC drives of
+    /// `pfaff eval` / `simulate`).
     Trailers(usize),
     /// The mobile manipulator (embedded TurtleBot3 manipulator or `--urdf`), direct torques.
     MobileManipulator,
@@ -68,7 +70,7 @@ impl ExportRobot {
     pub fn default_look_ahead(self) -> f64 {
         match self {
             ExportRobot::PaperWmr => LookAhead::PAPER.l,
-            ExportRobot::Car => 0.2,
+            ExportRobot::Car => 0.3,
             ExportRobot::Trailers(_) => 0.3,
             ExportRobot::MobileManipulator => BaseAndJoints::DEFAULT_LOOK_AHEAD,
         }
@@ -374,8 +376,19 @@ fn car_names() -> Vec<String> {
 fn trailer_names(nt: usize) -> Vec<String> {
     let mut s: Vec<String> = ["x", "y", "theta0"].map(String::from).to_vec();
     s.extend((1..=nt).map(|i| format!("theta{i}")));
-    s.extend(["v", "omega"].map(String::from));
+    s.extend(["v0", "omega0"].map(String::from));
     s
+}
+
+/// The car's and the trailers' drives, as `pfaff eval` and `pfaff simulate` use them
+/// (`pfaff::vehicle::VehicleMotor::default()`: `τ = u − 4 diag(1, 0.05) v`).
+fn vehicle_motor() -> Result<pfaff_model::DcMotor<2>, Error> {
+    let m = crate::vehicle::VehicleMotor::default();
+    Ok(pfaff_model::DcMotor::new(
+        m.k1,
+        m.k2,
+        nalgebra::Matrix2::new(m.shaft[0], 0.0, 0.0, m.shaft[1]),
+    )?)
 }
 
 /// Traces the request's robot at `sample` (default [`sample_state`]).
@@ -425,7 +438,7 @@ pub fn trace_robot(req: &ExportRequest, sample: Option<&[f64]>) -> Result<RobotT
             let s = pick(6)?;
             trace::<_, _, _, 4, 2, 2, 6>(
                 &car,
-                &DirectTorque,
+                &vehicle_motor()?,
                 &out,
                 &car_names(),
                 &s,
@@ -501,7 +514,7 @@ pub fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>,
             let output = SteeredLookAhead::new(&car, l)?;
             let out = OnConfiguration(&output);
             let xs = SVector::<f64, 6>::from_column_slice(&vec_of(6)?);
-            direct::<_, _, _, 4, 2, 2, 6>(&car, &DirectTorque, &out, &xs, req.what)
+            direct::<_, _, _, 4, 2, 2, 6>(&car, &vehicle_motor()?, &out, &xs, req.what)
         }
         ExportRobot::Trailers(n) => {
             trailers_dispatch(n, req.what, l, Mode::Direct(x)).and_then(|r| match r {
@@ -616,7 +629,14 @@ fn trailers_n<const NT: usize, const NQ: usize, const M: usize, const NX: usize>
     let robot = NTrailer::<NT, NQ, M>::typical();
     let output = robot.look_ahead(l);
     let out = OnConfiguration(&output);
-    run_mode::<_, _, _, NQ, M, 2, NX>(&robot, &DirectTorque, &out, &trailer_names(NT), what, mode)
+    run_mode::<_, _, _, NQ, M, 2, NX>(
+        &robot,
+        &vehicle_motor()?,
+        &out,
+        &trailer_names(NT),
+        what,
+        mode,
+    )
 }
 
 fn trailers_dispatch(

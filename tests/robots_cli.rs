@@ -355,3 +355,48 @@ fn sweep_runs_every_robot_kind() {
     assert!(out.contains("min_slip_margin"), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `pfaff export` and `pfaff eval` describe the same car and trailer models (drives, look-ahead
+/// and state names): the export's symbolic expressions evaluated at a state equal eval's numbers.
+#[test]
+fn export_and_eval_agree_on_car_and_trailers() {
+    use pfaff::export::{ExportRequest, ExportRobot, trace_robot};
+    for (name, x) in [
+        ("car", vec![0.3, -0.2, 0.7, 0.25, 0.9, -0.4]),
+        ("trailers-2", vec![0.5, -1.0, 0.6, 0.2, -0.3, 1.0, 0.4]),
+    ] {
+        let eval = pfaff::vehicle::eval_named(name, &x, 0.3).unwrap();
+        let req = ExportRequest::new(ExportRobot::parse(name).unwrap());
+        let trace = trace_robot(&req, None).unwrap();
+        assert_eq!(trace.state_names, eval.state_names, "{name}");
+        let values = trace.export.eval(&x).unwrap();
+        let by_name = |key: &str| -> Vec<f64> {
+            let i = trace
+                .export
+                .outputs()
+                .iter()
+                .position(|o| o.name == key)
+                .unwrap_or_else(|| panic!("{name}: no {key}"));
+            values[i].clone()
+        };
+        let flat = |m: &Vec<Vec<f64>>| m.iter().flatten().copied().collect::<Vec<_>>();
+        for (key, want) in [
+            ("h", eval.h.clone()),
+            ("Lf_h", eval.Lf_h.clone()),
+            ("Lf2_h", eval.Lf2_h.clone()),
+            ("f_x", eval.f_x.clone()),
+            ("D", flat(&eval.D)),
+            ("M2", flat(&eval.M2)),
+            ("g_x", flat(&eval.g_x)),
+        ] {
+            let got = by_name(key);
+            assert_eq!(got.len(), want.len(), "{name} {key}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).abs() <= 1e-12 * (1.0 + w.abs()),
+                    "{name} {key}: {g} vs {w}"
+                );
+            }
+        }
+    }
+}

@@ -50,7 +50,7 @@ pub struct ExportArgs {
     /// θ̂ (paper-wmr, 6 entries): also export Lf2_h_hat, D_hat (eq. 15).
     #[arg(long, allow_hyphen_values = true)]
     pub theta_hat: Option<String>,
-    /// The output's look-ahead distance L in m (default: paper-wmr 0.1, car 0.2,
+    /// The output's look-ahead distance L in m (default: paper-wmr 0.1, car 0.3,
     /// trailers 0.3, mobile-manipulator 0.1).
     #[arg(long)]
     pub look_ahead: Option<f64>,
