@@ -19,6 +19,7 @@ pub use run::{
 };
 pub use scenario::{BUILT_IN, MmController, MmNoise, MmPlant, MmReference, MmScenario};
 pub use write::write_mm_run;
+pub(crate) use write::write_table_and_summary;
 
 use crate::Error;
 use pfaff_robots::mobile_manipulator::{MobileManipulatorOptions, arm_joint_names};

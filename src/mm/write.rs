@@ -27,21 +27,32 @@ fn series(run: &MmRun, x: usize, y: usize, name: &str, reference: bool) -> Serie
     }
 }
 
-/// Writes `dir/trajectory.csv`, `dir/summary.json` and the three figures.
-pub fn write_mm_run(dir: &Path, run: &MmRun) -> Result<(), Error> {
+/// Writes `dir/trajectory.csv` (`header`, then `rows` at full precision) and
+/// `dir/summary.json` (`summary`, pretty-printed), creating `dir`.
+pub(crate) fn write_table_and_summary<S: serde::Serialize>(
+    dir: &Path,
+    header: &[String],
+    rows: &[Vec<f64>],
+    summary: &S,
+) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     let path = dir.join("trajectory.csv");
     let mut w = csv::Writer::from_path(&path).map_err(|e| io_err(&path, e))?;
-    w.write_record(&run.header).map_err(|e| io_err(&path, e))?;
-    for row in &run.rows {
+    w.write_record(header).map_err(|e| io_err(&path, e))?;
+    for row in rows {
         w.write_record(row.iter().map(f64::to_string))
             .map_err(|e| io_err(&path, e))?;
     }
     w.flush().map_err(|e| io_err(&path, e))?;
     let path = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&run.summary).map_err(|e| io_err(&path, e))?;
+    let text = serde_json::to_string_pretty(summary).map_err(|e| io_err(&path, e))?;
     let mut f = std::fs::File::create(&path).map_err(|e| io_err(&path, e))?;
-    writeln!(f, "{text}").map_err(|e| io_err(&path, e))?;
+    writeln!(f, "{text}").map_err(|e| io_err(&path, e))
+}
+
+/// Writes `dir/trajectory.csv`, `dir/summary.json` and the three figures.
+pub fn write_mm_run(dir: &Path, run: &MmRun) -> Result<(), Error> {
+    write_table_and_summary(dir, &run.header, &run.rows, &run.summary)?;
     if run.rows.is_empty() {
         return Ok(());
     }

@@ -8,7 +8,7 @@ mod output;
 mod plant;
 mod record;
 mod run;
-mod summary;
+pub(crate) mod summary;
 
 pub use integrate::Integrator;
 pub use noise::MeasurementNoise;

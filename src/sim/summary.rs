@@ -38,7 +38,8 @@ pub struct Summary {
     pub min_slip_margin: f64,
 }
 
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
+/// The root mean square of `values`; NaN for none.
+pub(crate) fn rms(values: impl Iterator<Item = f64>) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for v in values {
         sum += v * v;

@@ -15,6 +15,7 @@ use super::robots::Vehicle;
 use super::scenario::VehicleScenario;
 use crate::Error;
 use crate::scenario::ErrorKind;
+use crate::sim::summary::rms;
 use crate::sim::{AffinePlant, ControllerKind, LAST_WINDOW, MeasurementNoise, STEADY_FROM};
 
 /// Runs diverge past this many metres from the origin (or when non-finite).
@@ -104,19 +105,6 @@ pub fn vehicle_controller_config(
         },
         max_condition: 1e10,
     })
-}
-
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for v in values {
-        sum += v * v;
-        n += 1;
-    }
-    if n == 0 {
-        f64::NAN
-    } else {
-        (sum / n as f64).sqrt()
-    }
 }
 
 /// Runs scenario `s` on `robot` with the controller `kind`.

@@ -1,35 +1,15 @@
 //! Writing a vehicle run: `trajectory.csv`, `summary.json` and the figures `path`, `errors`
 //! and `lambda` (each PNG and SVG).
 
-use std::io::Write;
 use std::path::Path;
 
 use super::VehicleRun;
 use crate::Error;
 use crate::plot::{Panel, Series, plot_panels};
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// Writes `dir/trajectory.csv`, `dir/summary.json` and the figures.
 pub fn write_vehicle_run(dir: &Path, run: &VehicleRun) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let path = dir.join("trajectory.csv");
-    let mut w = csv::Writer::from_path(&path).map_err(|e| io_err(&path, e))?;
-    w.write_record(&run.header).map_err(|e| io_err(&path, e))?;
-    for row in &run.rows {
-        w.write_record(row.iter().map(f64::to_string))
-            .map_err(|e| io_err(&path, e))?;
-    }
-    w.flush().map_err(|e| io_err(&path, e))?;
-    let path = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&run.summary).map_err(|e| io_err(&path, e))?;
-    let mut f = std::fs::File::create(&path).map_err(|e| io_err(&path, e))?;
-    writeln!(f, "{text}").map_err(|e| io_err(&path, e))?;
+    crate::mm::write_table_and_summary(dir, &run.header, &run.rows, &run.summary)?;
     if run.rows.is_empty() {
         return Ok(());
     }
