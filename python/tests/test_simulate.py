@@ -8,9 +8,11 @@ import pytest
 import pfaff
 from conftest import read_csv, same_float
 
-COLUMNS = ["t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL"] + [
-    f"theta_hat{i}" for i in range(1, 7)
-]
+COLUMNS = (
+    ["t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL"]
+    + [f"theta_hat{i}" for i in range(1, 7)]
+    + ["lambda1"]
+)
 
 
 @pytest.mark.parametrize(
