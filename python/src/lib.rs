@@ -245,6 +245,8 @@ fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyDict
     d.set_item("theta_hat_norm_final", s.theta_hat_norm_final)?;
     d.set_item("saturation_fraction", s.saturation_fraction)?;
     d.set_item("diverged", s.diverged)?;
+    d.set_item("max_abs_lambda", s.max_abs_lambda)?;
+    d.set_item("min_slip_margin", s.min_slip_margin)?;
     Ok(d)
 }
 
@@ -561,6 +563,7 @@ fn simulate_mm<'py>(
         "theta_hat_final",
         PyArray1::from_slice(py, &m.theta_hat_final),
     )?;
+    sd.set_item("max_abs_lambda", m.max_abs_lambda)?;
     d.set_item("summary", sd)?;
     d.set_item("failure", run.failure.clone())?;
     Ok(d)
