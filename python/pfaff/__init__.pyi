@@ -50,7 +50,7 @@ def simulate(
 ) -> Dict[str, Any]:
     """One closed-loop run (``pfaff simulate``).
 
-    Keys: ``t, x0, y0, phi, v, omega, yr1, yr2, e1, e2, uR, uL, theta_hat1 .. theta_hat6``
+    Keys: ``t, x0, y0, phi, v, omega, yr1, yr2, e1, e2, uR, uL, theta_hat1 .. theta_hat6, lambda1``
     (float64 arrays, the ``trajectory.csv`` columns), ``summary`` (the ``summary.json`` keys:
     ``rms_e1, rms_e2, max_e1, max_e2, rms_e_last40, theta_hat_final`` (array),
     ``theta_hat_norm_final, saturation_fraction, diverged, max_abs_lambda, min_slip_margin``) and ``failure`` (str or None).
@@ -64,7 +64,7 @@ def simulate(
     (``scenario`` None = the built-in "mobile-manipulator", or a TOML file; ``urdf`` None = the
     embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X): one array per ``trajectory.csv`` column
     (``t``, the state, ``yr_<output>``, ``e_<output>``, ``tau_*``, ``theta_hat1..K``,
-    ``ee_x, ee_y, ee_z``), ``summary`` (``outputs``, ``rms_e``, ``max_e`` over t >= 20 s,
+    ``ee_x, ee_y, ee_z``, ``lambda1 .. lambda3``), ``summary`` (``outputs``, ``rms_e``, ``max_e`` over t >= 20 s,
     ``saturation_fraction``, ``diverged``, ``theta_hat_final``, ``max_abs_lambda``) and ``failure``.
     ``integrator`` is refused there (RK4).
     """
