@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use nalgebra::{Vector2, Vector5};
+use pfaff::model::{Actuator, PfaffianSystem};
 use pfaff::scenario::Scenario;
 use pfaff::sim::{ControllerKind, Friction, Plant, WheelDisturbance, WmrPlant, simulate};
 
@@ -63,7 +64,9 @@ fn wmr_lambda_column_is_the_lateral_force_by_hand() {
     let traj = &run.trajectory;
     assert_eq!(traj.lambda.len(), traj.t.len());
     let (m, mc_d) = (p.total_mass(), p.m_c * p.d);
-    let mut worst = 0.0_f64;
+    let wmr = pfaff::robots::wmr::Wmr::new(p).unwrap();
+    let motor = p.motor().unwrap();
+    let (mut worst, mut worst_generic) = (0.0_f64, 0.0_f64);
     for k in (0..traj.len()).step_by(37) {
         let x = Vector5::from(traj.x[k]);
         let u = Vector2::from(traj.ua[k]);
@@ -71,8 +74,24 @@ fn wmr_lambda_column_is_the_lateral_force_by_hand() {
         let want = -(m * x[3] * x[4] + mc_d * w_dot);
         let got = traj.lambda[k][0];
         worst = worst.max((got - want).abs() / (1.0 + want.abs()));
+        // And the generic eq. (1) route on the 3-coordinate model, d = B (friction + τ_d).
+        let q = nalgebra::Vector3::new(x[0], x[1], x[2]);
+        let v = Vector2::new(x[3], x[4]);
+        let generic = pfaff::model::constraint_forces(
+            &wmr,
+            &q,
+            &(wmr.null_space_basis(&q) * v),
+            &motor.torque(&u, &v),
+            &(wmr.input_matrix(&q) * plant.wheel_loads(traj.t[k], v[0], v[1])),
+        )
+        .unwrap()[0];
+        worst_generic = worst_generic.max((got - generic).abs() / (1.0 + generic.abs()));
     }
     assert!(worst < 1e-10, "relative mismatch {worst:e}");
+    assert!(
+        worst_generic < 1e-10,
+        "vs constraint_forces: {worst_generic:e}"
+    );
     // The summary's metrics come from the same column: max |λ| and the margin with the
     // axle's static load m g (1 − d / (2 d)) = m g / 2 (caster at twice the CoM offset).
     let max = traj.lambda.iter().map(|l| l[0].abs()).fold(0.0, f64::max);

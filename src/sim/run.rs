@@ -141,6 +141,8 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
     // The 3-coordinate system of eq. (1) for λ, and the axle's static load for the slip check.
     let system = Wmr::new(*params)?;
     let motor = params.motor()?;
+    let closed_form_lambda = params.wheel_spin.kappa() == 0.0;
+    let (mass, mc_d) = (params.total_mass(), params.m_c * params.d);
     s.slip.validate("slip.")?;
     let axle_load = crate::vehicle::differential_drive_load(params.total_mass(), params.d, &s.slip);
     if !(axle_load.is_finite() && axle_load > 0.0) {
@@ -193,26 +195,39 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         traj.ua.push(step.ua_sat.into());
         traj.saturated.push(step.ua_sat != step.ua_cmd);
         traj.theta_hat.push(theta_used.into());
-        let q = x.fixed_rows::<3>(0).into_owned();
-        let v = x.fixed_rows::<2>(3).into_owned();
-        let wheel = plant.wheel_loads(t, v[0], v[1]);
-        let lambda = constraint_forces(
-            &system,
-            &q,
-            &(system.null_space_basis(&q) * v),
-            &motor.torque(&step.ua_sat, &v),
-            &(system.input_matrix(&q) * wheel),
-        );
-        let lambda = lambda.map_or(f64::NAN, |l| l[0]);
+        // ẋ at (t_k, x_k) under the applied input: ω̇ for λ, and the Euler step itself.
+        let x_dot = crate::sim::Plant::derivative(&plant, t, &x, &step.ua_sat);
+        let lambda = if closed_form_lambda {
+            // κ = 0: the lateral projection of eq. (1) (B's columns and C q̇ have no lateral
+            // part, n · p̈ = v ω) gives λ = −(m v ω + m_C d ω̇), ω̇ from the plant; the same
+            // value as `constraint_forces` (tests/robots_cli.rs) at a fraction of the cost.
+            -(mass * x[3] * x[4] + mc_d * x_dot[4])
+        } else {
+            let q = x.fixed_rows::<3>(0).into_owned();
+            let v = x.fixed_rows::<2>(3).into_owned();
+            let wheel = plant.wheel_loads(t, v[0], v[1]);
+            constraint_forces(
+                &system,
+                &q,
+                &(system.null_space_basis(&q) * v),
+                &motor.torque(&step.ua_sat, &v),
+                &(system.input_matrix(&q) * wheel),
+            )
+            .map_or(f64::NAN, |l| l[0])
+        };
         traj.lambda.push([lambda]);
         traj.slip_margin
             .push(1.0 - lambda.abs() / (s.slip.mu * axle_load));
         if k == n {
             break;
         }
-        x = s
-            .integrator
-            .advance(&plant, t, &x, &step.ua_sat, s.dt, s.substeps);
+        x = if s.integrator == crate::sim::Integrator::Euler && s.substeps == 1 {
+            // `Integrator::step`'s Euler formula, reusing ẋ (bit-identical).
+            x + x_dot * s.dt
+        } else {
+            s.integrator
+                .advance(&plant, t, &x, &step.ua_sat, s.dt, s.substeps)
+        };
         if !x.iter().all(|v| v.is_finite()) || (x[0].abs() + x[1].abs()) > DIVERGENCE_LIMIT {
             failure = Some(format!(
                 "t = {:.2} s: the state left every bound (non-finite or > {DIVERGENCE_LIMIT} m)",
