@@ -21,6 +21,7 @@ pub mod cli;
 mod error;
 pub mod eval;
 pub mod export;
+pub mod generated;
 pub mod json;
 pub mod mm;
 pub mod paper;

@@ -179,6 +179,10 @@ impl<const P: usize> BoxProjection<P> {
     pub fn lower(&self) -> &SVector<f64, P> {
         &self.lower
     }
+    /// The upper bounds.
+    pub fn upper(&self) -> &SVector<f64, P> {
+        &self.upper
+    }
 }
 
 /// The adaptive law `θ̂̇ = Γ (Wᵀ E₁ − ℓ(θ̂, E₁))` (eq. 13 with a [`Modification`]), optional
@@ -281,6 +285,14 @@ impl<const P: usize> AdaptiveLaw<P> {
     /// The projection, if any.
     pub fn projection(&self) -> Option<&BoxProjection<P>> {
         self.projection.as_ref()
+    }
+    /// The dead-zone radius `ε₀`, if any.
+    pub fn dead_zone(&self) -> Option<f64> {
+        self.dead_zone
+    }
+    /// The normalization gain `ν`, if any.
+    pub fn normalization(&self) -> Option<f64> {
+        self.normalization
     }
 
     /// `θ̂̇` (eq. 13): `Γ (Wᵀ E₁ − ℓ)`, or 0 inside the dead-zone.

@@ -171,6 +171,26 @@ where
         })
     }
 
+    /// A controller resuming from a state: `θ̂` and the saturation filter `(ζ, ζ̇)` (e.g. of
+    /// another implementation of the same step). The checks of [`Self::new`], and `ζ`, `ζ̇`
+    /// must be finite.
+    pub fn with_state(
+        model: &'a Mdl,
+        output: &'a H,
+        regressor: Reg,
+        config: ControllerConfig<K, P>,
+        theta_hat: SVector<f64, P>,
+        zeta: SVector<f64, K>,
+        zeta_dot: SVector<f64, K>,
+    ) -> Result<Self, ControlError> {
+        check_finite("zeta", &zeta)?;
+        check_finite("zeta_dot", &zeta_dot)?;
+        let mut c = Self::new(model, output, regressor, config, theta_hat)?;
+        c.zeta = zeta;
+        c.zeta_dot = zeta_dot;
+        Ok(c)
+    }
+
     /// `θ̂`.
     pub fn theta_hat(&self) -> &SVector<f64, P> {
         &self.theta_hat

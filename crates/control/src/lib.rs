@@ -27,6 +27,7 @@ mod controller;
 mod error;
 mod full_model;
 mod gains;
+mod generic_step;
 mod input_gains;
 mod lie;
 mod mechanical;
@@ -45,6 +46,7 @@ pub use full_model::{
     simulate_full_model, simulate_reduced,
 };
 pub use gains::{Kyp, TrackingGains, solve_lyapunov};
+pub use generic_step::{StepInput, StepOutput, control_step_generic};
 pub use input_gains::UnknownInputGains;
 pub use lie::{
     DecouplingDiagnostic, LieDerivatives, check_finite, decoupling_diagnostic, invert_decoupling,

@@ -51,7 +51,7 @@ pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel};
 pub use reduction::{ReducedMatrices, reduce};
 pub use regressor::Regressor;
-pub use scalar::{DualNum, DualStruct, Scalar, c, lift, lift_vec, real_part};
+pub use scalar::{DualNum, DualStruct, MinMax, Scalar, c, lift, lift_vec, real_part};
 pub use system::{Disturbance, NoDisturbance, PfaffianSystem};
 
 pub use nalgebra;

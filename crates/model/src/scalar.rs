@@ -49,3 +49,27 @@ pub fn real_part<T: Scalar, const R: usize, const C: usize>(
 ) -> SMatrix<f64, R, C> {
     m.map(|x| x.re())
 }
+
+/// A [`Scalar`] with `min` and `max` as operations rather than branches: what saturation
+/// (`clip(u, ±u_max)`) and box projection (spec S-7.1) need in code that is generic over the
+/// scalar and may be traced. `f64` implements it with `f64::min`/`f64::max`; a tracing scalar
+/// records one `min`/`max` node instead of a branch on its sample value.
+///
+/// For non-NaN arguments `x.max_of(lo).min_of(hi)` is `x.clamp(lo, hi)` (`lo ≤ hi`).
+pub trait MinMax: Scalar {
+    /// `min(self, other)`.
+    fn min_of(self, other: Self) -> Self;
+    /// `max(self, other)`.
+    fn max_of(self, other: Self) -> Self;
+}
+
+impl MinMax for f64 {
+    #[inline(always)]
+    fn min_of(self, other: f64) -> f64 {
+        self.min(other)
+    }
+    #[inline(always)]
+    fn max_of(self, other: f64) -> f64 {
+        self.max(other)
+    }
+}

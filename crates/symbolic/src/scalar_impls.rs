@@ -446,3 +446,14 @@ impl Traced {
         self.binary(Bin::Max, other)
     }
 }
+
+impl pfaff_model::MinMax for Traced {
+    /// One `min` node ([`Traced::min`]).
+    fn min_of(self, other: Traced) -> Traced {
+        self.min(other)
+    }
+    /// One `max` node ([`Traced::max`]).
+    fn max_of(self, other: Traced) -> Traced {
+        self.max(other)
+    }
+}
