@@ -2,8 +2,9 @@
 //!
 //! `cargo run --release --example bench_report [-- --json] [-- --quick]`
 //!
-//! Prints a table (ns per call, ratios); the last line is
-//! `ratio_control_step_ad_over_closed=<x.xx>`. With `--json` the last line is one JSON object
+//! Prints a table (ns per call, ratios); the last two lines are
+//! `ratio_control_step_generated_over_closed=<x.xx>` (the generated step of
+//! `pfaff::generated`) and `ratio_control_step_ad_over_closed=<x.xx>`. With `--json` the last line is one JSON object
 //! instead (read by bench/peers/run_all.py). The control step timed is the spec's case C state
 //! (`C_near_reference_unsaturated`), σ = 0.1, like the peers.
 
@@ -22,8 +23,21 @@ use pfaff::robots::mobile_manipulator::{
 use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
+use pfaff::generated::GeneratedWmrController;
 use pfaff::scenario::Scenario;
 use pfaff::sim::{ControllerKind, simulate};
+
+/// The mobile manipulator's Lie derivatives as generated code (regenerated and checked by
+/// tests/export.rs).
+#[allow(
+    unreachable_pub,
+    clippy::all,
+    clippy::pedantic,
+    reason = "generated straight-line code"
+)]
+mod mm_lie_gen {
+    include!("generated/mm_lie.rs");
+}
 
 macro_rules! trailer_row {
     ($rows:ident, $alias:ident, $nq:literal, $nx:literal, $pairs:expr, $ms:expr) => {{
@@ -175,6 +189,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pairs,
         ms,
     );
+    // The generated step (src/generated/wmr_control_step.rs), the same settings as the AD step
+    // and the closed form (σ = 0.1, ε = ė + α e, projection), through its controller's checks;
+    // and the saturation-aware variant, which also runs the ζ filter (more work than the
+    // closed form does).
+    let mut ctl_gen = GeneratedWmrController::new(AdaptationError::Paper, th_hat)?;
+    let mut ctl_gen_sat = GeneratedWmrController::new(AdaptationError::SaturationAware, th_hat)?;
+    let closed_step = |th_cf: &mut Vector6<f64>| {
+        let r = reference.sample(black_box(t));
+        *th_cf = black_box(closed.control_step(
+            black_box(&x),
+            &[r.y, r.y_dot, r.y_ddot],
+            th_cf,
+            &settings,
+        ))
+        .theta_hat_next;
+    };
+    let mut th_cf2 = th_hat;
+    let (step_gen, _, step_gen_ratio) = paired(
+        || {
+            let s = ctl_gen.step(black_box(t), black_box(&x), &reference, 0.02);
+            black_box(&s);
+        },
+        || closed_step(&mut th_cf2),
+        pairs,
+        ms,
+    );
+    let (step_gen_sat, _, step_gen_sat_ratio) = paired(
+        || {
+            black_box(&ctl_gen_sat.step(black_box(t), black_box(&x), &reference, 0.02));
+        },
+        || closed_step(&mut th_cf2),
+        pairs,
+        ms,
+    );
     // One 140-s paper run (7000 Euler steps, noise, friction, saturation), no file output.
     let scenario = Scenario::paper_text();
     let run_ns = ns_per_call(
@@ -214,6 +262,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mx: SVector<f64, 13> = join_state(&mq, &mv);
     let ones = SVector::<f64, 6>::from_element(1.0);
     let mm_lie = ns_per_call(
+        || {
+            black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+                &mm,
+                black_box(&ones),
+                &mm_out,
+                black_box(&mq),
+                black_box(&mv),
+            ));
+        },
+        pairs,
+        ms,
+    );
+    // The same quantities from the generated code (examples/generated/mm_lie.rs: the export
+    // of `pfaff export --robot mobile-manipulator --what lie --format rust`, which also
+    // computes f(x) and g(x)), beside the AD engine, in one paired measurement; the values
+    // are compared first.
+    let mxa: [f64; 13] = mx.as_slice().try_into()?;
+    let mut gen_out = [0.0; 145];
+    let gen_valid = mm_lie_gen::mobile_manipulator_lie(&mxa, &mut gen_out);
+    let ad = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(&mm, &ones, &mm_out, &mq, &mv);
+    let mut gen_diff = 0.0_f64;
+    for i in 0..6 {
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+        gen_diff = gen_diff.max(rel(gen_out[91 + i], ad.lie.h[i]));
+        gen_diff = gen_diff.max(rel(gen_out[97 + i], ad.lie.lie_f_h[i]));
+        gen_diff = gen_diff.max(rel(gen_out[103 + i], ad.lie.lie_f2_h[i]));
+        for j in 0..6 {
+            gen_diff = gen_diff.max(rel(gen_out[109 + 6 * i + j], ad.lie.decoupling[(i, j)]));
+        }
+    }
+    if !gen_valid || gen_diff > 1e-9 {
+        return Err(format!(
+            "generated mobile-manipulator Lie derivatives: valid = {gen_valid}, max relative difference {gen_diff:e}"
+        )
+        .into());
+    }
+    let (mm_lie_gen_ns, mm_lie_ad_ns, mm_lie_gen_ratio) = paired(
+        || {
+            let mut o = [0.0; 145];
+            black_box(mm_lie_gen::mobile_manipulator_lie(black_box(&mxa), &mut o));
+            black_box(&o);
+        },
         || {
             black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
                 &mm,
@@ -282,6 +372,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "control step, hand-written W (WMR)", step_hw, "", step_hw_ratio
     );
     println!(
+        "{:<46} {:>12.1} {:>12} {:>8.2}",
+        "control step, generated code (WMR)", step_gen, "", step_gen_ratio
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12} {:>8.2}",
+        "  generated, saturation-aware (+ zeta filter)", step_gen_sat, "", step_gen_sat_ratio
+    );
+    println!(
         "{:<46} {:>12.1} {:>12} {:>8}",
         format!("one 140-s paper run ({steps} steps) [us]"),
         run_ns / 1e3,
@@ -303,6 +401,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{:<46} {:>12.1} {:>12} {:>8}",
         "control step, mobile manipulator [ns]", mm_step, "<= 20000", ""
     );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "  generated code (+ f, g) vs AD [ns]", mm_lie_gen_ns, mm_lie_ad_ns, mm_lie_gen_ratio
+    );
+    println!("    (generated vs AD: max relative difference {gen_diff:.1e})");
     println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
     for (n, ns) in &trailers {
         println!(
@@ -312,9 +415,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns:.1}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
         );
     } else {
+        println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");
     }
     Ok(())

@@ -268,3 +268,18 @@ fn bad_requests_are_typed_errors_naming_the_flag() {
     req.look_ahead = Some(-1.0);
     assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--look-ahead"));
 }
+
+#[test]
+fn committed_generated_mobile_manipulator_lie_is_current() {
+    // The bench report times it against the AD engine (and checks its values there first).
+    let mut req = ExportRequest::new(ExportRobot::MobileManipulator);
+    req.what = ExportWhat::Lie;
+    let now = export_text(&req, ExportFormat::Rust).unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/generated/mm_lie.rs");
+    let committed = std::fs::read_to_string(path).unwrap();
+    assert!(
+        committed == now,
+        "examples/generated/mm_lie.rs is stale: regenerate with `pfaff export --robot \
+         mobile-manipulator --what lie --format rust --out examples/generated/mm_lie.rs`"
+    );
+}
