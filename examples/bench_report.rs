@@ -16,6 +16,7 @@ use pfaff::control::{
     AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, Reference,
     lie_derivatives_mechanical, lie_derivatives_unchecked,
 };
+use pfaff::generated::GeneratedWmrController;
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
 use pfaff::robots::mobile_manipulator::{
     BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
@@ -23,7 +24,6 @@ use pfaff::robots::mobile_manipulator::{
 use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
-use pfaff::generated::GeneratedWmrController;
 use pfaff::scenario::Scenario;
 use pfaff::sim::{ControllerKind, simulate};
 

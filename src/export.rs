@@ -87,7 +87,9 @@ pub enum ExportWhat {
     Model,
     /// `f_x`, `g_x`, `h`, `Lf_h`, `Lf2_h`, `D`, eqs. 8–12.
     Lie,
-    /// The generated control step (not available yet).
+    /// The whole control step of the paper's WMR (`pfaff::generated`): inputs state, `θ̂`,
+    /// `ζ`, `ζ̇`, reference sample, `dt`; outputs `ua_cmd`, `ua_sat`, `theta_hat_dot`,
+    /// `theta_hat_next`, `zeta_next`, `zeta_dot_next`.
     Control,
 }
 
@@ -178,10 +180,19 @@ pub fn sample_state(n: usize) -> Vec<f64> {
 
 fn check_request(req: &ExportRequest) -> Result<(), Error> {
     if req.what == ExportWhat::Control {
-        return Err(invalid(
-            "--what",
-            "control: the generated control step is not available yet (issue 10, part 4)",
-        ));
+        if req.robot != ExportRobot::PaperWmr {
+            return Err(invalid(
+                "--what",
+                "control: the control step is exported for paper-wmr only (its θ-parametrized \
+                 model and regressor of eqs. 15, 19)",
+            ));
+        }
+        if req.theta_hat.is_some() {
+            return Err(invalid(
+                "--theta-hat",
+                "with --what control θ̂ is an input of the exported step, not a constant",
+            ));
+        }
     }
     if let Some(th) = &req.theta_hat {
         if req.robot != ExportRobot::PaperWmr {
@@ -405,6 +416,22 @@ pub fn trace_robot(req: &ExportRequest, sample: Option<&[f64]>) -> Result<RobotT
             )),
         }
     };
+    if req.what == ExportWhat::Control {
+        if sample.is_some() {
+            return Err(invalid(
+                "sample state",
+                "the control step is traced at its own sample point",
+            ));
+        }
+        let wmr = wmr_of(req)?;
+        let export = crate::generated::trace_wmr_control_step(wmr.params(), l, &control_config()?)?;
+        let sample = crate::generated::sample_inputs(wmr.params()).to_vec();
+        return Ok(RobotTrace {
+            state_names: crate::generated::CONTROL_INPUTS.map(String::from).to_vec(),
+            export,
+            sample,
+        });
+    }
     match req.robot {
         ExportRobot::PaperWmr => {
             let wmr = wmr_of(req)?;
@@ -481,6 +508,32 @@ pub fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>,
             ))
         }
     };
+    if req.what == ExportWhat::Control {
+        let wmr = wmr_of(req)?;
+        let model = WmrTheta::new(wmr.params());
+        let inputs: [f64; 22] = vec_of(22)?
+            .try_into()
+            .map_err(|_| invalid("state", "22 values needed"))?;
+        let step = pfaff_control::control_step_generic::<f64, _, _, 3, 2, 6, 5>(
+            &model,
+            &LookAhead { l },
+            &control_config()?,
+            &crate::generated::step_input(&inputs),
+        );
+        let entries = crate::generated::output_entries(&step);
+        let mut at = 0;
+        let mut v = Vec::new();
+        for (name, n) in crate::generated::CONTROL_OUTPUTS {
+            v.push(DirectValue {
+                name: name.into(),
+                rows: n,
+                cols: 1,
+                values: entries[at..at + n].to_vec(),
+            });
+            at += n;
+        }
+        return Ok(v);
+    }
     match req.robot {
         ExportRobot::PaperWmr => {
             let wmr = wmr_of(req)?;
@@ -537,8 +590,18 @@ pub fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>,
     }
 }
 
+/// The settings of `--what control`: the paper's robust AFL as `pfaff paper` runs it (spec S-6,
+/// `σ = 0.1`, the saturation-aware error of S-7.2, the projection of S-7.1).
+fn control_config() -> Result<pfaff_control::ControllerConfig<2, 6>, Error> {
+    crate::generated::paper_config(pfaff_control::AdaptationError::SaturationAware)
+}
+
 /// The robot's state names (the export's inputs), without tracing.
 pub fn state_names(req: &ExportRequest) -> Result<Vec<String>, Error> {
+    if req.what == ExportWhat::Control {
+        check_request(req)?;
+        return Ok(crate::generated::CONTROL_INPUTS.map(String::from).to_vec());
+    }
     match req.robot {
         ExportRobot::PaperWmr => Ok(wmr_names()),
         ExportRobot::Car => Ok(car_names()),
@@ -700,7 +763,7 @@ pub fn rust_fn_name(req: &ExportRequest) -> String {
         ExportWhat::All => "all",
         ExportWhat::Model => "model",
         ExportWhat::Lie => "lie",
-        ExportWhat::Control => "control",
+        ExportWhat::Control => "control_step",
     };
     format!("{robot}_{what}")
 }

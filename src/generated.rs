@@ -94,7 +94,7 @@ pub fn function_name(error: AdaptationError) -> &'static str {
 /// The point the trace is taken at: the sample state of `pfaff export`, `θ̂(0)` of spec S-6,
 /// a small `ζ`, a reference sample and `dt = 0.02`. (Nothing in the step branches on it but
 /// the condition test on `D̂`, which holds there.)
-fn sample_inputs(params: &WmrParams) -> [f64; 22] {
+pub fn sample_inputs(params: &WmrParams) -> [f64; 22] {
     let x = crate::export::sample_state(5);
     let th = crate::paper::theta_hat0(params);
     let mut s = [0.0; 22];

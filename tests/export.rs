@@ -254,13 +254,14 @@ fn bad_requests_are_typed_errors_naming_the_flag() {
     let mut req = ExportRequest::new(ExportRobot::Car);
     req.theta_hat = Some(vec![1.0; 6]);
     assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--theta-hat"));
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let mut req = ExportRequest::new(ExportRobot::Car);
     req.what = ExportWhat::Control;
     let m = msg(export_text(&req, ExportFormat::Sympy).unwrap_err());
-    assert!(
-        m.contains("--what") && m.contains("not available yet"),
-        "{m}"
-    );
+    assert!(m.contains("--what") && m.contains("paper-wmr"), "{m}");
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.what = ExportWhat::Control;
+    req.theta_hat = Some(vec![1.0; 6]);
+    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--theta-hat"));
     let mut req = ExportRequest::new(ExportRobot::Trailers(2));
     req.urdf = Some("robot.urdf".into());
     assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--urdf"));
@@ -282,4 +283,57 @@ fn committed_generated_mobile_manipulator_lie_is_current() {
         "examples/generated/mm_lie.rs is stale: regenerate with `pfaff export --robot \
          mobile-manipulator --what lie --format rust --out examples/generated/mm_lie.rs`"
     );
+}
+
+#[test]
+fn control_step_export_is_the_committed_step_and_evaluates_like_the_generic_step() {
+    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    req.what = ExportWhat::Control;
+    // The Rust export is the saturation-aware function of src/generated/wmr_control_step.rs.
+    let rust = export_text(&req, ExportFormat::Rust).unwrap();
+    assert!(rust.contains("pub fn paper_wmr_control_step(x: &[f64; 22], out: &mut [f64; 20])"));
+    let module = include_str!("../src/generated/wmr_control_step.rs");
+    assert!(
+        module.contains(&rust),
+        "the export differs from the committed module"
+    );
+    // SymPy and LaTeX exports name the step's inputs and outputs.
+    let py = export_text(&req, ExportFormat::Sympy).unwrap();
+    for key in [
+        "theta_hat_next",
+        "zeta_dot_next",
+        "ua_sat",
+        "sympy.Max",
+        "sympy.Min",
+    ] {
+        assert!(py.contains(key), "no {key} in the SymPy export");
+    }
+    assert!(
+        export_text(&req, ExportFormat::Latex)
+            .unwrap()
+            .contains(r"\max")
+    );
+    // Trace-then-evaluate equals the generic step evaluated in f64, at random inputs.
+    let t = trace_robot(&req, None).unwrap();
+    let names = state_names(&req).unwrap();
+    assert_eq!(names, t.state_names);
+    assert_eq!(names.len(), 22);
+    let mut rng = Rng(17);
+    let keys = [
+        "ua_cmd",
+        "ua_sat",
+        "theta_hat_dot",
+        "theta_hat_next",
+        "zeta_next",
+        "zeta_dot_next",
+    ];
+    for _ in 0..50 {
+        let mut x = t.sample.clone();
+        for v in &mut x {
+            *v *= rng.next(0.5, 1.5);
+        }
+        let got = t.export.eval(&x).unwrap();
+        let want = direct_values(&req, &x).unwrap();
+        compare("control step trace", &got, &keys, &want);
+    }
 }

@@ -27,7 +27,9 @@ pub enum WhatName {
     Model,
     /// f_x, g_x, h, Lf_h, Lf2_h, D, eqs. 8–12.
     Lie,
-    /// The generated control step (not available yet).
+    /// The paper WMR's whole control step (robust AFL, saturation-aware error): ua_cmd,
+    /// ua_sat, theta_hat_dot, theta_hat_next, zeta_next, zeta_dot_next as functions of the
+    /// state, θ̂, ζ, ζ̇, the reference sample and dt.
     Control,
 }
 
