@@ -6,7 +6,7 @@ Steps:
 1. If this interpreter lacks casadi/sympy, run install.sh and re-run under the venv.
 2. Rust: `cargo run --release --example bench_report -- --json` from the repo root;
    its last stdout line must be a JSON object with "control_step_ad_ns" and
-   "control_step_closed_ns". If it fails, say so and go on with the peers.
+   "control_step_closed_ns" (and "control_step_generated_ns", the generated step's row). If it fails, say so and go on with the peers.
 3. Each peer script with --json, in its own process (each validates against
    wmr_reference.json first and exits non-zero on a miss).
 4. Print `implementation | ns/step | ratio vs pfaff AD` and write results.json.
@@ -130,6 +130,7 @@ def table_rows(rust: dict, casadi: dict, sympy: dict) -> list[dict]:
     rows = [
         ("pfaff AD (Rust, release)", rust.get("control_step_ad_ns")),
         ("pfaff closed form (Rust, release)", rust.get("control_step_closed_ns")),
+        ("pfaff generated Rust (traced step, release)", rust.get("control_step_generated_ns")),
         ("CasADi SX -> C (cc -O3), C loop", casadi.get("c_codegen_ns")),
         ("CasADi SX Function, Python call (DM args)", casadi.get("python_call_ns")),
         ("CasADi SX Function, Python call (numpy args)", casadi.get("python_call_numpy_ns")),
@@ -143,6 +144,31 @@ def table_rows(rust: dict, casadi: dict, sympy: dict) -> list[dict]:
         ratio = ns / ad if (ns is not None and ad) else None
         out.append({"implementation": label, "ns_per_step": ns, "ratio_vs_pfaff_ad": ratio})
     return out
+
+
+def headline_ratios(rust: dict, casadi: dict, sympy: dict) -> list[str]:
+    """The issue's ratios: pfaff's fastest step vs CasADi's C and vs SymPy lambdify (goal: SymPy
+    at least 50x slower than pfaff's fastest step)."""
+    steps = {k: rust.get(k) for k in ("control_step_ad_ns", "control_step_closed_ns",
+                                      "control_step_generated_ns")}
+    steps = {k: v for k, v in steps.items() if v}
+    if not steps:
+        return []
+    best_key = min(steps, key=steps.get)
+    best = steps[best_key]
+    lines = [f"\npfaff's fastest step: {best_key} = {best:.1f} ns"]
+    c = casadi.get("c_codegen_ns")
+    if c:
+        lines.append(f"ratio_pfaff_fastest_over_casadi_c={best / c:.2f}")
+        if rust.get("control_step_ad_ns"):
+            lines.append(f"ratio_pfaff_ad_over_casadi_c={rust['control_step_ad_ns'] / c:.2f}")
+    fastest_sympy = min((v for k, v in sympy.items()
+                         if k in ("math_call_ns", "numpy_call_ns") and v), default=None)
+    if fastest_sympy:
+        r = fastest_sympy / best
+        lines.append(f"ratio_sympy_over_pfaff_fastest={r:.1f} (goal >= 50: "
+                     f"{'met' if r >= 50 else 'missed'})")
+    return lines
 
 
 def print_table(rows: list[dict]) -> None:
@@ -232,6 +258,9 @@ def main() -> None:
             print(f"ERROR: peer {name}: {res['error']}")
     rows = table_rows(rust, peers["casadi"], peers["sympy"])
     print_table(rows)
+    speed = headline_ratios(rust, peers["casadi"], peers["sympy"])
+    for line in speed:
+        print(line)
     if "sympy" in peers and "best_backend" in peers["sympy"]:
         print(f"\nSymPy: faster lambdify back end per scalar call: "
               f"modules={peers['sympy']['best_backend']!r}")

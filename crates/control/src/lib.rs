@@ -11,6 +11,8 @@
 //! * [`AdaptiveController`]: `u_a = D̂⁻¹(η − L_f²ĥ)` (eqs. 13–14, 20) with the adaptive law
 //!   [`AdaptiveLaw`] (eq. 13 and robust modifications), gains validated by the SPR condition
 //!   of eq. (23) ([`TrackingGains`]), KYP matrices (eq. 24);
+//! * [`control_step_generic`]: the whole controller step (eqs. 13–15, 19, 20, 22, spec S-6/S-7)
+//!   generic over the scalar, for tracing into generated code (`pfaff export --what control`);
 //! * [`AdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19), [`check_regressor`],
 //!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected);
 //! * [`compare_full_and_reduced`]: eq. (1) simulated in `q`-space with the constraint forces
