@@ -29,11 +29,9 @@ use pfaff::sim::{ControllerKind, simulate};
 
 /// The mobile manipulator's Lie derivatives as generated code (regenerated and checked by
 /// tests/export.rs).
-#[allow(
+#[expect(
     unreachable_pub,
-    clippy::all,
-    clippy::pedantic,
-    reason = "generated straight-line code"
+    reason = "the generated function is pub for the crate it goes into"
 )]
 mod mm_lie_gen {
     include!("generated/mm_lie.rs");

@@ -26,11 +26,6 @@ use pfaff_symbolic::{Export, Matrix, Traced, Tracer, emit_rust};
 use crate::Error;
 
 /// The generated functions (see the module documentation).
-#[allow(
-    clippy::all,
-    clippy::pedantic,
-    reason = "generated straight-line code: one `let` per expression node"
-)]
 pub mod wmr {
     include!("generated/wmr_control_step.rs");
 }
