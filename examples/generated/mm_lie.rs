@@ -13,8 +13,7 @@
 /// Returns `false` where a branch the traced code took at its sample point would go the other way (the outputs are then not the traced code's).
 #[inline]
 pub fn mobile_manipulator_lie(x: &[f64; 13], out: &mut [f64; 145]) -> bool {
-    let t13 = f64::sin(x[2]);
-    let t14 = f64::cos(x[2]);
+    let (t13, t14) = f64::sin_cos(x[2]);
     let t17 = x[7] * t14;
     let t18 = x[7] * t13;
     let t19 = x[8] * t14;
@@ -37,8 +36,7 @@ pub fn mobile_manipulator_lie(x: &[f64; 13], out: &mut [f64; 145]) -> bool {
     let t45 = t29 * -0.144;
     let t46 = x[0] + t44;
     let t47 = x[1] + t45;
-    let t49 = f64::sin(x[3]);
-    let t50 = f64::cos(x[3]);
+    let (t49, t50) = f64::sin_cos(x[3]);
     let t51 = -t49;
     let t52 = 1.0 - t50;
     let t53 = -t52;
@@ -58,8 +56,7 @@ pub fn mobile_manipulator_lie(x: &[f64; 13], out: &mut [f64; 145]) -> bool {
     let t67 = t13 * -0.08;
     let t68 = x[0] + t66;
     let t69 = x[1] + t67;
-    let t70 = f64::sin(x[4]);
-    let t71 = f64::cos(x[4]);
+    let (t70, t71) = f64::sin_cos(x[4]);
     let t72 = -t70;
     let t73 = 1.0 - t71;
     let t74 = -t73;
@@ -68,8 +65,7 @@ pub fn mobile_manipulator_lie(x: &[f64; 13], out: &mut [f64; 145]) -> bool {
     let t77 = t60 * t75;
     let t78 = t58 * t70;
     let t79 = t60 * t70;
-    let t83 = f64::sin(x[5]);
-    let t84 = f64::cos(x[5]);
+    let (t83, t84) = f64::sin_cos(x[5]);
     let t85 = -t83;
     let t86 = 1.0 - t84;
     let t87 = -t86;
@@ -104,8 +100,7 @@ pub fn mobile_manipulator_lie(x: &[f64; 13], out: &mut [f64; 145]) -> bool {
     let t116 = t68 + t111;
     let t117 = t69 + t113;
     let t118 = 0.1775 + t115;
-    let t120 = f64::sin(x[6]);
-    let t121 = f64::cos(x[6]);
+    let (t120, t121) = f64::sin_cos(x[6]);
     let t122 = -t120;
     let t123 = 1.0 - t121;
     let t124 = -t123;

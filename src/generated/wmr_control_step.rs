@@ -17,8 +17,7 @@
 /// Returns `false` where a branch the traced code took at its sample point would go the other way (the outputs are then not the traced code's).
 #[inline]
 pub fn paper_wmr_control_step(x: &[f64; 22], out: &mut [f64; 20]) -> bool {
-    let t22 = f64::sin(x[2]);
-    let t23 = f64::cos(x[2]);
+    let (t22, t23) = f64::sin_cos(x[2]);
     let t26 = x[4] * x[6];
     let t27 = x[4] * t26;
     let t28 = x[8] * 5.2;
@@ -269,8 +268,7 @@ pub fn paper_wmr_control_step(x: &[f64; 22], out: &mut [f64; 20]) -> bool {
 /// Returns `false` where a branch the traced code took at its sample point would go the other way (the outputs are then not the traced code's).
 #[inline]
 pub fn paper_wmr_control_step_paper_error(x: &[f64; 22], out: &mut [f64; 20]) -> bool {
-    let t22 = f64::sin(x[2]);
-    let t23 = f64::cos(x[2]);
+    let (t22, t23) = f64::sin_cos(x[2]);
     let t26 = x[4] * x[6];
     let t27 = x[4] * t26;
     let t28 = x[8] * 5.2;

@@ -13,8 +13,7 @@
 /// Returns `false` where a branch the traced code took at its sample point would go the other way (the outputs are then not the traced code's).
 #[inline]
 pub fn paper_wmr_lie(x: &[f64; 5], out: &mut [f64; 25]) -> bool {
-    let t5 = f64::sin(x[2]);
-    let t6 = f64::cos(x[2]);
+    let (t5, t6) = f64::sin_cos(x[2]);
     let t9 = x[3] * t6;
     let t10 = x[3] * t5;
     let t11 = x[4] * t6;

@@ -712,7 +712,30 @@ pub fn emit_rust(e: &Export, fn_name: &str) -> Result<String, SymbolicError> {
     if !e.ops.iter().any(|op| matches!(op, Op::Var(_))) {
         let _ = writeln!(s, "    let _ = x;");
     }
+    // `sin a` and `cos a` of the same `a` as one `f64::sin_cos` (one libm call for both),
+    // emitted where the first of the two is.
+    let mut sin_of = std::collections::HashMap::new();
+    let mut cos_of = std::collections::HashMap::new();
     for (i, op) in e.ops.iter().enumerate() {
+        match *op {
+            Op::Unary(Fun::Sin, a) => {
+                sin_of.insert(a, i);
+            }
+            Op::Unary(Fun::Cos, a) => {
+                cos_of.insert(a, i);
+            }
+            _ => {}
+        }
+    }
+    for (i, op) in e.ops.iter().enumerate() {
+        if let Op::Unary(f @ (Fun::Sin | Fun::Cos), a) = *op
+            && let (Some(&si), Some(&ci)) = (sin_of.get(&a), cos_of.get(&a))
+        {
+            if f == Fun::Sin && si < ci || f == Fun::Cos && ci < si {
+                let _ = writeln!(s, "    let (t{si}, t{ci}) = f64::sin_cos({});", operand(a));
+            }
+            continue;
+        }
         let rhs = match *op {
             Op::Const(_) | Op::Var(_) | Op::Unsupported(..) => continue,
             Op::Unary(Fun::Neg, a) => format!("-{}", operand(a)),

@@ -145,6 +145,34 @@ fn rust_of_a_small_expression_is_exactly_as_written_by_hand() {
 }
 
 #[test]
+fn rust_pairs_sin_and_cos_of_the_same_argument_into_one_sin_cos() {
+    let t = Tracer::begin().unwrap();
+    let x = t.var("x", 0.3);
+    let y = t.var("y", 2.0);
+    // Recorded: cos x (t2), sin x (t3), sin y (t4), then the products: one sin_cos where
+    // cos x is, sin y alone.
+    let (c, s, sy) = (x.cos(), x.sin(), y.sin());
+    let out = [c * y, s + sy];
+    let e = Export::new(t.finish(), vec![Matrix::column("out", &out)]).unwrap();
+    let text = emit_rust(&e, "pair").unwrap();
+    let body: Vec<&str> = text.lines().filter(|l| !l.starts_with("///")).collect();
+    assert_eq!(
+        body,
+        [
+            "#[inline]",
+            "pub fn pair(x: &[f64; 2], out: &mut [f64; 2]) {",
+            "    let (t3, t2) = f64::sin_cos(x[0]);",
+            "    let t4 = f64::sin(x[1]);",
+            "    let t5 = x[1] * t2;",
+            "    let t6 = t3 + t4;",
+            "    out[0] = t5;",
+            "    out[1] = t6;",
+            "}",
+        ]
+    );
+}
+
+#[test]
 fn sympy_defines_symbols_state_exprs_and_conditions() {
     let t = Tracer::begin().unwrap();
     let x = t.var("x0", 0.3);
