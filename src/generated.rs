@@ -271,8 +271,11 @@ impl GeneratedWmrController {
             AdaptationError::SaturationAware => wmr::paper_wmr_control_step(&x, &mut out),
             AdaptationError::Paper => wmr::paper_wmr_control_step_paper_error(&x, &mut out),
         };
-        let finite = |v: &[f64]| v.iter().fold(true, |ok, v| ok & v.is_finite());
-        if !(accepted && finite(&x) && finite(&out)) {
+        // Every input reaches an output that is not clamped (u_cmd, θ̂̇, or passes through), so
+        // a non-finite input gives a non-finite output: checking the 20 outputs covers the 22
+        // inputs, and the cold path then reports the generic controller's exact error.
+        let finite = out.iter().fold(true, |ok, v| ok & v.is_finite());
+        if !(accepted && finite) {
             return self.cold_step(t, xm, reference, dt);
         }
         let v2 = |i: usize| Vector2::new(out[i], out[i + 1]);
@@ -287,7 +290,8 @@ impl GeneratedWmrController {
     }
 
     /// Everything the generated code does not decide (non-finite input or output, `D̂` failing
-    /// the condition test): the generic controller's step, with its typed errors.
+    /// the condition test): the generic controller's step, with its typed errors; a `dt` that
+    /// is not finite and positive is [`ControlError::InvalidGain`] naming `dt`.
     #[cold]
     #[inline(never)]
     fn cold_step<R: Reference<2>>(
@@ -297,6 +301,12 @@ impl GeneratedWmrController {
         reference: &R,
         dt: f64,
     ) -> Result<GeneratedStep, ControlError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ControlError::InvalidGain {
+                name: "dt".into(),
+                reason: format!("{dt} must be finite and > 0"),
+            });
+        }
         let config = paper_config(self.error).map_err(|e| ControlError::InvalidGain {
             name: "config".into(),
             reason: e.to_string(),

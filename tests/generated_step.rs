@@ -322,6 +322,33 @@ fn generated_controller_reports_the_generic_controllers_errors() {
     }
     // The state is unchanged by a refused step.
     assert_eq!(c.theta_hat(), &th0);
+    // Non-finite inputs other than the state (every entry of the state, ±∞ too, a NaN
+    // reference, a NaN or infinite dt) are errors as from the generic controller, never a
+    // finite step: the saturation's min/max would swallow a NaN, the output checks do not.
+    for i in 0..5 {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
+            x[i] = v;
+            assert!(
+                matches!(
+                    c.step(2.0, &x, &Lissajous::TEXT, 0.02),
+                    Err(ControlError::NonFiniteInput { index, .. }) if index == i
+                ),
+                "state[{i}] = {v}"
+            );
+        }
+    }
+    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
+    let nan_ref = pfaff::control::FromFn(|_t: f64| pfaff::control::ReferenceSample {
+        y: Vector2::new(f64::NAN, 1.0),
+        y_dot: Vector2::zeros(),
+        y_ddot: Vector2::zeros(),
+    });
+    assert!(c.step(2.0, &x, &nan_ref, 0.02).is_err(), "NaN reference");
+    for dt in [f64::NAN, f64::INFINITY] {
+        assert!(c.step(2.0, &x, &Lissajous::TEXT, dt).is_err(), "dt = {dt}");
+    }
+    assert_eq!(c.theta_hat(), &th0);
     // θ̂(0) below the projection floor is refused as by the generic controller.
     let mut low = th0;
     low[0] = 0.001;
