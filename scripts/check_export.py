@@ -39,13 +39,28 @@ TOL = 1e-12
 ROBOTS = [("paper-wmr", ["--robot", "paper-wmr", "--theta-hat", THETA_HAT]), ("car", ["--robot", "car"])]
 ROBOTS += [(f"trailers-{n}", ["--robot", f"trailers-{n}"]) for n in range(1, 11)]
 ROBOTS += [("mobile-manipulator", ["--robot", "mobile-manipulator"])]
+# The paper WMR's whole control step (`--what control`): its inputs are the state, theta_hat,
+# zeta, zeta_dot, the reference sample and dt. Last, so the states drawn for the robots above
+# do not change.
+ROBOTS += [("paper-wmr-control", ["--robot", "paper-wmr", "--what", "control"])]
 
 
 def state_range(name, robot):
     """Sampling interval of one state entry: angles and positions in [-pi, pi], speeds in
-    [-2, 2], the car's steering angle in [-1, 1] (the chart |phi| < pi/2 of S(q))."""
+    [-2, 2], the car's steering angle in [-1, 1] (the chart |phi| < pi/2 of S(q)). For the
+    control step: theta_hat in [0.01, 2] (theta_hat1, theta_hat3 > 0 keep D_hat invertible, as
+    the projection does), zeta in [-0.2, 0.2], reference rates in [-2, 2], dt in [0.001, 0.05]."""
     if robot == "car" and name == "phi":
         return (-1.0, 1.0)
+    if robot == "paper-wmr-control":
+        if name.startswith("theta_hat"):
+            return (0.01, 2.0)
+        if name.startswith("zeta"):
+            return (-0.2, 0.2)
+        if name.startswith("y_r_d"):
+            return (-2.0, 2.0)
+        if name == "dt":
+            return (0.001, 0.05)
     return (-math.pi, math.pi) if not (name in ("v", "omega", "v_r") or name.endswith("_dot")) else (-2.0, 2.0)
 
 

@@ -139,12 +139,15 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
     let robots = doc["robots"].as_object().unwrap();
     assert_eq!(
         robots.len(),
-        13,
-        "paper-wmr, car, trailers-1..10, mobile-manipulator"
+        14,
+        "paper-wmr, car, trailers-1..10, mobile-manipulator, paper-wmr-control"
     );
     for (name, r) in robots {
-        let robot = ExportRobot::parse(name).unwrap();
+        let robot = ExportRobot::parse(name.strip_suffix("-control").unwrap_or(name)).unwrap();
         let mut req = ExportRequest::new(robot);
+        if name.ends_with("-control") {
+            req.what = ExportWhat::Control;
+        }
         let args: Vec<&str> = r["args"]
             .as_array()
             .unwrap()
