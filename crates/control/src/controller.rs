@@ -320,7 +320,11 @@ fn invert_decoupling_hot<const K: usize>(
     if (1..0x7fe).contains(&exponent) {
         let down = f64::from_bits((0x7fe - exponent) << 52);
         let unit = d * down;
-        if let Some(inv_unit) = unit.try_inverse() {
+        if K == 2 {
+            if let Some(inv_unit) = inverse2_accepted(&unit, max_condition) {
+                return Ok(inv_unit * down);
+            }
+        } else if let Some(inv_unit) = unit.try_inverse() {
             let cond_sq = unit.norm_squared() * inv_unit.norm_squared();
             if cond_sq <= max_condition * max_condition {
                 return Ok(inv_unit * down);
@@ -328,6 +332,39 @@ fn invert_decoupling_hot<const K: usize>(
         }
     }
     invert_decoupling_cold(d, which, max_condition)
+}
+
+/// `U⁻¹` of a `2 × 2` matrix `U` whose largest entry lies in `[1, 2)` (the scaled `D̂`), if it
+/// passes [`invert_decoupling`]'s condition test with room to spare; `None` sends the caller
+/// to the reference path, which then gives its exact answer (including every error).
+///
+/// For `K = 2` the adjugate has the same Frobenius norm as `U`, so
+/// `‖U‖_F ‖U⁻¹‖_F = ‖U‖²_F / |det U|` and the test `≤ max_condition` needs one product, no
+/// second norm; the inverse is the adjugate times one reciprocal (nalgebra's `try_inverse`
+/// divides each entry). Accepted only when `|det U|` is a normal number and the estimate is
+/// below the limit by a relative `1e-12`, far more than the rounding of either computation,
+/// so an input is never accepted here that the reference would reject.
+#[inline(always)]
+fn inverse2_accepted<const K: usize>(
+    u: &SMatrix<f64, K, K>,
+    max_condition: f64,
+) -> Option<SMatrix<f64, K, K>> {
+    let (a, b, c, d) = (u[(0, 0)], u[(0, 1)], u[(1, 0)], u[(1, 1)]);
+    let det = a * d - c * b;
+    let norm_sq = u.norm_squared();
+    let abs_det = det.abs();
+    // A NaN entry (which `amax` may pass over) makes `det` or `norm_sq` NaN: not accepted.
+    if abs_det >= f64::MIN_POSITIVE && norm_sq <= (max_condition * (1.0 - 1e-12)) * abs_det {
+        let r = 1.0 / det;
+        let mut inv = SMatrix::<f64, K, K>::zeros();
+        inv[(0, 0)] = d * r;
+        inv[(0, 1)] = -b * r;
+        inv[(1, 0)] = -c * r;
+        inv[(1, 1)] = a * r;
+        Some(inv)
+    } else {
+        None
+    }
 }
 
 #[cold]
