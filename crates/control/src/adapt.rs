@@ -192,6 +192,31 @@ pub struct AdaptiveLaw<const P: usize> {
     projection: Option<BoxProjection<P>>,
     dead_zone: Option<f64>,
     normalization: Option<f64>,
+    /// The per-step form, derived from the fields above by [`Self::specialize`] whenever one
+    /// of them is set, so that `rate` and `update` test one flag instead of every option.
+    fast: FastLaw<P>,
+}
+
+/// What [`AdaptiveLaw::rate`] and [`AdaptiveLaw::update`] need per step, decided once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FastLaw<const P: usize> {
+    /// The law is eq. (13) itself: diagonal `Γ`, no dead-zone, no normalization, and the
+    /// modification is `None` or a σ-term (`Sigma`, `LeakageToPrior`). Then
+    /// `θ̂̇ = diag(Γ) ∘ (Wᵀ E₁ − σ ∘ (θ̂ − θ₀))` with the same operations, in the same order,
+    /// as the general path (bit-identical results).
+    plain: bool,
+    /// `diag(Γ)` (meaningful when `plain`).
+    gamma: SVector<f64, P>,
+    /// `σ` (when `plain`; zero for [`Modification::None`], which is then not multiplied).
+    sigma: SVector<f64, P>,
+    /// Which σ-term: 0 none, 1 `σ ∘ θ̂`, 2 `σ ∘ (θ̂ − θ₀)`.
+    leak: u8,
+    /// `θ₀` for leakage to a prior.
+    prior: SVector<f64, P>,
+    /// The projection has a finite lower / upper bound on some entry (an infinite bound
+    /// clamps nothing, so a box without finite upper bounds skips that half).
+    lower: bool,
+    upper: bool,
 }
 
 impl<const P: usize> AdaptiveLaw<P> {
@@ -229,7 +254,48 @@ impl<const P: usize> AdaptiveLaw<P> {
             projection: None,
             dead_zone: None,
             normalization: None,
-        })
+            fast: FastLaw {
+                plain: false,
+                gamma: SVector::zeros(),
+                sigma: SVector::zeros(),
+                leak: 0,
+                prior: SVector::zeros(),
+                lower: false,
+                upper: false,
+            },
+        }
+        .specialize())
+    }
+
+    /// Re-derives the per-step form [`FastLaw`] from the settings.
+    fn specialize(mut self) -> Self {
+        let (leak, sigma, prior) = match &self.modification {
+            Modification::None => (0, SVector::zeros(), SVector::zeros()),
+            Modification::Sigma(s) => (1, *s, SVector::zeros()),
+            Modification::LeakageToPrior { sigma, prior } => (2, *sigma, *prior),
+            _ => (u8::MAX, SVector::zeros(), SVector::zeros()),
+        };
+        let plain = leak != u8::MAX
+            && self.gamma_diagonal.is_some()
+            && self.dead_zone.is_none()
+            && self.normalization.is_none();
+        let (lower, upper) = match &self.projection {
+            Some(p) => (
+                p.lower.iter().any(|l| *l != f64::NEG_INFINITY),
+                p.upper.iter().any(|u| *u != f64::INFINITY),
+            ),
+            None => (false, false),
+        };
+        self.fast = FastLaw {
+            plain,
+            gamma: self.gamma_diagonal.unwrap_or_else(SVector::zeros),
+            sigma,
+            leak,
+            prior,
+            lower,
+            upper,
+        };
+        self
     }
 
     /// `Γ = diag(gamma)`.
@@ -243,7 +309,7 @@ impl<const P: usize> AdaptiveLaw<P> {
     /// Adds box projection after every update.
     pub fn with_projection(mut self, projection: BoxProjection<P>) -> Self {
         self.projection = Some(projection);
-        self
+        self.specialize()
     }
 
     /// Adds a dead-zone: no adaptation while `‖E₁‖ ≤ eps0` (`eps0 ≥ 0`).
@@ -255,7 +321,7 @@ impl<const P: usize> AdaptiveLaw<P> {
             });
         }
         self.dead_zone = Some(eps0);
-        Ok(self)
+        Ok(self.specialize())
     }
 
     /// Normalizes the gradient term: `Γ Wᵀ E₁ / (1 + ν ‖W‖²_F)` (`ν > 0`).
@@ -267,7 +333,7 @@ impl<const P: usize> AdaptiveLaw<P> {
             });
         }
         self.normalization = Some(nu);
-        Ok(self)
+        Ok(self.specialize())
     }
 
     /// `Γ`.
@@ -286,6 +352,30 @@ impl<const P: usize> AdaptiveLaw<P> {
     /// `θ̂̇` (eq. 13): `Γ (Wᵀ E₁ − ℓ)`, or 0 inside the dead-zone.
     #[inline(always)]
     pub fn rate<const NY: usize>(
+        &self,
+        w: &SMatrix<f64, NY, P>,
+        eps: &SVector<f64, NY>,
+        theta_hat: &SVector<f64, P>,
+    ) -> SVector<f64, P> {
+        let fast = &self.fast;
+        if fast.plain {
+            // Eq. (13) as printed (plus leakage to a prior): the general path below with its
+            // options decided, the same operations in the same order.
+            let grad = w.transpose() * eps;
+            let r = match fast.leak {
+                0 => grad,
+                1 => grad - fast.sigma.component_mul(theta_hat),
+                _ => grad - fast.sigma.component_mul(&(theta_hat - fast.prior)),
+            };
+            return fast.gamma.component_mul(&r);
+        }
+        self.rate_general(w, eps, theta_hat)
+    }
+
+    /// [`Self::rate`] with every option tested (dead-zone, normalization, any modification,
+    /// full `Γ`).
+    #[inline]
+    fn rate_general<const NY: usize>(
         &self,
         w: &SMatrix<f64, NY, P>,
         eps: &SVector<f64, NY>,
@@ -317,7 +407,13 @@ impl<const P: usize> AdaptiveLaw<P> {
     ) -> SVector<f64, P> {
         let next = theta_hat + rate * dt;
         match &self.projection {
-            Some(p) => p.apply(&next),
+            // Only the finite halves of the box (an infinite bound clamps nothing; a NaN
+            // entry stays NaN either way, as in `BoxProjection::apply`).
+            Some(p) => match (self.fast.lower, self.fast.upper) {
+                (true, false) => next.zip_map(&p.lower, |t, lo| if t < lo { lo } else { t }),
+                (false, false) => next,
+                _ => p.apply(&next),
+            },
             None => next,
         }
     }
