@@ -215,7 +215,17 @@ where
             return Err(ControlError::NonFinite { what: "ua_cmd" });
         }
         let ua_sat = match &self.config.u_max {
-            Some(u) => ua_cmd.zip_map(u, |c, m| c.clamp(-m, m)),
+            // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
+            // finite) and NaN case (`ua_cmd` is finite here): the same value.
+            Some(u) => ua_cmd.zip_map(u, |c, m| {
+                if c < -m {
+                    -m
+                } else if c > m {
+                    m
+                } else {
+                    c
+                }
+            }),
             None => ua_cmd,
         };
         let w = self
@@ -229,7 +239,7 @@ where
             }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
-        if !all_finite(theta_hat_dot.iter().chain(w.iter())) {
+        if !all_finite_by_sum(theta_hat_dot.as_slice(), w.as_slice()) {
             return Err(ControlError::NonFinite {
                 what: "adaptation rate theta_hat_dot (or W)",
             });
@@ -286,6 +296,26 @@ where
 #[inline(always)]
 fn all_finite<'v>(values: impl Iterator<Item = &'v f64>) -> bool {
     values.fold(true, |ok, v| ok & v.is_finite())
+}
+
+/// Whether every value of `a` and `b` is finite, by arithmetic: `x · 0` is `±0` for a finite
+/// `x` and NaN for `±∞` or NaN, and a sum of signed zeros is a zero while NaN propagates, so
+/// `Σ x · 0 == 0` exactly when all are finite. Two independent lanes (vector instructions),
+/// one branch; about half the instructions of the per-entry exponent test for 18 values.
+#[inline(always)]
+fn all_finite_by_sum(a: &[f64], b: &[f64]) -> bool {
+    let mut acc = [0.0_f64; 2];
+    for chunk in [a, b] {
+        let pairs = chunk.chunks_exact(2);
+        for (j, v) in pairs.remainder().iter().enumerate() {
+            acc[j] += v * 0.0;
+        }
+        for pair in pairs {
+            acc[0] += pair[0] * 0.0;
+            acc[1] += pair[1] * 0.0;
+        }
+    }
+    acc[0] + acc[1] == 0.0
 }
 
 /// The [`check_finite`] error for a vector known to hold a non-finite entry (the cold path of
