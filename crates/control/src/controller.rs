@@ -195,7 +195,7 @@ where
         reference: &R,
     ) -> Result<ControlStep<K, P>, ControlError> {
         if !all_finite(xm.iter()) {
-            return Err(non_finite_input("measured state", xm));
+            return failed(non_finite_input("measured state", xm));
         }
         let r = reference.sample(t);
         let (q, v) = split_state::<f64, N, K, NX>(xm);
@@ -208,11 +208,14 @@ where
         );
         let lie_hat = mech.lie;
         let d_hat_inv =
-            invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
+            match invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition) {
+                Ok(inv) => inv,
+                Err(e) => return failed(e),
+            };
         let (e, e_dot, eta, ua_cmd) =
             certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
         if !all_finite(ua_cmd.iter()) {
-            return Err(ControlError::NonFinite { what: "ua_cmd" });
+            return failed(ControlError::NonFinite { what: "ua_cmd" });
         }
         let ua_sat = match &self.config.u_max {
             // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
@@ -240,7 +243,7 @@ where
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
         if !all_finite_by_sum(theta_hat_dot.as_slice(), w.as_slice()) {
-            return Err(ControlError::NonFinite {
+            return failed(ControlError::NonFinite {
                 what: "adaptation rate theta_hat_dot (or W)",
             });
         }
@@ -316,6 +319,18 @@ fn all_finite_by_sum(a: &[f64], b: &[f64]) -> bool {
         }
     }
     acc[0] + acc[1] == 0.0
+}
+
+/// `Err(e)`, out of line. Every error exit of [`AdaptiveController::evaluate`] goes through
+/// here so that the result is written by a call, not by stores the optimizer would merge with
+/// the `Ok` path's: that merge built the ~400-byte step in a staging area and copied it (two
+/// extra moves, ~90 instructions per WMR step).
+#[cold]
+#[inline(never)]
+fn failed<const K: usize, const P: usize>(
+    e: ControlError,
+) -> Result<ControlStep<K, P>, ControlError> {
+    Err(e)
 }
 
 /// The [`check_finite`] error for a vector known to hold a non-finite entry (the cold path of
