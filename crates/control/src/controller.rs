@@ -215,7 +215,7 @@ where
         reference: &R,
     ) -> Result<ControlStep<K, P>, ControlError> {
         if !all_finite(xm.iter()) {
-            return Err(non_finite_input("measured state", xm));
+            return failed(non_finite_input("measured state", xm));
         }
         let r = reference.sample(t);
         let (q, v) = split_state::<f64, N, K, NX>(xm);
@@ -228,14 +228,27 @@ where
         );
         let lie_hat = mech.lie;
         let d_hat_inv =
-            invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition)?;
+            match invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition) {
+                Ok(inv) => inv,
+                Err(e) => return failed(e),
+            };
         let (e, e_dot, eta, ua_cmd) =
             certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
         if !all_finite(ua_cmd.iter()) {
-            return Err(ControlError::NonFinite { what: "ua_cmd" });
+            return failed(ControlError::NonFinite { what: "ua_cmd" });
         }
         let ua_sat = match &self.config.u_max {
-            Some(u) => ua_cmd.zip_map(u, |c, m| c.clamp(-m, m)),
+            // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
+            // finite) and NaN case (`ua_cmd` is finite here): the same value.
+            Some(u) => ua_cmd.zip_map(u, |c, m| {
+                if c < -m {
+                    -m
+                } else if c > m {
+                    m
+                } else {
+                    c
+                }
+            }),
             None => ua_cmd,
         };
         let w = self
@@ -249,8 +262,8 @@ where
             }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
-        if !all_finite(theta_hat_dot.iter().chain(w.iter())) {
-            return Err(ControlError::NonFinite {
+        if !all_finite_by_sum(theta_hat_dot.as_slice(), w.as_slice()) {
+            return failed(ControlError::NonFinite {
                 what: "adaptation rate theta_hat_dot (or W)",
             });
         }
@@ -308,6 +321,38 @@ fn all_finite<'v>(values: impl Iterator<Item = &'v f64>) -> bool {
     values.fold(true, |ok, v| ok & v.is_finite())
 }
 
+/// Whether every value of `a` and `b` is finite, by arithmetic: `x · 0` is `±0` for a finite
+/// `x` and NaN for `±∞` or NaN, and a sum of signed zeros is a zero while NaN propagates, so
+/// `Σ x · 0 == 0` exactly when all are finite. Two independent lanes (vector instructions),
+/// one branch; about half the instructions of the per-entry exponent test for 18 values.
+#[inline(always)]
+fn all_finite_by_sum(a: &[f64], b: &[f64]) -> bool {
+    let mut acc = [0.0_f64; 2];
+    for chunk in [a, b] {
+        let pairs = chunk.chunks_exact(2);
+        for (j, v) in pairs.remainder().iter().enumerate() {
+            acc[j] += v * 0.0;
+        }
+        for pair in pairs {
+            acc[0] += pair[0] * 0.0;
+            acc[1] += pair[1] * 0.0;
+        }
+    }
+    acc[0] + acc[1] == 0.0
+}
+
+/// `Err(e)`, out of line. Every error exit of [`AdaptiveController::evaluate`] goes through
+/// here so that the result is written by a call, not by stores the optimizer would merge with
+/// the `Ok` path's: that merge built the ~400-byte step in a staging area and copied it (two
+/// extra moves, ~90 instructions per WMR step).
+#[cold]
+#[inline(never)]
+fn failed<const K: usize, const P: usize>(
+    e: ControlError,
+) -> Result<ControlStep<K, P>, ControlError> {
+    Err(e)
+}
+
 /// The [`check_finite`] error for a vector known to hold a non-finite entry (the cold path of
 /// [`AdaptiveController::evaluate`]).
 #[cold]
@@ -340,7 +385,11 @@ fn invert_decoupling_hot<const K: usize>(
     if (1..0x7fe).contains(&exponent) {
         let down = f64::from_bits((0x7fe - exponent) << 52);
         let unit = d * down;
-        if let Some(inv_unit) = unit.try_inverse() {
+        if K == 2 {
+            if let Some(inv_unit) = inverse2_accepted(&unit, max_condition) {
+                return Ok(inv_unit * down);
+            }
+        } else if let Some(inv_unit) = unit.try_inverse() {
             let cond_sq = unit.norm_squared() * inv_unit.norm_squared();
             if cond_sq <= max_condition * max_condition {
                 return Ok(inv_unit * down);
@@ -348,6 +397,39 @@ fn invert_decoupling_hot<const K: usize>(
         }
     }
     invert_decoupling_cold(d, which, max_condition)
+}
+
+/// `U⁻¹` of a `2 × 2` matrix `U` whose largest entry lies in `[1, 2)` (the scaled `D̂`), if it
+/// passes [`invert_decoupling`]'s condition test with room to spare; `None` sends the caller
+/// to the reference path, which then gives its exact answer (including every error).
+///
+/// For `K = 2` the adjugate has the same Frobenius norm as `U`, so
+/// `‖U‖_F ‖U⁻¹‖_F = ‖U‖²_F / |det U|` and the test `≤ max_condition` needs one product, no
+/// second norm; the inverse is the adjugate times one reciprocal (nalgebra's `try_inverse`
+/// divides each entry). Accepted only when `|det U|` is a normal number and the estimate is
+/// below the limit by a relative `1e-12`, far more than the rounding of either computation,
+/// so an input is never accepted here that the reference would reject.
+#[inline(always)]
+fn inverse2_accepted<const K: usize>(
+    u: &SMatrix<f64, K, K>,
+    max_condition: f64,
+) -> Option<SMatrix<f64, K, K>> {
+    let (a, b, c, d) = (u[(0, 0)], u[(0, 1)], u[(1, 0)], u[(1, 1)]);
+    let det = a * d - c * b;
+    let norm_sq = u.norm_squared();
+    let abs_det = det.abs();
+    // A NaN entry (which `amax` may pass over) makes `det` or `norm_sq` NaN: not accepted.
+    if abs_det >= f64::MIN_POSITIVE && norm_sq <= (max_condition * (1.0 - 1e-12)) * abs_det {
+        let r = 1.0 / det;
+        let mut inv = SMatrix::<f64, K, K>::zeros();
+        inv[(0, 0)] = d * r;
+        inv[(0, 1)] = -b * r;
+        inv[(1, 0)] = -c * r;
+        inv[(1, 1)] = a * r;
+        Some(inv)
+    } else {
+        None
+    }
 }
 
 #[cold]
