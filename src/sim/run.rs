@@ -1,11 +1,11 @@
 //! One closed-loop run of the paper's experiment, with the per-step algorithm of spec S-6:
 //! measure → control → `W` at the applied input → error → `θ̂` update and projection → plant.
 
-use nalgebra::{SVector, Vector5, Vector6};
+use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff_control::{
     AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous,
 };
-use pfaff_model::{Actuator, OutputMap, PfaffianSystem, Regressor, constraint_forces};
+use pfaff_model::{Actuator, DcMotor, OutputMap, PfaffianSystem, Regressor, constraint_forces};
 use pfaff_robots::wmr::{LookAhead, Wmr, WmrParams, WmrRegressor, WmrTheta};
 use serde::Serialize;
 
@@ -203,17 +203,7 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
             // value as `constraint_forces` (tests/robots_cli.rs) at a fraction of the cost.
             -(mass * x[3] * x[4] + mc_d * x_dot[4])
         } else {
-            let q = x.fixed_rows::<3>(0).into_owned();
-            let v = x.fixed_rows::<2>(3).into_owned();
-            let wheel = plant.wheel_loads(t, v[0], v[1]);
-            constraint_forces(
-                &system,
-                &q,
-                &(system.null_space_basis(&q) * v),
-                &motor.torque(&step.ua_sat, &v),
-                &(system.input_matrix(&q) * wheel),
-            )
-            .map_or(f64::NAN, |l| l[0])
+            general_lambda(&system, &motor, &plant, t, &x, &step.ua_sat)
         };
         traj.lambda.push([lambda]);
         traj.slip_margin
@@ -245,4 +235,34 @@ fn run_with<Reg: Regressor<5, 2, 2, 6>>(
         axle_load,
         mu: s.slip.mu,
     })
+}
+
+/// `λ` of eq. (1) at `(t, x)` under the applied input `ua` by the general route
+/// ([`constraint_forces`]: Cholesky of `M` and `A M⁻¹ Aᵀ`, `Ȧ q̇` by a dual pass), for wheels
+/// that spin (`κ ≠ 0`); NaN where the model is singular.
+///
+/// Kept out of line and cold: the paper's robot has `κ = 0`, and this branch inlined into the
+/// run loop cost the paper run ~0.59 M instructions (22.84 M → 22.25 M per run, callgrind)
+/// through worse code in the hot loop although it is never taken.
+#[cold]
+#[inline(never)]
+fn general_lambda(
+    system: &Wmr,
+    motor: &DcMotor<2>,
+    plant: &WmrPlant,
+    t: f64,
+    x: &Vector5<f64>,
+    ua: &Vector2<f64>,
+) -> f64 {
+    let q = x.fixed_rows::<3>(0).into_owned();
+    let v = x.fixed_rows::<2>(3).into_owned();
+    let wheel = plant.wheel_loads(t, v[0], v[1]);
+    constraint_forces(
+        system,
+        &q,
+        &(system.null_space_basis(&q) * v),
+        &motor.torque(ua, &v),
+        &(system.input_matrix(&q) * wheel),
+    )
+    .map_or(f64::NAN, |l| l[0])
 }
