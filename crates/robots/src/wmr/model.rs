@@ -101,6 +101,9 @@ impl LookAhead {
 }
 
 impl OutputMap<3, 2> for LookAhead {
+    // Inlined so that the controller's several evaluations at one `φ` (real and dual) share
+    // one `sin_cos`: out of line, the paper run made 3 more libm calls per step.
+    #[inline(always)]
     fn output<T: Scalar>(&self, q: &SVector<T, 3>) -> Vector2<T> {
         let (s, c) = q[2].sin_cos();
         let l = T::from(self.l);

@@ -59,11 +59,13 @@ impl WmrTheta {
 }
 
 impl ParameterizedModel<3, 2, 6> for WmrTheta {
+    #[inline(always)]
     fn kinematics<T: Scalar>(&self, q: &SVector<T, 3>) -> Matrix3x2<T> {
         kinematics(q)
     }
 
     /// `n(θ) = [θ₂ ω² − 2 k₂ θ₄ v, −2 k₂ θ₅ ω − θ₆ v ω] = −M₂⁻¹ C₂ v` (spec S-5).
+    #[inline(always)]
     fn drift_acceleration<T: Scalar>(
         &self,
         theta: &SVector<T, 6>,
@@ -73,6 +75,7 @@ impl ParameterizedModel<3, 2, 6> for WmrTheta {
         drift_acceleration(self.k2, [theta[1], theta[3], theta[4]], theta[5], v)
     }
 
+    #[inline(always)]
     fn input_acceleration<T: Scalar>(
         &self,
         theta: &SVector<T, 6>,
