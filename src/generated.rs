@@ -256,6 +256,10 @@ impl GeneratedWmrController {
         reference: &R,
         dt: f64,
     ) -> Result<GeneratedStep, ControlError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            // The generic controller's error for it.
+            return self.cold_step(t, xm, reference, dt);
+        }
         let r = reference.sample(t);
         let mut x = [0.0; 22];
         x[..5].copy_from_slice(xm.as_slice());
@@ -290,8 +294,8 @@ impl GeneratedWmrController {
     }
 
     /// Everything the generated code does not decide (non-finite input or output, `D̂` failing
-    /// the condition test): the generic controller's step, with its typed errors; a `dt` that
-    /// is not finite and positive is [`ControlError::InvalidGain`] naming `dt`.
+    /// the condition test, a `dt` that is not finite and positive): the generic controller's
+    /// step, with its typed errors.
     #[cold]
     #[inline(never)]
     fn cold_step<R: Reference<2>>(
@@ -301,12 +305,6 @@ impl GeneratedWmrController {
         reference: &R,
         dt: f64,
     ) -> Result<GeneratedStep, ControlError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(ControlError::InvalidGain {
-                name: "dt".into(),
-                reason: format!("{dt} must be finite and > 0"),
-            });
-        }
         let config = paper_config(self.error).map_err(|e| ControlError::InvalidGain {
             name: "config".into(),
             reason: e.to_string(),

@@ -345,9 +345,29 @@ fn generated_controller_reports_the_generic_controllers_errors() {
         y_ddot: Vector2::zeros(),
     });
     assert!(c.step(2.0, &x, &nan_ref, 0.02).is_err(), "NaN reference");
-    for dt in [f64::NAN, f64::INFINITY] {
-        assert!(c.step(2.0, &x, &Lissajous::TEXT, dt).is_err(), "dt = {dt}");
+    let params = WmrParams::PAPER;
+    let model = WmrTheta::new(&params);
+    let out = LookAhead::PAPER;
+    let mut generic = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
+        AdRegressor::<_, _, 3>::new(&model, &out),
+        paper_config(AdaptationError::SaturationAware).unwrap(),
+        th0,
+    )
+    .unwrap();
+    for dt in [f64::NAN, f64::INFINITY, 0.0, -0.02] {
+        for r in [
+            c.step(2.0, &x, &Lissajous::TEXT, dt).map(|_| ()),
+            generic.step(2.0, &x, &Lissajous::TEXT, dt).map(|_| ()),
+        ] {
+            assert!(
+                matches!(&r, Err(ControlError::InvalidGain { name, .. }) if name == "dt"),
+                "dt = {dt}: {r:?}"
+            );
+        }
     }
+    assert_eq!(generic.theta_hat(), &th0);
     assert_eq!(c.theta_hat(), &th0);
     // θ̂(0) below the projection floor is refused as by the generic controller.
     let mut low = th0;

@@ -281,7 +281,8 @@ where
         })
     }
 
-    /// One controller period of length `dt`: [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
+    /// One controller period of length `dt` (finite and > 0, else [`ControlError::InvalidGain`]
+    /// naming `dt`, with the state unchanged): [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
     /// projection, and (sat-aware) one Euler step of the `ζ` filter. The returned `ua_sat` is
     /// to be held over the period (zero-order hold).
     #[inline(always)]
@@ -292,6 +293,9 @@ where
         reference: &R,
         dt: f64,
     ) -> Result<ControlStep<K, P>, ControlError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(invalid_period(dt));
+        }
         // The result is returned as it came from `evaluate`, not unwrapped with `?` and
         // re-wrapped: that moved the ~400-byte step twice (measured: ~4 % of the WMR step).
         let result = self.evaluate(t, xm, reference);
@@ -310,6 +314,17 @@ where
             }
         }
         result
+    }
+}
+
+/// The error for a controller period `dt` that is not finite and positive (it would make `θ̂`
+/// and `ζ` non-finite or run them backwards).
+#[cold]
+#[inline(never)]
+fn invalid_period(dt: f64) -> ControlError {
+    ControlError::InvalidGain {
+        name: "dt".into(),
+        reason: format!("the controller period {dt} must be finite and > 0"),
     }
 }
 
