@@ -28,7 +28,10 @@ use pfaff::scenario::Scenario;
 use pfaff::sim::{ControllerKind, simulate};
 
 /// The mobile manipulator's Lie derivatives as generated code (regenerated and checked by
-/// tests/export.rs).
+/// tests/export.rs). Release builds only: in the dev profile's full debug info LLVM's DWARF
+/// writer overflows rustc's stack on its ~7700 nested `let` scopes (seen in CI), and the
+/// report is meant to run with `--release`.
+#[cfg(not(debug_assertions))]
 #[expect(
     unreachable_pub,
     reason = "the generated function is pub for the crate it goes into"
@@ -276,44 +279,50 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // of `pfaff export --robot mobile-manipulator --what lie --format rust`, which also
     // computes f(x) and g(x)), beside the AD engine, in one paired measurement; the values
     // are compared first.
-    let mxa: [f64; 13] = mx.as_slice().try_into()?;
-    let mut gen_out = [0.0; 145];
-    let gen_valid = mm_lie_gen::mobile_manipulator_lie(&mxa, &mut gen_out);
-    let ad = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(&mm, &ones, &mm_out, &mq, &mv);
-    let mut gen_diff = 0.0_f64;
-    for i in 0..6 {
-        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
-        gen_diff = gen_diff.max(rel(gen_out[91 + i], ad.lie.h[i]));
-        gen_diff = gen_diff.max(rel(gen_out[97 + i], ad.lie.lie_f_h[i]));
-        gen_diff = gen_diff.max(rel(gen_out[103 + i], ad.lie.lie_f2_h[i]));
-        for j in 0..6 {
-            gen_diff = gen_diff.max(rel(gen_out[109 + 6 * i + j], ad.lie.decoupling[(i, j)]));
+    #[cfg(not(debug_assertions))]
+    let mm_gen: Option<(f64, f64, f64, f64)> = {
+        let mxa: [f64; 13] = mx.as_slice().try_into()?;
+        let mut gen_out = [0.0; 145];
+        let gen_valid = mm_lie_gen::mobile_manipulator_lie(&mxa, &mut gen_out);
+        let ad = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(&mm, &ones, &mm_out, &mq, &mv);
+        let mut gen_diff = 0.0_f64;
+        for i in 0..6 {
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+            gen_diff = gen_diff.max(rel(gen_out[91 + i], ad.lie.h[i]));
+            gen_diff = gen_diff.max(rel(gen_out[97 + i], ad.lie.lie_f_h[i]));
+            gen_diff = gen_diff.max(rel(gen_out[103 + i], ad.lie.lie_f2_h[i]));
+            for j in 0..6 {
+                gen_diff = gen_diff.max(rel(gen_out[109 + 6 * i + j], ad.lie.decoupling[(i, j)]));
+            }
         }
-    }
-    if !gen_valid || gen_diff > 1e-9 {
-        return Err(format!(
-            "generated mobile-manipulator Lie derivatives: valid = {gen_valid}, max relative difference {gen_diff:e}"
-        )
-        .into());
-    }
-    let (mm_lie_gen_ns, mm_lie_ad_ns, mm_lie_gen_ratio) = paired(
-        || {
-            let mut o = [0.0; 145];
-            black_box(mm_lie_gen::mobile_manipulator_lie(black_box(&mxa), &mut o));
-            black_box(&o);
-        },
-        || {
-            black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
-                &mm,
-                black_box(&ones),
-                &mm_out,
-                black_box(&mq),
-                black_box(&mv),
-            ));
-        },
-        pairs,
-        ms,
-    );
+        if !gen_valid || gen_diff > 1e-9 {
+            return Err(format!(
+                "generated mobile-manipulator Lie derivatives: valid = {gen_valid}, max relative difference {gen_diff:e}"
+            )
+            .into());
+        }
+        let (g, a, r) = paired(
+            || {
+                let mut o = [0.0; 145];
+                black_box(mm_lie_gen::mobile_manipulator_lie(black_box(&mxa), &mut o));
+                black_box(&o);
+            },
+            || {
+                black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+                    &mm,
+                    black_box(&ones),
+                    &mm_out,
+                    black_box(&mq),
+                    black_box(&mv),
+                ));
+            },
+            pairs,
+            ms,
+        );
+        Some((g, a, r, gen_diff))
+    };
+    #[cfg(debug_assertions)]
+    let mm_gen: Option<(f64, f64, f64, f64)> = None;
     let mm_scenario = pfaff::mm::MmScenario::default();
     let mm_cfg = pfaff::mm::mm_controller_config::<6>(&mm_scenario, ControllerKind::RobustAfl)?;
     let mut mm_ctl = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
@@ -399,11 +408,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{:<46} {:>12.1} {:>12} {:>8}",
         "control step, mobile manipulator [ns]", mm_step, "<= 20000", ""
     );
-    println!(
-        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
-        "  generated code (+ f, g) vs AD [ns]", mm_lie_gen_ns, mm_lie_ad_ns, mm_lie_gen_ratio
-    );
-    println!("    (generated vs AD: max relative difference {gen_diff:.1e})");
+    match mm_gen {
+        Some((g, a, r, diff)) => {
+            println!(
+                "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+                "  generated code (+ f, g) vs AD [ns]", g, a, r
+            );
+            println!("    (generated vs AD: max relative difference {diff:.1e})");
+        }
+        None => println!("  generated code (+ f, g) vs AD: release builds only"),
+    }
     println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
     for (n, ns) in &trailers {
         println!(
@@ -411,9 +425,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ns / trailers[0].1
         );
     }
+    let mm_lie_gen_ns = mm_gen.map_or("null".to_owned(), |m| format!("{:.1}", m.0));
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns:.1}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
         );
     } else {
         println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
