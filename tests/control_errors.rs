@@ -392,6 +392,54 @@ fn overflowing_adaptation_rate_is_a_typed_error() {
     );
 }
 
+/// `θ̂₁ = θ̂₃ = 10⁻³⁰⁰` makes `D̂` tiny but well conditioned, and a robot `10²⁰ m` from the
+/// reference makes `η` huge: `u_cmd = D̂⁻¹ (η − L_f²ĥ)` overflows to `±∞`, which saturation
+/// would clip to a finite `±u_max` with a finite `W` and `θ̂̇`. The step must still refuse,
+/// naming `ua_cmd`, and leave the state unchanged — with the hand-written and the AD regressor.
+#[test]
+fn infinite_u_cmd_hidden_by_saturation_is_a_typed_error() {
+    let p = WmrParams::PAPER;
+    let model = WmrTheta::new(&p);
+    let cfg =
+        pfaff::paper::controller_config(0.1, AdaptationError::SaturationAware, false).unwrap();
+    assert!(cfg.u_max.is_some(), "the paper's settings saturate");
+    let mut th = p.theta();
+    th[0] = 1e-300;
+    th[2] = 1e-300;
+    let x = Vector5::new(1e20, 2.0, 0.3, 0.5, -0.2);
+    let check = |r: Result<pfaff::control::ControlStep<2, 6>, ControlError>| {
+        assert!(
+            matches!(r, Err(ControlError::NonFinite { what: "ua_cmd" })),
+            "{r:?}"
+        );
+    };
+    let mut hand = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &LookAhead::PAPER,
+        WmrRegressor::new(&p, &LookAhead::PAPER),
+        cfg,
+        th,
+    )
+    .unwrap();
+    check(hand.evaluate(0.0, &x, &Lissajous::TEXT));
+    check(hand.step(0.0, &x, &Lissajous::TEXT, 0.02));
+    assert_eq!(*hand.theta_hat(), th);
+    let mut ad = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &LookAhead::PAPER,
+        pfaff::control::AdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER),
+        cfg,
+        th,
+    )
+    .unwrap();
+    check(ad.step(0.0, &x, &Lissajous::TEXT, 0.02));
+    assert_eq!(*ad.theta_hat(), th);
+    assert_eq!(
+        ad.zeta(),
+        (&nalgebra::Vector2::zeros(), &nalgebra::Vector2::zeros())
+    );
+}
+
 #[test]
 fn projection_does_not_invent_values_for_nan() {
     let proj = BoxProjection::<6>::floors(&[(0, 0.01), (2, 0.01)]).unwrap();

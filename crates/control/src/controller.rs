@@ -214,7 +214,47 @@ where
         xm: &SVector<f64, NX>,
         reference: &R,
     ) -> Result<ControlStep<K, P>, ControlError> {
-        if !all_finite(xm.iter()) {
+        let mut unused = (self.theta_hat, self.zeta, self.zeta_dot);
+        self.run(t, xm, reference, None, &mut unused)
+    }
+
+    /// One controller period of length `dt` (finite and > 0, else [`ControlError::InvalidGain`]
+    /// naming `dt`, with the state unchanged): [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
+    /// projection, and (sat-aware) one Euler step of the `ζ` filter. The returned `ua_sat` is
+    /// to be held over the period (zero-order hold).
+    #[inline(always)]
+    pub fn step<R: Reference<K>>(
+        &mut self,
+        t: f64,
+        xm: &SVector<f64, NX>,
+        reference: &R,
+        dt: f64,
+    ) -> Result<ControlStep<K, P>, ControlError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(invalid_period(dt));
+        }
+        let mut next = (self.theta_hat, self.zeta, self.zeta_dot);
+        let result = self.run(t, xm, reference, Some(dt), &mut next);
+        (self.theta_hat, self.zeta, self.zeta_dot) = next;
+        result
+    }
+
+    /// [`Self::evaluate`], and with `dt` the state after the period written to `next` (left
+    /// as it is on an error). The step is built once, as the last expression, so that it is
+    /// written straight into the caller's result: building it first and updating the state
+    /// from it afterwards made the optimizer copy the ~400-byte step once more (a `memcpy`
+    /// of 376 bytes, measured: 70 of ~920 instructions per WMR step, and a store-forwarding
+    /// stall on top).
+    #[inline(always)]
+    fn run<R: Reference<K>>(
+        &self,
+        t: f64,
+        xm: &SVector<f64, NX>,
+        reference: &R,
+        dt: Option<f64>,
+        next: &mut (SVector<f64, P>, SVector<f64, K>, SVector<f64, K>),
+    ) -> Result<ControlStep<K, P>, ControlError> {
+        if !all_finite_by_sum([xm.as_slice()]) {
             return failed(non_finite_input("measured state", xm));
         }
         let r = reference.sample(t);
@@ -234,9 +274,6 @@ where
             };
         let (e, e_dot, eta, ua_cmd) =
             certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
-        if !all_finite(ua_cmd.iter()) {
-            return failed(ControlError::NonFinite { what: "ua_cmd" });
-        }
         let ua_sat = match &self.config.u_max {
             // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
             // finite) and NaN case (`ua_cmd` is finite here): the same value.
@@ -262,10 +299,27 @@ where
             }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
-        if !all_finite_by_sum(theta_hat_dot.as_slice(), w.as_slice()) {
+        // One test for u_cmd (an infinite one would be clipped to a finite u_sat), θ̂̇ and W;
+        // the error names the first of them that is not finite.
+        if !all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice(), w.as_slice()]) {
             return failed(ControlError::NonFinite {
-                what: "adaptation rate theta_hat_dot (or W)",
+                what: if all_finite_by_sum([ua_cmd.as_slice()]) {
+                    "adaptation rate theta_hat_dot (or W)"
+                } else {
+                    "ua_cmd"
+                },
             });
+        }
+        if let Some(dt) = dt {
+            next.0 = self.config.law.update(&self.theta_hat, &theta_hat_dot, dt);
+            if self.config.error == AdaptationError::SaturationAware {
+                let g = &self.config.gains;
+                let zeta_ddot = lie_hat.decoupling * (ua_sat - ua_cmd)
+                    - g.beta1().component_mul(&self.zeta_dot)
+                    - g.beta2().component_mul(&self.zeta);
+                next.1 = self.zeta + self.zeta_dot * dt;
+                next.2 = self.zeta_dot + zeta_ddot * dt;
+            }
         }
         Ok(ControlStep {
             reference: r,
@@ -280,41 +334,6 @@ where
             theta_hat_dot,
         })
     }
-
-    /// One controller period of length `dt` (finite and > 0, else [`ControlError::InvalidGain`]
-    /// naming `dt`, with the state unchanged): [`Self::evaluate`], then `θ̂ ← θ̂ + dt θ̂̇` with
-    /// projection, and (sat-aware) one Euler step of the `ζ` filter. The returned `ua_sat` is
-    /// to be held over the period (zero-order hold).
-    #[inline(always)]
-    pub fn step<R: Reference<K>>(
-        &mut self,
-        t: f64,
-        xm: &SVector<f64, NX>,
-        reference: &R,
-        dt: f64,
-    ) -> Result<ControlStep<K, P>, ControlError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(invalid_period(dt));
-        }
-        // The result is returned as it came from `evaluate`, not unwrapped with `?` and
-        // re-wrapped: that moved the ~400-byte step twice (measured: ~4 % of the WMR step).
-        let result = self.evaluate(t, xm, reference);
-        if let Ok(s) = &result {
-            self.theta_hat = self
-                .config
-                .law
-                .update(&self.theta_hat, &s.theta_hat_dot, dt);
-            if self.config.error == AdaptationError::SaturationAware {
-                let g = &self.config.gains;
-                let zeta_ddot = s.lie_hat.decoupling * (s.ua_sat - s.ua_cmd)
-                    - g.beta1().component_mul(&self.zeta_dot)
-                    - g.beta2().component_mul(&self.zeta);
-                self.zeta += self.zeta_dot * dt;
-                self.zeta_dot += zeta_ddot * dt;
-            }
-        }
-        result
-    }
 }
 
 /// The error for a controller period `dt` that is not finite and positive (it would make `θ̂`
@@ -328,22 +347,15 @@ fn invalid_period(dt: f64) -> ControlError {
     }
 }
 
-/// Whether every value is finite, without early exit: one predictable branch for the caller
-/// instead of one per entry (the values are in registers; a short-circuit `all` would branch
-/// on each).
-#[inline(always)]
-fn all_finite<'v>(values: impl Iterator<Item = &'v f64>) -> bool {
-    values.fold(true, |ok, v| ok & v.is_finite())
-}
-
-/// Whether every value of `a` and `b` is finite, by arithmetic: `x · 0` is `±0` for a finite
+/// Whether every value of the slices is finite, by arithmetic: `x · 0` is `±0` for a finite
 /// `x` and NaN for `±∞` or NaN, and a sum of signed zeros is a zero while NaN propagates, so
 /// `Σ x · 0 == 0` exactly when all are finite. Two independent lanes (vector instructions),
-/// one branch; about half the instructions of the per-entry exponent test for 18 values.
+/// one branch; about a third of the instructions of a per-entry exponent test (measured on
+/// the WMR step: 40 instructions for the 7 values of `x` and `u_cmd` tested that way).
 #[inline(always)]
-fn all_finite_by_sum(a: &[f64], b: &[f64]) -> bool {
+fn all_finite_by_sum<const S: usize>(slices: [&[f64]; S]) -> bool {
     let mut acc = [0.0_f64; 2];
-    for chunk in [a, b] {
+    for chunk in slices {
         let pairs = chunk.chunks_exact(2);
         for (j, v) in pairs.remainder().iter().enumerate() {
             acc[j] += v * 0.0;
@@ -394,7 +406,14 @@ fn invert_decoupling_hot<const K: usize>(
     which: &'static str,
     max_condition: f64,
 ) -> Result<SMatrix<f64, K, K>, ControlError> {
-    let exponent = (d.amax().to_bits() >> 52) & 0x7ff;
+    // The exponent of the largest |entry|, by the integer order of the magnitudes' bit
+    // patterns (which is their numeric order; NaN sorts above ∞, so a NaN or infinite entry
+    // gives 0x7ff and the general path): three integer maxima instead of `amax` (measured:
+    // 29 instructions for the 2 × 2 D̂, most of them NaN handling).
+    let largest = d
+        .iter()
+        .fold(0_u64, |m, x| m.max(x.to_bits() & !(1_u64 << 63)));
+    let exponent = largest >> 52;
     // Normal, finite scales with an exactly representable normal 2^-e (else: the general path,
     // which also reports a zero or non-finite D).
     if (1..0x7fe).contains(&exponent) {
