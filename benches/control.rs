@@ -6,7 +6,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector5, Vector6};
-use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};
+use pfaff::control::{
+    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
+};
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
 use pfaff::scenario::Scenario;
@@ -31,6 +33,14 @@ fn control_step(c: &mut Criterion) {
     let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
         &model,
         &out,
+        SparseAdRegressor::<_, _, 3>::new(&model, &out),
+        cfg,
+        th_hat,
+    )
+    .unwrap();
+    let mut ctl_dense = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+        &model,
+        &out,
         AdRegressor::<_, _, 3>::new(&model, &out),
         cfg,
         th_hat,
@@ -41,6 +51,13 @@ fn control_step(c: &mut Criterion) {
     g.bench_function("ad_generic", |b| {
         b.iter(|| {
             ctl.step(black_box(2.0), black_box(&x), &Lissajous::TEXT, 0.02)
+                .map(|s| s.ua_sat)
+        })
+    });
+    g.bench_function("ad_generic_dense_seeding", |b| {
+        b.iter(|| {
+            ctl_dense
+                .step(black_box(2.0), black_box(&x), &Lissajous::TEXT, 0.02)
                 .map(|s| s.ua_sat)
         })
     });
@@ -65,7 +82,7 @@ fn control_step(c: &mut Criterion) {
     let mut ctl2 = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
         &model,
         &out,
-        AdRegressor::<_, _, 3>::new(&model, &out),
+        SparseAdRegressor::<_, _, 3>::new(&model, &out),
         cfg,
         th_hat,
     )

@@ -13,7 +13,7 @@ use std::hint::black_box;
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff::bench::{ns_per_call, paired};
 use pfaff::control::{
-    AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reduced, Reference,
+    AdaptationError, AdaptiveController, Lissajous, Reduced, Reference, SparseAdRegressor,
     lie_derivatives_mechanical, lie_derivatives_unchecked,
 };
 use pfaff::generated::GeneratedWmrController;
@@ -139,7 +139,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
         &model,
         &out,
-        AdRegressor::<_, _, 3>::new(&model, &out),
+        SparseAdRegressor::<_, _, 3>::new(&model, &out),
         cfg,
         th_hat,
     )?;

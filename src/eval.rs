@@ -129,7 +129,7 @@ pub fn control_report<R: pfaff_control::Reference<2>>(
     t: f64,
     reference: &R,
 ) -> Result<ControlReport, crate::Error> {
-    use pfaff_control::{AdRegressor, AdaptationError, AdaptiveController};
+    use pfaff_control::{AdaptationError, AdaptiveController, SparseAdRegressor};
     use pfaff_model::Regressor;
     use pfaff_robots::wmr::WmrThetaP5;
     if !t.is_finite() {
@@ -140,7 +140,7 @@ pub fn control_report<R: pfaff_control::Reference<2>>(
     }
     let p = wmr.params();
     let model = WmrTheta::new(p);
-    let reg = AdRegressor::<_, _, 3>::new(&model, output);
+    let reg = SparseAdRegressor::<_, _, 3>::new(&model, output);
     let make = |sigma: f64, th: Vector6<f64>| {
         let cfg = crate::paper::controller_config(sigma, AdaptationError::Paper, false)?;
         AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(&model, output, reg, cfg, th)

@@ -17,8 +17,8 @@
 
 use nalgebra::{Vector2, Vector5, Vector6};
 use pfaff_control::{
-    AdRegressor, AdaptationError, AdaptiveController, ControlError, ControllerConfig, Reference,
-    StepInput, StepOutput, control_step_generic,
+    AdaptationError, AdaptiveController, ControlError, ControllerConfig, Reference,
+    SparseAdRegressor, StepInput, StepOutput, control_step_generic,
 };
 use pfaff_robots::wmr::{LookAhead, WmrParams, WmrTheta};
 use pfaff_symbolic::{Export, Matrix, Traced, Tracer, emit_rust};
@@ -225,7 +225,7 @@ impl GeneratedWmrController {
         AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
             &model,
             &LookAhead::PAPER,
-            AdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER),
+            SparseAdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER),
             config,
             theta_hat0,
         )?;
@@ -313,7 +313,7 @@ impl GeneratedWmrController {
         let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::with_state(
             &model,
             &LookAhead::PAPER,
-            AdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER),
+            SparseAdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER),
             config,
             self.theta_hat,
             self.zeta,

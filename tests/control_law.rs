@@ -11,8 +11,9 @@ use common::{assert_close, numbers, reference};
 use nalgebra::{Complex, Matrix2, SMatrix, SVector, Vector2, Vector5, Vector6};
 use pfaff::control::{
     AdRegressor, AdaptationError, AdaptiveController, AdaptiveLaw, BoxProjection, ControlError,
-    ControllerConfig, Lissajous, Modification, RegressorSample, TrackingGains,
-    check_affine_in_theta, check_regressor, solve_lyapunov, ultimate_bound,
+    ControllerConfig, Lissajous, Modification, RegressorSample, SparseAdRegressor, TrackingGains,
+    acceleration_jacobian, acceleration_jacobian_sparse, check_affine_in_theta, check_regressor,
+    solve_lyapunov, ultimate_bound,
 };
 use pfaff::model::{ParameterizedModel, Regressor, Scalar};
 use pfaff::robots::wmr::closed_form::ClosedForm;
@@ -175,6 +176,39 @@ fn ad_regressor_equals_the_hand_written_one() {
         let diff = (w_ad - w_hand).amax();
         assert!(diff <= 1e-12 * w_hand.amax().max(1.0), "{w_ad} vs {w_hand}");
     }
+}
+
+/// The two AD seedings (scalar passes with `0.0` derivatives on the constants, and passes with
+/// the derivative absent) compute the same products bar those with a zero factor: equal to
+/// rounding on random states, inputs and estimates, and both equal to the hand-written `W`.
+#[test]
+fn sparse_and_dense_ad_regressors_agree() {
+    let p = WmrParams::PAPER;
+    let model = WmrTheta::new(&p);
+    let dense = AdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER);
+    let sparse = SparseAdRegressor::<_, _, 3>::new(&model, &LookAhead::PAPER);
+    let hand = WmrRegressor::new(&p, &LookAhead::PAPER);
+    for s in regressor_samples(23, 64) {
+        let w_d = dense.regressor(&s.x, &s.ua);
+        let w_s = sparse.regressor(&s.x, &s.ua);
+        let w_h = hand.regressor(&s.x, &s.ua);
+        let scale = w_h.amax().max(1.0);
+        assert!((w_s - w_d).amax() <= 1e-14 * scale, "{w_s} vs {w_d}");
+        assert!((w_s - w_h).amax() <= 1e-12 * scale, "{w_s} vs {w_h}");
+        let (q, v) = pfaff::model::split_state::<f64, 3, 2, 5>(&s.x);
+        let (vd_d, y_d) = acceleration_jacobian(&model, &q, &v, &s.ua, &s.theta_hat);
+        let (vd_s, y_s) = acceleration_jacobian_sparse(&model, &q, &v, &s.ua, &s.theta_hat);
+        assert!((y_s - y_d).amax() <= 1e-14 * y_d.amax().max(1.0));
+        assert!((vd_s - vd_d).amax() <= 1e-14 * vd_d.amax().max(1.0));
+    }
+    check_regressor(
+        &model,
+        &LookAhead::PAPER,
+        &sparse,
+        &regressor_samples(24, 32),
+        1e-10,
+    )
+    .unwrap();
 }
 
 #[test]

@@ -8,8 +8,8 @@
 use approx::assert_relative_eq;
 use nalgebra::{Matrix3, Matrix3x2, SVector, Vector2, Vector3, Vector5};
 use pfaff::control::{
-    AdRegressor, Reduced, UnknownInputGains, lie_derivatives, lie_derivatives_mechanical,
-    reduced_matrices,
+    AdRegressor, Reduced, SparseAdRegressor, UnknownInputGains, lie_derivatives,
+    lie_derivatives_mechanical, reduced_matrices,
 };
 use pfaff::model::{
     ControlAffine, DirectTorque, OnConfiguration, ParameterizedModel, PfaffianSystem, Regressor,
@@ -127,6 +127,12 @@ fn both_lie_engines_see_the_slope() {
     let wf = AdRegressor::<_, _, 3>::new(&UnknownInputGains::new(&flat, &DirectTorque), &out)
         .regressor(&x, &u);
     assert_relative_eq!(ws, wf, epsilon = 1e-12);
+    // The sparse seeding on this factorizing model (M₂⁻¹ by a linear solve, gravity known):
+    // the same W as the scalar passes.
+    let wss =
+        SparseAdRegressor::<_, _, 3>::new(&UnknownInputGains::new(&sloped, &DirectTorque), &out)
+            .regressor(&x, &u);
+    assert_relative_eq!(wss, ws, epsilon = 1e-14, max_relative = 1e-14);
 }
 
 #[test]

@@ -210,6 +210,9 @@ fn regressors_do_not_allocate() {
     let (x, ua) = (state(), Vector2::new(3.0, -1.5));
     let n_ad = allocations(|| Regressor::<5, 2, 2, 6>::regressor(&ad, black_box(&x), &ua));
     assert_eq!(n_ad, 0, "AdRegressor");
+    let sparse = pfaff::control::SparseAdRegressor::<_, _, 3>::new(&model, &output);
+    let n_sparse = allocations(|| Regressor::<5, 2, 2, 6>::regressor(&sparse, black_box(&x), &ua));
+    assert_eq!(n_sparse, 0, "SparseAdRegressor");
     assert_eq!(
         allocations(|| hand.regressor(black_box(&x), &ua)),
         0,

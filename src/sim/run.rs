@@ -3,7 +3,7 @@
 
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff_control::{
-    AdRegressor, AdaptationError, AdaptiveController, ControllerConfig, Lissajous,
+    AdaptationError, AdaptiveController, ControllerConfig, Lissajous, SparseAdRegressor,
 };
 use pfaff_model::{Actuator, DcMotor, OutputMap, PfaffianSystem, Regressor, constraint_forces};
 use pfaff_robots::wmr::{LookAhead, Wmr, WmrParams, WmrRegressor, WmrTheta};
@@ -101,7 +101,7 @@ pub fn simulate(s: &Scenario, kind: ControllerKind) -> Result<RunResult, Error> 
             &params,
             &model,
             &output,
-            AdRegressor::<_, _, 3>::new(&model, &output),
+            SparseAdRegressor::<_, _, 3>::new(&model, &output),
         ),
         RegressorKind::ClosedForm => run_with(
             s,

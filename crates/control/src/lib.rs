@@ -13,7 +13,8 @@
 //!   of eq. (23) ([`TrackingGains`]), KYP matrices (eq. 24);
 //! * [`control_step_generic`]: the whole controller step (eqs. 13–15, 19, 20, 22, spec S-6/S-7)
 //!   generic over the scalar, for tracing into generated code (`pfaff export --what control`);
-//! * [`AdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19), [`check_regressor`],
+//! * [`AdRegressor`], [`SparseAdRegressor`]: `W = J S ∂v̇/∂θ` by AD (eq. 19, two seedings),
+//!   [`check_regressor`],
 //!   [`check_affine_in_theta`]; [`ultimate_bound`] (eq. 46, corrected);
 //! * [`compare_full_and_reduced`]: eq. (1) simulated in `q`-space with the constraint forces
 //!   `λ` ([`simulate_full_model`]) against the reduced model (8) ([`simulate_reduced`]), a
@@ -59,8 +60,8 @@ pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
 pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};
 pub use reference::{Circle, FromFn, Lissajous, Reference, ReferenceSample, StraightLine};
 pub use regressor::{
-    AdRegressor, RegressorSample, acceleration_jacobian, check_affine_in_theta, check_regressor,
-    output_velocity_jacobian,
+    AdRegressor, RegressorSample, SparseAdRegressor, acceleration_jacobian,
+    acceleration_jacobian_sparse, check_affine_in_theta, check_regressor, output_velocity_jacobian,
 };
 
 /// The README example, compiled and run as a doctest.

@@ -1,8 +1,23 @@
-//! Regressors by AD (`W = J S Y`, `Y = ∂v̇/∂θ`, eq. 19; scalar dual passes) and checkers for models and
+//! Regressors by AD (`W = J S Y`, `Y = ∂v̇/∂θ`, eq. 19) and checkers for models and
 //! user-supplied regressors.
+//!
+//! Two seedings of the same forward-mode derivative, equal to the last bit on finite inputs
+//! (the tests check it), for two kinds of model:
+//!
+//! * [`AdRegressor`] ([`acceleration_jacobian`]): one scalar dual pass per `θ_p`, every
+//!   quantity with a derivative part (`0.0` on `q`, `v` and the other `θ_i`). For models that
+//!   factorize matrices (`M₂⁻¹` by [`pfaff_model::linalg::solve`]: the car, the trailers, the
+//!   mobile manipulator): the fastest there.
+//! * [`SparseAdRegressor`] ([`acceleration_jacobian_sparse`]): one pass per `θ_p` in which only
+//!   `θ_p` carries a derivative; the others have none at all (`None` in num-dual's `DualVec`),
+//!   so once inlined the optimizer emits derivative arithmetic only along `θ_p`'s own path
+//!   through the model. For models that are a few closed-form expressions in `θ` (the paper's
+//!   WMR): there it does what a hand-written regressor does. On models with loops and
+//!   factorizations the absent/present tests stay at run time, and it is slower (measured: the
+//!   car's 30-s run 0.06 s with [`AdRegressor`], 0.15 s with this one).
 
 use nalgebra::{SMatrix, SVector};
-use num_dual::Dual64;
+use num_dual::{Derivative, Dual64, DualSVec64};
 use pfaff_model::{
     AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state,
 };
@@ -59,6 +74,58 @@ where
     (vdot_re, y)
 }
 
+/// `Y = ∂v̇/∂θ` (`K × P`) at `(q, v, u_a)` and `v̇` itself, like [`acceleration_jacobian`], with
+/// sparse seeding: one pass per `θ_p` in which only `θ_p` carries a derivative.
+///
+/// `q`, `v`, `u_a` and the other `θ_i` enter with the derivative part *absent* (`None` in
+/// num-dual's `DualVec` of width 1), not `0.0`. With everything inlined the optimizer sees
+/// which operands carry a derivative and emits arithmetic only along `θ_p`'s path through the
+/// model (for the WMR, a product or two per column). With a derivative of `0.0` on the
+/// constants, `x · 0.0` has to be computed (it is not `0` for every float `x`): on the WMR
+/// step that was about half of the regressor's arithmetic, and this seeding took the whole AD
+/// step from 1.33× to 1.22× the hand-written closed form (`bench_report`). The derivative
+/// values are the same as [`acceleration_jacobian`]'s (the same products, minus the ones with
+/// a zero factor).
+#[inline(always)]
+pub fn acceleration_jacobian_sparse<Mdl, const N: usize, const K: usize, const P: usize>(
+    model: &Mdl,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, K>,
+    ua: &SVector<f64, K>,
+    theta: &SVector<f64, P>,
+) -> (SVector<f64, K>, SMatrix<f64, K, P>)
+where
+    Mdl: ParameterizedModel<N, K, P>,
+{
+    let qd = q.map(DualSVec64::<1>::from_re);
+    let vd = v.map(DualSVec64::<1>::from_re);
+    let ud = ua.map(DualSVec64::<1>::from_re);
+    let eps = |d: &DualSVec64<1>| d.eps.0.map_or(0.0, |e| e[0]);
+    let mut y = SMatrix::<f64, K, P>::zeros();
+    for p in 0..P {
+        let th = SVector::<DualSVec64<1>, P>::from_fn(|i, _| {
+            if i == p {
+                DualSVec64::new(theta[i], Derivative::some(SVector::<f64, 1>::new(1.0)))
+            } else {
+                DualSVec64::from_re(theta[i])
+            }
+        });
+        // v̇ = a + G u, the product written out: nalgebra's generic matrix product on this
+        // type was not inlined (measured: 2.5× the whole WMR step).
+        let a = model.drift_acceleration(&th, &qd, &vd);
+        let g = model.input_acceleration(&th, &qd);
+        for k in 0..K {
+            let mut vdot_k = a[k];
+            for j in 0..K {
+                vdot_k += g[(k, j)] * ud[j];
+            }
+            y[(k, p)] = eps(&vdot_k);
+        }
+    }
+    let vdot = model.drift_acceleration(theta, q, v) + model.input_acceleration(theta, q) * ua;
+    (vdot, y)
+}
+
 /// `J S` (`NY × K`) at `q`: `h` seeded along the columns of `S(q)`.
 #[inline(always)]
 pub fn output_velocity_jacobian<
@@ -109,6 +176,52 @@ where
     ) -> SMatrix<f64, K, P> {
         let (q, v) = split_state::<f64, N, K, NX>(x);
         let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
+        js * y
+    }
+}
+
+/// [`AdRegressor`] with sparse seeding ([`acceleration_jacobian_sparse`]): the same `W`, faster
+/// for models that are a few closed-form expressions in `θ` (the paper's WMR), slower for
+/// models that factorize matrices (see the module documentation).
+#[derive(Debug, Clone, Copy)]
+pub struct SparseAdRegressor<'a, Mdl, H, const N: usize> {
+    /// The model.
+    pub model: &'a Mdl,
+    /// The output map.
+    pub output: &'a H,
+}
+
+impl<'a, Mdl, H, const N: usize> SparseAdRegressor<'a, Mdl, H, N> {
+    /// The sparse-seeded AD regressor of `model` with output `output`.
+    pub fn new(model: &'a Mdl, output: &'a H) -> Self {
+        Self { model, output }
+    }
+}
+
+impl<Mdl, H, const N: usize, const K: usize, const P: usize, const NX: usize> Regressor<NX, K, K, P>
+    for SparseAdRegressor<'_, Mdl, H, N>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+{
+    #[inline(always)]
+    fn regressor(&self, x: &SVector<f64, NX>, ua: &SVector<f64, K>) -> SMatrix<f64, K, P> {
+        let (q, v) = split_state::<f64, N, K, NX>(x);
+        let (_, y) =
+            acceleration_jacobian_sparse(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
+        output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q) * y
+    }
+
+    #[inline(always)]
+    fn regressor_with_output_jacobian(
+        &self,
+        x: &SVector<f64, NX>,
+        ua: &SVector<f64, K>,
+        js: &SMatrix<f64, K, K>,
+    ) -> SMatrix<f64, K, P> {
+        let (q, v) = split_state::<f64, N, K, NX>(x);
+        let (_, y) =
+            acceleration_jacobian_sparse(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
         js * y
     }
 }
