@@ -440,6 +440,55 @@ fn infinite_u_cmd_hidden_by_saturation_is_a_typed_error() {
     );
 }
 
+/// The hand-written `W` with one NaN entry.
+struct NanEntry(WmrRegressor);
+
+impl pfaff::model::Regressor<5, 2, 2, 6> for NanEntry {
+    fn regressor(
+        &self,
+        x: &Vector5<f64>,
+        ua: &nalgebra::Vector2<f64>,
+    ) -> nalgebra::SMatrix<f64, 2, 6> {
+        let mut w = self.0.regressor(x, ua);
+        w[(1, 4)] = f64::NAN;
+        w
+    }
+}
+
+/// A non-finite `W` is refused whether the rate reads it (eq. 13 as printed: the NaN reaches
+/// `θ̂̇`) or not (a dead-zone wide enough that the rate is `0` without reading `W`, so only
+/// the controller's own test of `W` can see it).
+#[test]
+fn non_finite_regressor_is_a_typed_error_with_and_without_a_dead_zone() {
+    let p = WmrParams::PAPER;
+    let model = WmrTheta::new(&p);
+    let plain = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true).unwrap();
+    let mut dead = plain;
+    dead.law = dead.law.with_dead_zone(1e9).unwrap();
+    let x = Vector5::new(1.0, 2.0, 0.3, 0.5, -0.2);
+    for cfg in [plain, dead] {
+        let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
+            &model,
+            &LookAhead::PAPER,
+            NanEntry(WmrRegressor::new(&p, &LookAhead::PAPER)),
+            cfg,
+            pfaff::paper::theta_hat0(&p),
+        )
+        .unwrap();
+        let r = ctl.step(0.0, &x, &Lissajous::TEXT, 0.02);
+        assert!(
+            matches!(
+                r,
+                Err(ControlError::NonFinite {
+                    what: "adaptation rate theta_hat_dot (or W)"
+                })
+            ),
+            "{r:?}"
+        );
+        assert_eq!(*ctl.theta_hat(), pfaff::paper::theta_hat0(&p));
+    }
+}
+
 #[test]
 fn projection_does_not_invent_values_for_nan() {
     let proj = BoxProjection::<6>::floors(&[(0, 0.01), (2, 0.01)]).unwrap();

@@ -409,6 +409,17 @@ impl<const P: usize> AdaptiveLaw<P> {
         }
     }
 
+    /// Whether every non-finite entry of `W` makes [`Self::rate`] non-finite, so that a finite
+    /// rate proves a finite `W`. True for eq. (13) as printed (the `plain` form): each rate
+    /// entry is `γ_p (Σ_k W_kp ε_k − ℓ_p)` with `γ_p > 0` finite (`Γ` diagonal, positive
+    /// definite), and a NaN or infinite `W_kp` gives NaN or `±∞` in that sum whatever
+    /// `ε_k` is (`∞ · 0` is NaN). False with a dead-zone (the rate is `0` without reading `W`)
+    /// and for the other options, which are not analysed: the caller then tests `W` itself.
+    #[inline(always)]
+    pub(crate) fn rate_reflects_every_regressor_entry(&self) -> bool {
+        self.fast.plain
+    }
+
     /// One explicit-Euler update `θ̂ + dt θ̂̇`, then the projection (spec S-6 step 5).
     #[inline(always)]
     pub fn update(

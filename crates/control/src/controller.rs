@@ -299,9 +299,15 @@ where
             }
         };
         let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
-        // One test for u_cmd (an infinite one would be clipped to a finite u_sat), θ̂̇ and W;
-        // the error names the first of them that is not finite.
-        if !all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice(), w.as_slice()]) {
+        // One test for u_cmd (an infinite one would be clipped to a finite u_sat), θ̂̇ and W
+        // (W only where a finite θ̂̇ does not already prove it finite); the error names the
+        // first of them that is not finite.
+        let finite = if self.config.law.rate_reflects_every_regressor_entry() {
+            all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice()])
+        } else {
+            all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice(), w.as_slice()])
+        };
+        if !finite {
             return failed(ControlError::NonFinite {
                 what: if all_finite_by_sum([ua_cmd.as_slice()]) {
                     "adaptation rate theta_hat_dot (or W)"
@@ -406,14 +412,15 @@ fn invert_decoupling_hot<const K: usize>(
     which: &'static str,
     max_condition: f64,
 ) -> Result<SMatrix<f64, K, K>, ControlError> {
-    // The exponent of the largest |entry|, by the integer order of the magnitudes' bit
-    // patterns (which is their numeric order; NaN sorts above ∞, so a NaN or infinite entry
-    // gives 0x7ff and the general path): three integer maxima instead of `amax` (measured:
-    // 29 instructions for the 2 × 2 D̂, most of them NaN handling).
+    // The exponent of the largest |entry|, by plain comparisons (one `maxsd` each: `amax`'s
+    // NaN handling was 29 instructions for the 2 × 2 D̂, an integer maximum of the bit
+    // patterns 39 without 64-bit vector compares). A NaN entry is passed over here, but it
+    // makes `det`/`norm_sq` (K = 2) or the inverse and its norm NaN, which the tests below
+    // do not accept, so it reaches the general path like an infinite one (exponent 0x7ff).
     let largest = d
         .iter()
-        .fold(0_u64, |m, x| m.max(x.to_bits() & !(1_u64 << 63)));
-    let exponent = largest >> 52;
+        .fold(0.0_f64, |m, x| if x.abs() > m { x.abs() } else { m });
+    let exponent = (largest.to_bits() >> 52) & 0x7ff;
     // Normal, finite scales with an exactly representable normal 2^-e (else: the general path,
     // which also reports a zero or non-finite D).
     if (1..0x7fe).contains(&exponent) {
