@@ -68,10 +68,13 @@ where
     // point is one more dual pass of h along S(q_outer) v.
     let q_dot = s * v;
     let qo = q.zip_map(&q_dot, Dual64::new);
-    let vo = v.map(Dual64::from);
+    // S(q_outer) v with v constant: value S v (= q̇) and derivative Ṡ v, two real products
+    // (a dual product would also multiply the zero derivative parts of v).
     let so = model.kinematics(&qo);
-    let qdot_o = so * vo;
-    let qi = SVector::<Dual<Dual64>, N>::from_fn(|i, _| Dual::new(qo[i], qdot_o[i]));
+    let sdot_v = so.map(|d| d.eps) * v;
+    let qi = SVector::<Dual<Dual64>, N>::from_fn(|i, _| {
+        Dual::new(qo[i], Dual64::new(q_dot[i], sdot_v[i]))
+    });
     let hi = output.output(&qi);
     let curvature = hi.map(|d| d.eps.eps);
     let lie_f2_h = curvature + js * a;
