@@ -24,23 +24,78 @@ use pfaff_model::{
 
 use crate::{ControlError, lie_derivatives};
 
-/// `W(x, u_a) = J S Y` with `Y = ∂v̇/∂θ` (eq. 19, spec S-3 recipe), both by forward-mode AD,
-/// from a [`ParameterizedModel`] and an output `h(q)`. Exact when `v̇` is affine in `θ`
-/// (check with [`check_affine_in_theta`]).
-#[derive(Debug, Clone, Copy)]
-pub struct AdRegressor<'a, Mdl, H, const N: usize> {
-    /// The model.
-    pub model: &'a Mdl,
-    /// The output map.
-    pub output: &'a H,
+/// An AD regressor type: the struct (`model`, `output`), `new`, and [`Regressor`] through the
+/// given `Y = ∂v̇/∂θ` function (evaluated at `θ = 0`: `Y` does not depend on `θ` for an affine
+/// model), times `J S`, taken from the controller when it has it.
+macro_rules! ad_regressor {
+    ($(#[$doc:meta])* $name:ident, $new_doc:literal, $jacobian:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy)]
+        pub struct $name<'a, Mdl, H, const N: usize> {
+            /// The model.
+            pub model: &'a Mdl,
+            /// The output map.
+            pub output: &'a H,
+        }
+
+        impl<'a, Mdl, H, const N: usize> $name<'a, Mdl, H, N> {
+            #[doc = $new_doc]
+            pub fn new(model: &'a Mdl, output: &'a H) -> Self {
+                Self { model, output }
+            }
+        }
+
+        impl<Mdl, H, const N: usize, const K: usize, const P: usize, const NX: usize>
+            Regressor<NX, K, K, P> for $name<'_, Mdl, H, N>
+        where
+            Mdl: ParameterizedModel<N, K, P>,
+            H: OutputMap<N, K>,
+        {
+            #[inline(always)]
+            fn regressor(
+                &self,
+                x: &SVector<f64, NX>,
+                ua: &SVector<f64, K>,
+            ) -> SMatrix<f64, K, P> {
+                let (q, _) = split_state::<f64, N, K, NX>(x);
+                let js =
+                    output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q);
+                self.regressor_with_output_jacobian(x, ua, &js)
+            }
+
+            #[inline(always)]
+            fn regressor_with_output_jacobian(
+                &self,
+                x: &SVector<f64, NX>,
+                ua: &SVector<f64, K>,
+                js: &SMatrix<f64, K, K>,
+            ) -> SMatrix<f64, K, P> {
+                let (q, v) = split_state::<f64, N, K, NX>(x);
+                let (_, y) = $jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
+                js * y
+            }
+        }
+    };
 }
 
-impl<'a, Mdl, H, const N: usize> AdRegressor<'a, Mdl, H, N> {
-    /// The AD regressor of `model` with output `output`.
-    pub fn new(model: &'a Mdl, output: &'a H) -> Self {
-        Self { model, output }
-    }
-}
+ad_regressor!(
+    /// `W(x, u_a) = J S Y` with `Y = ∂v̇/∂θ` (eq. 19, spec S-3 recipe), both by forward-mode AD,
+    /// from a [`ParameterizedModel`] and an output `h(q)`, with scalar passes
+    /// ([`acceleration_jacobian`]). Exact when `v̇` is affine in `θ` (check with
+    /// [`check_affine_in_theta`]).
+    AdRegressor,
+    "The AD regressor of `model` with output `output`.",
+    acceleration_jacobian
+);
+
+ad_regressor!(
+    /// [`AdRegressor`] with sparse seeding ([`acceleration_jacobian_sparse`]): the same `W`,
+    /// faster for models that are a few closed-form expressions in `θ` (the paper's WMR), slower
+    /// for models that factorize matrices (see the module documentation).
+    SparseAdRegressor,
+    "The sparse-seeded AD regressor of `model` with output `output`.",
+    acceleration_jacobian_sparse
+);
 
 /// `Y = ∂v̇/∂θ` (`K × P`) at `(q, v, u_a)`: one pass with `θ` seeded along the unit directions.
 #[inline(always)]
@@ -151,79 +206,6 @@ where
         js.set_column(k, &output.output(&qs).map(|d| d.eps));
     }
     js
-}
-
-impl<Mdl, H, const N: usize, const K: usize, const P: usize, const NX: usize> Regressor<NX, K, K, P>
-    for AdRegressor<'_, Mdl, H, N>
-where
-    Mdl: ParameterizedModel<N, K, P>,
-    H: OutputMap<N, K>,
-{
-    #[inline(always)]
-    fn regressor(&self, x: &SVector<f64, NX>, ua: &SVector<f64, K>) -> SMatrix<f64, K, P> {
-        let (q, v) = split_state::<f64, N, K, NX>(x);
-        // Y does not depend on θ for an affine model; evaluate at θ = 0.
-        let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
-        output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q) * y
-    }
-
-    #[inline(always)]
-    fn regressor_with_output_jacobian(
-        &self,
-        x: &SVector<f64, NX>,
-        ua: &SVector<f64, K>,
-        js: &SMatrix<f64, K, K>,
-    ) -> SMatrix<f64, K, P> {
-        let (q, v) = split_state::<f64, N, K, NX>(x);
-        let (_, y) = acceleration_jacobian(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
-        js * y
-    }
-}
-
-/// [`AdRegressor`] with sparse seeding ([`acceleration_jacobian_sparse`]): the same `W`, faster
-/// for models that are a few closed-form expressions in `θ` (the paper's WMR), slower for
-/// models that factorize matrices (see the module documentation).
-#[derive(Debug, Clone, Copy)]
-pub struct SparseAdRegressor<'a, Mdl, H, const N: usize> {
-    /// The model.
-    pub model: &'a Mdl,
-    /// The output map.
-    pub output: &'a H,
-}
-
-impl<'a, Mdl, H, const N: usize> SparseAdRegressor<'a, Mdl, H, N> {
-    /// The sparse-seeded AD regressor of `model` with output `output`.
-    pub fn new(model: &'a Mdl, output: &'a H) -> Self {
-        Self { model, output }
-    }
-}
-
-impl<Mdl, H, const N: usize, const K: usize, const P: usize, const NX: usize> Regressor<NX, K, K, P>
-    for SparseAdRegressor<'_, Mdl, H, N>
-where
-    Mdl: ParameterizedModel<N, K, P>,
-    H: OutputMap<N, K>,
-{
-    #[inline(always)]
-    fn regressor(&self, x: &SVector<f64, NX>, ua: &SVector<f64, K>) -> SMatrix<f64, K, P> {
-        let (q, v) = split_state::<f64, N, K, NX>(x);
-        let (_, y) =
-            acceleration_jacobian_sparse(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
-        output_velocity_jacobian::<Mdl, H, N, K, P, K>(self.model, self.output, &q) * y
-    }
-
-    #[inline(always)]
-    fn regressor_with_output_jacobian(
-        &self,
-        x: &SVector<f64, NX>,
-        ua: &SVector<f64, K>,
-        js: &SMatrix<f64, K, K>,
-    ) -> SMatrix<f64, K, P> {
-        let (q, v) = split_state::<f64, N, K, NX>(x);
-        let (_, y) =
-            acceleration_jacobian_sparse(self.model, &q, &v, ua, &SVector::<f64, P>::zeros());
-        js * y
-    }
 }
 
 /// One random test point for the checkers: state, input, true and estimated `θ`.
