@@ -71,11 +71,12 @@ pub const CONTROL_OUTPUTS: [(&str, usize); 6] = [
 /// The controller settings the generated code is made for: spec S-6 (`σ` = [`crate::paper::SIGMA`],
 /// projection of S-7.1 on), with the adaptation error `error`.
 pub fn paper_config(error: AdaptationError) -> Result<ControllerConfig<2, 6>, Error> {
-    Ok(crate::paper::controller_config(
-        crate::paper::SIGMA,
-        error,
-        true,
-    )?)
+    Ok(controller_settings(error)?)
+}
+
+/// [`paper_config`] with the controller's own error type (for the controllers below).
+fn controller_settings(error: AdaptationError) -> Result<ControllerConfig<2, 6>, ControlError> {
+    crate::paper::controller_config(crate::paper::SIGMA, error, true)
 }
 
 /// The function name generated for each adaptation error.
@@ -217,10 +218,7 @@ impl GeneratedWmrController {
     /// A controller from `θ̂(0)` (finite, inside the projection box `θ̂₁, θ̂₃ ≥ 0.01`).
     pub fn new(error: AdaptationError, theta_hat0: Vector6<f64>) -> Result<Self, ControlError> {
         // The generic controller's own checks of θ̂(0) against the same settings.
-        let config = paper_config(error).map_err(|e| ControlError::InvalidGain {
-            name: "config".into(),
-            reason: e.to_string(),
-        })?;
+        let config = controller_settings(error)?;
         let model = WmrTheta::new(&WmrParams::PAPER);
         AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
             &model,
@@ -305,10 +303,7 @@ impl GeneratedWmrController {
         reference: &R,
         dt: f64,
     ) -> Result<GeneratedStep, ControlError> {
-        let config = paper_config(self.error).map_err(|e| ControlError::InvalidGain {
-            name: "config".into(),
-            reason: e.to_string(),
-        })?;
+        let config = controller_settings(self.error)?;
         let model = WmrTheta::new(&WmrParams::PAPER);
         let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::with_state(
             &model,
