@@ -276,7 +276,8 @@ where
             certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
         let ua_sat = match &self.config.u_max {
             // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
-            // finite) and NaN case (`ua_cmd` is finite here): the same value.
+            // finite): the same value, a NaN included (it stays NaN). A non-finite `u_cmd`
+            // is refused below, after the regressor, by the one finiteness test.
             Some(u) => ua_cmd.zip_map(u, |c, m| {
                 if c < -m {
                     -m
