@@ -524,4 +524,52 @@ mod tests {
                 .is_ok()
         );
     }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The per-step forms decided at construction (`FastLaw`) give exactly what the general
+        /// code gives: `rate` for each σ-term with a diagonal `Γ`, and `update` with floors
+        /// only and with a full box (NaN entries included: they stay NaN on both paths).
+        #[test]
+        fn fast_paths_equal_the_general_ones_bit_for_bit(
+            g in prop::array::uniform3(0.01..10.0_f64),
+            sigma in prop::array::uniform3(0.0..1.0_f64),
+            prior in prop::array::uniform3(-5.0..5.0_f64),
+            th in prop::array::uniform3(-5.0..5.0_f64),
+            w in prop::array::uniform6(-50.0..50.0_f64),
+            eps in prop::array::uniform2(-5.0..5.0_f64),
+            rate in prop::array::uniform3(-100.0..100.0_f64),
+            nan_entry in 0..4_usize,
+        ) {
+            let v3 = |a: [f64; 3]| nalgebra::Vector3::from(a);
+            let w = nalgebra::Matrix2x3::from_row_slice(&w);
+            let (eps, th) = (Vector2::from(eps), v3(th));
+            for m in [
+                Modification::None,
+                Modification::Sigma(v3(sigma)),
+                Modification::LeakageToPrior { sigma: v3(sigma), prior: v3(prior) },
+            ] {
+                let law = AdaptiveLaw::diagonal(v3(g), m).unwrap();
+                prop_assert!(law.fast.plain);
+                let (fast, general) = (law.rate(&w, &eps, &th), law.rate_general(&w, &eps, &th));
+                prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
+            }
+            let mut rate = v3(rate);
+            if nan_entry < 3 {
+                rate[nan_entry] = f64::NAN;
+            }
+            let floors = BoxProjection::floors(&[(0, 0.01), (2, -0.5)]).unwrap();
+            let full = BoxProjection::new(v3([-1.0, 0.0, -2.0]), v3([1.0, f64::INFINITY, 3.0]))
+                .unwrap();
+            for proj in [floors, full] {
+                let law = AdaptiveLaw::diagonal(v3(g), Modification::None)
+                    .unwrap()
+                    .with_projection(proj);
+                let fast = law.update(&th, &rate, 0.02);
+                let general = proj.apply(&(th + rate * 0.02));
+                prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
+            }
+        }
+    }
 }
