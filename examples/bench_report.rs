@@ -152,50 +152,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let settings = pfaff::paper::closed_form_settings(pfaff::paper::SIGMA, 0.02);
     let reference = Lissajous::TEXT;
-    let mut th_cf = th_hat;
-    let (step_ad, step_cf, step_ratio) = paired(
-        || {
-            let s = ctl.step(black_box(t), black_box(&x), &reference, 0.02);
-            black_box(&s);
-        },
-        || {
-            let r = reference.sample(black_box(t));
-            // The whole result is observed, as the AD side's `ControlStep` is: otherwise the
-            // optimizer may drop closed-form work whose result is unused.
-            let s = black_box(closed.control_step(
-                black_box(&x),
-                &[r.y, r.y_dot, r.y_ddot],
-                &th_cf,
-                &settings,
-            ));
-            th_cf = s.theta_hat_next;
-        },
-        pairs,
-        ms,
-    );
-    let (step_hw, _, step_hw_ratio) = paired(
-        || {
-            black_box(&ctl_hw.step(black_box(t), black_box(&x), &reference, 0.02));
-        },
-        || {
-            let r = reference.sample(black_box(t));
-            th_cf = black_box(closed.control_step(
-                black_box(&x),
-                &[r.y, r.y_dot, r.y_ddot],
-                &th_cf,
-                &settings,
-            ))
-            .theta_hat_next;
-        },
-        pairs,
-        ms,
-    );
-    // The generated step (src/generated/wmr_control_step.rs), the same settings as the AD step
-    // and the closed form (σ = 0.1, ε = ė + α e, projection), through its controller's checks;
-    // and the saturation-aware variant, which also runs the ζ filter (more work than the
-    // closed form does).
-    let mut ctl_gen = GeneratedWmrController::new(AdaptationError::Paper, th_hat)?;
-    let mut ctl_gen_sat = GeneratedWmrController::new(AdaptationError::SaturationAware, th_hat)?;
+    // The closed-form step, carrying its θ̂ from call to call like the controllers do. The
+    // whole result is observed (`black_box`), as each controller's step is: otherwise the
+    // optimizer may drop closed-form work whose result is unused.
     let closed_step = |th_cf: &mut Vector6<f64>| {
         let r = reference.sample(black_box(t));
         *th_cf = black_box(closed.control_step(
@@ -206,13 +165,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ))
         .theta_hat_next;
     };
-    let mut th_cf2 = th_hat;
+    let mut th_cf = th_hat;
+    let (step_ad, step_cf, step_ratio) = paired(
+        || {
+            let s = ctl.step(black_box(t), black_box(&x), &reference, 0.02);
+            black_box(&s);
+        },
+        || closed_step(&mut th_cf),
+        pairs,
+        ms,
+    );
+    let (step_hw, _, step_hw_ratio) = paired(
+        || {
+            black_box(&ctl_hw.step(black_box(t), black_box(&x), &reference, 0.02));
+        },
+        || closed_step(&mut th_cf),
+        pairs,
+        ms,
+    );
+    // The generated step (src/generated/wmr_control_step.rs), the same settings as the AD step
+    // and the closed form (σ = 0.1, ε = ė + α e, projection), through its controller's checks;
+    // and the saturation-aware variant, which also runs the ζ filter (more work than the
+    // closed form does).
+    let mut ctl_gen = GeneratedWmrController::new(AdaptationError::Paper, th_hat)?;
+    let mut ctl_gen_sat = GeneratedWmrController::new(AdaptationError::SaturationAware, th_hat)?;
     let (step_gen, _, step_gen_ratio) = paired(
         || {
             let s = ctl_gen.step(black_box(t), black_box(&x), &reference, 0.02);
             black_box(&s);
         },
-        || closed_step(&mut th_cf2),
+        || closed_step(&mut th_cf),
         pairs,
         ms,
     );
@@ -220,7 +202,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         || {
             black_box(&ctl_gen_sat.step(black_box(t), black_box(&x), &reference, 0.02));
         },
-        || closed_step(&mut th_cf2),
+        || closed_step(&mut th_cf),
         pairs,
         ms,
     );
@@ -262,19 +244,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mv = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
     let mx: SVector<f64, 13> = join_state(&mq, &mv);
     let ones = SVector::<f64, 6>::from_element(1.0);
-    let mm_lie = ns_per_call(
-        || {
-            black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
-                &mm,
-                black_box(&ones),
-                &mm_out,
-                black_box(&mq),
-                black_box(&mv),
-            ));
-        },
-        pairs,
-        ms,
-    );
+    let mm_lie_ad = || {
+        black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+            &mm,
+            black_box(&ones),
+            &mm_out,
+            black_box(&mq),
+            black_box(&mv),
+        ));
+    };
+    let mm_lie = ns_per_call(mm_lie_ad, pairs, ms);
     // The same quantities from the generated code (examples/generated/mm_lie.rs: the export
     // of `pfaff export --robot mobile-manipulator --what lie --format rust`, which also
     // computes f(x) and g(x)), beside the AD engine, in one paired measurement; the values
@@ -307,15 +286,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 black_box(mm_lie_gen::mobile_manipulator_lie(black_box(&mxa), &mut o));
                 black_box(&o);
             },
-            || {
-                black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
-                    &mm,
-                    black_box(&ones),
-                    &mm_out,
-                    black_box(&mq),
-                    black_box(&mv),
-                ));
-            },
+            mm_lie_ad,
             pairs,
             ms,
         );
