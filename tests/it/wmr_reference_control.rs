@@ -1,8 +1,7 @@
 //! Every control quantity of `pfaff eval` against the spec's reference at its three states.
 
-mod common;
 
-use common::{assert_close, numbers, reference};
+use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector5, Vector6};
 use pfaff::control::Lissajous;
 use pfaff::eval::control_report;

@@ -2,11 +2,10 @@
 //! singular `D̂`, and the `pfaff eval` command line (bad arguments fail with a message naming
 //! the problem; good ones print every key of the reference file with its values).
 
-mod common;
 
 use std::process::{Command, Output};
 
-use common::{assert_close, numbers, reference};
+use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Matrix2, Vector5, Vector6};
 use pfaff::control::{
     AdaptationError, AdaptiveController, BoxProjection, ControlError, Lissajous, Reduced,

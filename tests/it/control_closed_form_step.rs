@@ -1,9 +1,8 @@
 //! The hand-written closed-form control step (used by the benchmarks) against the spec's
 //! reference values, and against the generic AD controller on random states.
 
-mod common;
 
-use common::{assert_close, numbers, reference};
+use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector2, Vector5, Vector6};
 use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};
 use pfaff::robots::wmr::closed_form::{ClosedForm, StepSettings};

@@ -14,7 +14,7 @@ use pfaff::export::{
     reason = "the generated function is pub for the crate it goes into"
 )]
 mod generated {
-    include!("generated/wmr_lie.rs");
+    include!("../generated/wmr_lie.rs");
 }
 
 const TOL: f64 = 1e-12;

@@ -11,7 +11,7 @@
 //! `cargo test --test fuzz_inputs -- --nocapture` (each target prints its count and time).
 //! The named `#[test]`s at the end hold the minimal input of each fault class found.
 
-#[path = "../crates/robots/tests/support/mutate.rs"]
+#[path = "../../crates/robots/tests/support/mutate.rs"]
 mod mutate;
 
 use std::sync::atomic::{AtomicUsize, Ordering};

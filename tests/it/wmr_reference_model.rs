@@ -2,9 +2,8 @@
 //! reference values (`tests/data/wmr_reference.json`, spec S-8 in `docs/model.md`; provenance in
 //! `tests/data/README.md`) at its three states, to 1e-12.
 
-mod common;
 
-use common::{assert_close, numbers, reference};
+use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector5, Vector6};
 use pfaff::eval::model_report;
 use pfaff::robots::wmr::{LookAhead, Wmr};

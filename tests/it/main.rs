@@ -1,0 +1,26 @@
+//! pfaff's integration tests as one test binary (one link instead of one per file: most of a
+//! cold `cargo test` was compiling and linking 22 binaries here). Each module was a test file.
+
+mod common;
+mod control_closed_form_step;
+mod control_errors;
+mod control_law;
+mod dynamics_cli;
+mod export;
+mod fuzz_inputs;
+mod generated_step;
+mod lambda_newton;
+mod mm_cli;
+mod model_ad_vs_closed_form;
+mod model_generalized_forces;
+mod model_identities;
+mod model_mechanical_engine;
+mod model_no_alloc;
+mod model_small_items;
+mod plot;
+mod recommended_controller;
+mod robots_cli;
+mod sim_experiment;
+mod urdf_cli;
+mod wmr_reference_control;
+mod wmr_reference_model;
