@@ -6,7 +6,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector2, Vector3, Vector5, Vector6};
-use pfaff::control::{Reduced, lie_derivatives_mechanical, lie_derivatives_unchecked};
+use pfaff::control::{Reduced, lie_derivatives_generic, lie_derivatives_mechanical};
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
 use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
@@ -49,7 +49,7 @@ fn wmr(c: &mut Criterion) {
     });
     g.bench_function("ad_mechanical_engine", |b| {
         b.iter(|| {
-            lie_derivatives_mechanical::<_, _, 3, 2, 6, 2>(
+            lie_derivatives_mechanical::<f64, _, _, 3, 2, 6, 2>(
                 &model,
                 black_box(&theta),
                 &out,
@@ -61,12 +61,12 @@ fn wmr(c: &mut Criterion) {
     g.bench_function("ad_general_engine", |b| {
         b.iter(|| {
             let sys = AtTheta::<_, 3, 6>::new(&model, *black_box(&theta));
-            lie_derivatives_unchecked(&sys, &OnConfiguration(&out), black_box(&x))
+            lie_derivatives_generic(&sys, &OnConfiguration(&out), black_box(&x))
         })
     });
     g.bench_function("ad_general_engine_on_generic_reduction", |b| {
         let sys = Reduced::new(&wmr, &motor);
-        b.iter(|| lie_derivatives_unchecked(black_box(&sys), &OnConfiguration(&out), black_box(&x)))
+        b.iter(|| lie_derivatives_generic(black_box(&sys), &OnConfiguration(&out), black_box(&x)))
     });
     g.finish();
 }
@@ -85,7 +85,7 @@ macro_rules! trailer {
         });
         let x: SVector<f64, $nx> = join_state(&q, &Vector2::new(1.0, 0.2));
         $g.bench_function(concat!("n=", stringify!($nq)), |b| {
-            b.iter(|| lie_derivatives_unchecked(&red, &OnConfiguration(&out), black_box(&x)))
+            b.iter(|| lie_derivatives_generic(&red, &OnConfiguration(&out), black_box(&x)))
         });
     }};
 }

@@ -14,7 +14,7 @@ use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff::bench::{ns_per_call, paired};
 use pfaff::control::{
     AdaptationError, AdaptiveController, Lissajous, Reduced, Reference, SparseAdRegressor,
-    lie_derivatives_mechanical, lie_derivatives_unchecked,
+    lie_derivatives_generic, lie_derivatives_mechanical,
 };
 use pfaff::generated::GeneratedWmrController;
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
@@ -57,7 +57,7 @@ macro_rules! trailer_row {
         let x: SVector<f64, $nx> = join_state(&q, &Vector2::new(1.0, 0.2));
         let ns = ns_per_call(
             || {
-                black_box(lie_derivatives_unchecked(&red, &o, black_box(&x)));
+                black_box(lie_derivatives_generic(&red, &o, black_box(&x)));
             },
             $pairs,
             $ms,
@@ -108,7 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (lie_ad, lie_cf, lie_ratio) = paired(
         || {
             let s = AtTheta::<_, 3, 6>::new(&model, *black_box(&theta));
-            black_box(lie_derivatives_unchecked(&s, &o, black_box(&x)));
+            black_box(lie_derivatives_generic(&s, &o, black_box(&x)));
         },
         || {
             black_box(closed.lie(black_box(&theta), black_box(&x)));
@@ -120,7 +120,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         || {
             let q = x.fixed_rows::<3>(0).into_owned();
             let v = x.fixed_rows::<2>(3).into_owned();
-            black_box(lie_derivatives_mechanical::<_, _, 3, 2, 6, 2>(
+            black_box(lie_derivatives_mechanical::<f64, _, _, 3, 2, 6, 2>(
                 &model,
                 black_box(&theta),
                 &out,
@@ -245,7 +245,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mx: SVector<f64, 13> = join_state(&mq, &mv);
     let ones = SVector::<f64, 6>::from_element(1.0);
     let mm_lie_ad = || {
-        black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+        black_box(lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
             &mm,
             black_box(&ones),
             &mm_out,
@@ -263,7 +263,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mxa: [f64; 13] = mx.as_slice().try_into()?;
         let mut gen_out = [0.0; 145];
         let gen_valid = mm_lie_gen::mobile_manipulator_lie(&mxa, &mut gen_out);
-        let ad = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(&mm, &ones, &mm_out, &mq, &mv);
+        let ad = lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(&mm, &ones, &mm_out, &mq, &mv);
         let mut gen_diff = 0.0_f64;
         for i in 0..6 {
             let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);

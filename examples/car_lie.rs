@@ -5,7 +5,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector4, Vector6};
 use pfaff::control::{
-    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_unchecked, relative_degree,
+    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_generic, relative_degree,
 };
 use pfaff::model::{ControlAffine, DirectTorque, OnConfiguration, OutputMap, join_state};
 use pfaff::robots::car::{Car, CarParams, RearLookAhead, SteeredLookAhead};
@@ -57,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let f: Vector6<f64> = reduced.drift(&x);
     let g: SMatrix<f64, 6, 2> = reduced.input_fields(&x);
     let h = |x: &Vector6<f64>| steered.output(&x.fixed_rows::<4>(0).into_owned());
-    let lf_h = |x: &Vector6<f64>| lie_derivatives_unchecked(&reduced, &out, x).lie_f_h;
+    let lf_h = |x: &Vector6<f64>| lie_derivatives_generic(&reduced, &out, x).lie_f_h;
     let err_lf = (lie.lie_f_h - central(h, &x, &f)).amax();
     let err_lf2 = (lie.lie_f2_h - central(lf_h, &x, &f)).amax();
     let err_d = (0..2)

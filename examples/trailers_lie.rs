@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use pfaff::control::{
-    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_unchecked, reduced_matrices,
+    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_generic, reduced_matrices,
     relative_degree,
 };
 use pfaff::model::{ControlAffine, DirectTorque, OnConfiguration, OutputMap, join_state};
@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let f: State = reduced.drift(&x);
     let g: SMatrix<f64, 8, 2> = reduced.input_fields(&x);
     let h = |x: &State| output.output(&x.fixed_rows::<6>(0).into_owned());
-    let lf_h = |x: &State| lie_derivatives_unchecked(&reduced, &out, x).lie_f_h;
+    let lf_h = |x: &State| lie_derivatives_generic(&reduced, &out, x).lie_f_h;
     let err_lf = (lie.lie_f_h - central(h, &x, &f)).amax();
     let err_lf2 = (lie.lie_f2_h - central(lf_h, &x, &f)).amax();
     let err_d = (0..2)

@@ -262,7 +262,8 @@ where
         let reduced = Reduced::new(sys, act);
         let f: SVector<T, NX> = reduced.drift(x);
         let g = ControlAffine::<NX, K>::input_fields(&reduced, x);
-        let (h, lf_h, lf2_h, d) = lie_derivatives_generic::<T, _, O, NX, K, K>(&reduced, out, x);
+        let lie = lie_derivatives_generic::<T, _, O, NX, K, K>(&reduced, out, x);
+        let (h, lf_h, lf2_h, d) = (lie.h, lie.lie_f_h, lie.lie_f2_h, lie.decoupling);
         v.push(("f_x", NX, 1, row_major(&f)));
         v.push(("g_x", NX, K, row_major(&g)));
         v.push(("h", K, 1, row_major(&h)));
@@ -450,8 +451,8 @@ pub fn trace_robot(req: &ExportRequest, sample: Option<&[f64]>) -> Result<RobotT
                 }
                 let th = nalgebra::Vector6::from_column_slice(&th);
                 let at_hat = AtTheta::<_, 3, 6>::new(&model, th);
-                let (_, _, lf2, d) =
-                    lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&at_hat, &out, x);
+                let lie = lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&at_hat, &out, x);
+                let (lf2, d) = (lie.lie_f2_h, lie.decoupling);
                 vec![
                     Matrix::from_smatrix("Lf2_h_hat", &lf2),
                     Matrix::from_smatrix("D_hat", &d),

@@ -1,7 +1,6 @@
 //! The hand-written closed-form control step (used by the benchmarks) against the spec's
 //! reference values, and against the generic AD controller on random states.
 
-
 use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector2, Vector5, Vector6};
 use pfaff::control::{AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference};

@@ -2,7 +2,6 @@
 //! singular `D̂`, and the `pfaff eval` command line (bad arguments fail with a message naming
 //! the problem; good ones print every key of the reference file with its values).
 
-
 use std::process::{Command, Output};
 
 use crate::common::{assert_close, numbers, reference};

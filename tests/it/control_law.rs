@@ -5,7 +5,6 @@
 //! Expected values come from the spec (S-3, S-5, S-6, S-7), the reference JSON, or formulas
 //! written out in the tests (closed form of spec S-5, transfer function of eq. 23).
 
-
 use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Complex, Matrix2, SMatrix, SVector, Vector2, Vector5, Vector6};
 use pfaff::control::{

@@ -295,7 +295,7 @@ fn control_step_export_is_the_committed_step_and_evaluates_like_the_generic_step
     // The Rust export is the saturation-aware function of src/generated/wmr_control_step.rs.
     let rust = export_text(&req, ExportFormat::Rust).unwrap();
     assert!(rust.contains("pub fn paper_wmr_control_step(x: &[f64; 22], out: &mut [f64; 20])"));
-    let module = include_str!("../src/generated/wmr_control_step.rs");
+    let module = include_str!("../../src/generated/wmr_control_step.rs");
     assert!(
         module.contains(&rust),
         "the export differs from the committed module"

@@ -29,8 +29,8 @@ use proptest::test_runner::TestRunner;
 /// Cases per target per run (issue 11: at least 10⁴).
 const CASES: u32 = 10_000;
 
-const MM_TOML: &str = include_str!("../data/scenarios/mobile-manipulator.toml");
-const MANIPULATOR: &str = include_str!("../data/urdf/turtlebot3_manipulation.urdf");
+const MM_TOML: &str = include_str!("../../data/scenarios/mobile-manipulator.toml");
+const MANIPULATOR: &str = include_str!("../../data/urdf/turtlebot3_manipulation.urdf");
 
 fn config() -> ProptestConfig {
     let cases = std::env::var("PFAFF_FUZZ_CASES")

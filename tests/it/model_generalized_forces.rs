@@ -112,7 +112,7 @@ fn both_lie_engines_see_the_slope() {
         x.fixed_rows::<2>(3).into_owned(),
     );
     let one = Vector2::new(1.0, 1.0);
-    let ms = lie_derivatives_mechanical::<_, _, 3, 2, 2, 2>(
+    let ms = lie_derivatives_mechanical::<f64, _, _, 3, 2, 2, 2>(
         &UnknownInputGains::new(&sloped, &DirectTorque),
         &one,
         &out,

@@ -31,7 +31,7 @@ proptest! {
         let q = Vector3::new(x0, y0, phi);
         let vel = Vector2::new(v, w);
         let x = Vector5::new(x0, y0, phi, v, w);
-        let m = lie_derivatives_mechanical::<_, _, 3, 2, 6, 2>(&model, &theta, &out, &q, &vel);
+        let m = lie_derivatives_mechanical::<f64, _, _, 3, 2, 6, 2>(&model, &theta, &out, &q, &vel);
         let g = lie_derivatives(&AtTheta::<_, 3, 6>::new(&model, theta), &OnConfiguration(&out), &x).unwrap();
         let c = ClosedForm { k1: p.k1, k2: p.k2, l }.lie(&theta, &x);
         for (got, name) in [(&m.lie, "mechanical"), (&g, "general")] {

@@ -237,9 +237,11 @@ fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
     let v = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
     let ones = SVector::<f64, 6>::from_element(1.0);
     assert_eq!(
-        allocations(|| black_box(lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
-            &mm, &ones, &out, &q, &v
-        ))),
+        allocations(
+            || black_box(lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
+                &mm, &ones, &out, &q, &v
+            ))
+        ),
         0
     );
     let s = pfaff::mm::MmScenario::default();

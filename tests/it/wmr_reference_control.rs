@@ -1,6 +1,5 @@
 //! Every control quantity of `pfaff eval` against the spec's reference at its three states.
 
-
 use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector5, Vector6};
 use pfaff::control::Lissajous;

@@ -2,7 +2,6 @@
 //! reference values (`tests/data/wmr_reference.json`, spec S-8 in `docs/model.md`; provenance in
 //! `tests/data/README.md`) at its three states, to 1e-12.
 
-
 use crate::common::{assert_close, numbers, reference};
 use nalgebra::{Vector5, Vector6};
 use pfaff::eval::model_report;

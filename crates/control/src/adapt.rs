@@ -1,6 +1,7 @@
 //! Adaptive laws: eq. (13) `θ̂̇ = Γ Wᵀ E₁ − Γ Σ θ̂` and its robust modifications (spec S-7).
 
 use nalgebra::{SMatrix, SVector};
+use pfaff_model::MinMax;
 
 use crate::ControlError;
 
@@ -50,29 +51,33 @@ impl<const P: usize> Modification<P> {
         }
     }
 
-    /// The leakage vector `ℓ` such that `θ̂̇ = Γ (Wᵀ E₁ − ℓ)`.
+    /// The leakage vector `ℓ` such that `θ̂̇ = Γ (Wᵀ E₁ − ℓ)`, for any scalar (one
+    /// implementation for the controller and its traced form).
     #[inline(always)]
-    fn leakage<const NY: usize>(
+    fn leakage<T: MinMax, const NY: usize>(
         &self,
-        theta_hat: &SVector<f64, P>,
-        eps: &SVector<f64, NY>,
-    ) -> SVector<f64, P> {
+        theta_hat: &SVector<T, P>,
+        eps: &SVector<T, NY>,
+    ) -> SVector<T, P> {
+        let c = |x: f64| T::from(x);
         match self {
             Self::None => SVector::zeros(),
-            Self::Sigma(s) => s.component_mul(theta_hat),
-            Self::LeakageToPrior { sigma, prior } => sigma.component_mul(&(theta_hat - prior)),
+            Self::Sigma(s) => s.map(T::from).component_mul(theta_hat),
+            Self::LeakageToPrior { sigma, prior } => sigma
+                .map(T::from)
+                .component_mul(&(theta_hat - prior.map(T::from))),
             Self::SwitchingSigma { sigma0, threshold } => {
-                let n = theta_hat.norm();
-                let s = if n <= *threshold {
-                    0.0
-                } else if n <= 2.0 * threshold {
-                    sigma0 * (n / threshold - 1.0)
+                let n = norm(theta_hat.as_slice());
+                let s = if n <= c(*threshold) {
+                    T::zero()
+                } else if n <= c(2.0 * threshold) {
+                    (n / *threshold - 1.0) * *sigma0
                 } else {
-                    *sigma0
+                    c(*sigma0)
                 };
                 theta_hat * s
             }
-            Self::E1 { nu } => theta_hat * (nu * eps.norm()),
+            Self::E1 { nu } => theta_hat * (norm(eps.as_slice()) * *nu),
         }
     }
 
@@ -165,13 +170,7 @@ impl<const P: usize> BoxProjection<P> {
     #[inline(always)]
     pub fn apply(&self, theta_hat: &SVector<f64, P>) -> SVector<f64, P> {
         theta_hat.zip_zip_map(&self.lower, &self.upper, |t, lo, hi| {
-            if t < lo {
-                lo
-            } else if t > hi {
-                hi
-            } else {
-                t
-            }
+            t.max_of(lo).min_of(hi)
         })
     }
 
@@ -361,7 +360,11 @@ impl<const P: usize> AdaptiveLaw<P> {
         self.normalization
     }
 
-    /// `θ̂̇` (eq. 13): `Γ (Wᵀ E₁ − ℓ)`, or 0 inside the dead-zone.
+    /// `θ̂̇` (eq. 13): `Γ (Wᵀ E₁ − ℓ)`, or 0 inside the dead-zone. [`Self::rate_generic`] with
+    /// `f64`, through a thin specialisation for eq. (13) as printed (diagonal `Γ`, a σ-term or
+    /// none, no dead-zone or normalization: decided once at construction), which performs the
+    /// same operations in the same order (bit-identical; a proptest below checks it) without
+    /// testing the options per step.
     #[inline(always)]
     pub fn rate<const NY: usize>(
         &self,
@@ -371,8 +374,6 @@ impl<const P: usize> AdaptiveLaw<P> {
     ) -> SVector<f64, P> {
         let fast = &self.fast;
         if fast.plain {
-            // Eq. (13) as printed (plus leakage to a prior): the general path below with its
-            // options decided, the same operations in the same order.
             let grad = w.transpose() * eps;
             let r = match fast.leak {
                 0 => grad,
@@ -381,31 +382,33 @@ impl<const P: usize> AdaptiveLaw<P> {
             };
             return fast.gamma.component_mul(&r);
         }
-        self.rate_general(w, eps, theta_hat)
+        self.rate_generic(w, eps, theta_hat)
     }
 
-    /// [`Self::rate`] with every option tested (dead-zone, normalization, any modification,
-    /// full `Γ`).
+    /// `θ̂̇ = Γ (Wᵀ E₁ − ℓ)` (eq. 13 with the law's modification, dead-zone and normalization)
+    /// for any scalar: the one implementation of the adaptive law's rate, run with `f64` by
+    /// [`Self::rate`] and traced by [`crate::control_step_generic`]. The dead-zone is a
+    /// comparison on the value of `‖E₁‖` (a branch a trace records as a condition).
     #[inline]
-    fn rate_general<const NY: usize>(
+    pub fn rate_generic<T: MinMax, const NY: usize>(
         &self,
-        w: &SMatrix<f64, NY, P>,
-        eps: &SVector<f64, NY>,
-        theta_hat: &SVector<f64, P>,
-    ) -> SVector<f64, P> {
+        w: &SMatrix<T, NY, P>,
+        eps: &SVector<T, NY>,
+        theta_hat: &SVector<T, P>,
+    ) -> SVector<T, P> {
         if let Some(eps0) = self.dead_zone
-            && eps.norm() <= eps0
+            && norm(eps.as_slice()) <= T::from(eps0)
         {
             return SVector::zeros();
         }
         let mut grad = w.transpose() * eps;
         if let Some(nu) = self.normalization {
-            grad /= 1.0 + nu * w.norm_squared();
+            grad /= T::one() + T::from(nu) * sum_sq(w.as_slice());
         }
         let r = grad - self.modification.leakage(theta_hat, eps);
         match &self.gamma_diagonal {
-            Some(d) => d.component_mul(&r),
-            None => self.gamma * r,
+            Some(d) => SVector::from_fn(|i, _| r[i] * d[i]),
+            None => self.gamma.map(T::from) * r,
         }
     }
 
@@ -421,6 +424,9 @@ impl<const P: usize> AdaptiveLaw<P> {
     }
 
     /// One explicit-Euler update `θ̂ + dt θ̂̇`, then the projection (spec S-6 step 5).
+    /// [`Self::update_generic`] with `f64`, specialised to the finite halves of the box
+    /// (decided at construction; an infinite bound clamps nothing, a NaN entry stays NaN
+    /// either way).
     #[inline(always)]
     pub fn update(
         &self,
@@ -430,16 +436,50 @@ impl<const P: usize> AdaptiveLaw<P> {
     ) -> SVector<f64, P> {
         let next = theta_hat + rate * dt;
         match &self.projection {
-            // Only the finite halves of the box (an infinite bound clamps nothing; a NaN
-            // entry stays NaN either way, as in `BoxProjection::apply`).
             Some(p) => match (self.fast.lower, self.fast.upper) {
-                (true, false) => next.zip_map(&p.lower, |t, lo| if t < lo { lo } else { t }),
+                (true, false) => next.zip_map(&p.lower, |t, lo| t.max_of(lo)),
                 (false, false) => next,
                 _ => p.apply(&next),
             },
             None => next,
         }
     }
+
+    /// [`Self::update`] for any scalar: `θ̂ + dt θ̂̇`, each entry clamped to its finite bounds by
+    /// [`MinMax`] operations (a trace records `max`/`min` nodes, not branches).
+    #[inline]
+    pub fn update_generic<T: MinMax>(
+        &self,
+        theta_hat: &SVector<T, P>,
+        rate: &SVector<T, P>,
+        dt: T,
+    ) -> SVector<T, P> {
+        let mut next = theta_hat + rate * dt;
+        if let Some(p) = &self.projection {
+            for i in 0..P {
+                let (lo, hi) = (p.lower[i], p.upper[i]);
+                if lo.is_finite() {
+                    next[i] = next[i].max_of(T::from(lo));
+                }
+                if hi.is_finite() {
+                    next[i] = next[i].min_of(T::from(hi));
+                }
+            }
+        }
+        next
+    }
+}
+
+/// `√(Σ xᵢ²)` for any scalar, summed in order.
+#[inline(always)]
+fn norm<T: MinMax>(x: &[T]) -> T {
+    sum_sq(x).sqrt()
+}
+
+/// `Σ xᵢ²` for any scalar, summed in order.
+#[inline(always)]
+fn sum_sq<T: MinMax>(x: &[T]) -> T {
+    x.iter().fold(T::zero(), |s, v| s + *v * *v)
 }
 
 #[cfg(test)]
@@ -552,7 +592,7 @@ mod tests {
             ] {
                 let law = AdaptiveLaw::diagonal(v3(g), m).unwrap();
                 prop_assert!(law.fast.plain);
-                let (fast, general) = (law.rate(&w, &eps, &th), law.rate_general(&w, &eps, &th));
+                let (fast, general) = (law.rate(&w, &eps, &th), law.rate_generic(&w, &eps, &th));
                 prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
             }
             let mut rate = v3(rate);

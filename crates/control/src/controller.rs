@@ -2,7 +2,7 @@
 //! per-step algorithm of spec S-6 and the safeguards of spec S-7.
 
 use nalgebra::{SMatrix, SVector};
-use pfaff_model::{OutputMap, ParameterizedModel, Regressor, split_state};
+use pfaff_model::{MinMax, OutputMap, ParameterizedModel, Regressor, Scalar, split_state};
 
 use crate::{
     AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains,
@@ -86,25 +86,116 @@ pub struct ControlStep<const K: usize, const P: usize> {
 }
 
 /// The certainty-equivalence part (eqs. 14, 20): `e`, `ė`, `η`, `u_cmd` from the Lie
-/// derivatives at `θ̂` and the reference.
+/// derivatives at `θ̂` and the reference, for any scalar.
 #[inline(always)]
-pub fn certainty_equivalence<const K: usize>(
+pub fn certainty_equivalence<T: Scalar, const K: usize>(
     gains: &TrackingGains<K>,
-    lie_hat: &LieDerivatives<K, K>,
-    d_hat_inv: &SMatrix<f64, K, K>,
-    r: &ReferenceSample<K>,
-) -> (
-    SVector<f64, K>,
-    SVector<f64, K>,
-    SVector<f64, K>,
-    SVector<f64, K>,
-) {
+    lie_hat: &LieDerivatives<K, K, T>,
+    d_hat_inv: &SMatrix<T, K, K>,
+    r: &ReferenceSample<K, T>,
+) -> (SVector<T, K>, SVector<T, K>, SVector<T, K>, SVector<T, K>) {
     let e = lie_hat.h - r.y;
     let e_dot = lie_hat.lie_f_h - r.y_dot;
     // η = ÿ_r + β₁ (ẏ_r − ẏ) + β₂ (y_r − y)  (eq. 20)
-    let eta = r.y_ddot - gains.beta1().component_mul(&e_dot) - gains.beta2().component_mul(&e);
+    let eta = r.y_ddot
+        - gains.beta1().map(T::from).component_mul(&e_dot)
+        - gains.beta2().map(T::from).component_mul(&e);
     let ua_cmd = d_hat_inv * (eta - lie_hat.lie_f2_h);
     (e, e_dot, eta, ua_cmd)
+}
+
+/// What one control step computes before the state update (spec S-6 steps 2–4), in the
+/// scalar `T`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Equations<T, const K: usize, const P: usize> {
+    pub(crate) lie_hat: LieDerivatives<K, K, T>,
+    pub(crate) e: SVector<T, K>,
+    pub(crate) e_dot: SVector<T, K>,
+    pub(crate) eta: SVector<T, K>,
+    pub(crate) ua_cmd: SVector<T, K>,
+    pub(crate) ua_sat: SVector<T, K>,
+    pub(crate) w: SMatrix<T, K, P>,
+    pub(crate) eps: SVector<T, K>,
+    pub(crate) theta_hat_dot: SVector<T, P>,
+}
+
+/// The one implementation of the control step's equations, shared by
+/// [`AdaptiveController`] (`T = f64`) and [`crate::control_step_generic`] (any scalar, traced
+/// for generated code): the Lie derivatives at `θ̂` by the mechanical engine (eqs. 11, 12,
+/// 15), `e`, `ė`, `η` and `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eqs. 14, 20), the saturation
+/// `clip(u_cmd, ±u_max)`, `W` at the applied input (eq. 19), the adaptation error (eq. 22 or
+/// spec S-7.2) and `θ̂̇` (eq. 13).
+///
+/// The caller supplies the three numerical kernels that differ between a checked `f64` loop
+/// and a traceable step: `invert` (`D̂⁻¹`, or the caller's error), `regress` (`W` from `u_sat`
+/// and `J S`: the user's [`Regressor`] or AD in the step's scalar) and `rate` (the adaptive
+/// law's rate: [`AdaptiveLaw::rate`] or [`AdaptiveLaw::rate_generic`]).
+#[inline(always)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the step's inputs and its three kernels"
+)]
+pub(crate) fn step_equations<T, E, Mdl, H, const N: usize, const K: usize, const P: usize>(
+    model: &Mdl,
+    output: &H,
+    config: &ControllerConfig<K, P>,
+    (q, v): (&SVector<T, N>, &SVector<T, K>),
+    theta_hat: &SVector<T, P>,
+    (zeta, zeta_dot): (&SVector<T, K>, &SVector<T, K>),
+    reference: &ReferenceSample<K, T>,
+    invert: impl FnOnce(&SMatrix<T, K, K>) -> Result<SMatrix<T, K, K>, E>,
+    regress: impl FnOnce(&SVector<T, K>, &SMatrix<T, K, K>) -> SMatrix<T, K, P>,
+    rate: impl FnOnce(&SMatrix<T, K, P>, &SVector<T, K>, &SVector<T, P>) -> SVector<T, P>,
+) -> Result<Equations<T, K, P>, E>
+where
+    T: MinMax,
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+{
+    let mech = lie_derivatives_mechanical::<T, Mdl, H, N, K, P, K>(model, theta_hat, output, q, v);
+    let lie_hat = mech.lie;
+    let d_hat_inv = invert(&lie_hat.decoupling)?;
+    let (e, e_dot, eta, ua_cmd) =
+        certainty_equivalence(&config.gains, &lie_hat, &d_hat_inv, reference);
+    // clip(u_cmd, ±u_max): `MinMax` keeps a NaN (refused by the f64 caller's finiteness test).
+    let ua_sat = match &config.u_max {
+        Some(u) => ua_cmd.zip_map(u, |c, m| c.max_of(T::from(-m)).min_of(T::from(m))),
+        None => ua_cmd,
+    };
+    let w = regress(&ua_sat, &mech.js);
+    let alpha = config.gains.alpha().map(T::from);
+    let eps = match config.error {
+        AdaptationError::Paper => e_dot + alpha.component_mul(&e),
+        AdaptationError::SaturationAware => (e_dot - zeta_dot) + alpha.component_mul(&(e - zeta)),
+    };
+    let theta_hat_dot = rate(&w, &eps, theta_hat);
+    Ok(Equations {
+        lie_hat,
+        e,
+        e_dot,
+        eta,
+        ua_cmd,
+        ua_sat,
+        w,
+        eps,
+        theta_hat_dot,
+    })
+}
+
+/// One Euler step of the saturation filter `ζ̈ + β₁ ζ̇ + β₂ ζ = D̂ (u_sat − u_cmd)` (spec
+/// S-7.2), for any scalar: `(ζ + dt ζ̇, ζ̇ + dt ζ̈)`.
+#[inline(always)]
+pub(crate) fn zeta_step<T: Scalar, const K: usize>(
+    gains: &TrackingGains<K>,
+    d_hat: &SMatrix<T, K, K>,
+    (ua_sat, ua_cmd): (&SVector<T, K>, &SVector<T, K>),
+    (zeta, zeta_dot): (&SVector<T, K>, &SVector<T, K>),
+    dt: T,
+) -> (SVector<T, K>, SVector<T, K>) {
+    let zeta_ddot = d_hat * (ua_sat - ua_cmd)
+        - gains.beta1().map(T::from).component_mul(zeta_dot)
+        - gains.beta2().map(T::from).component_mul(zeta);
+    (zeta + zeta_dot * dt, zeta_dot + zeta_ddot * dt)
 }
 
 /// The adaptive tracking controller of eq. (13) for a [`ParameterizedModel`] with output
@@ -259,58 +350,40 @@ where
         }
         let r = reference.sample(t);
         let (q, v) = split_state::<f64, N, K, NX>(xm);
-        let mech = lie_derivatives_mechanical::<Mdl, H, N, K, P, K>(
+        let law = &self.config.law;
+        let eq = match step_equations::<f64, ControlError, Mdl, H, N, K, P>(
             self.model,
-            &self.theta_hat,
             self.output,
-            &q,
-            &v,
-        );
-        let lie_hat = mech.lie;
-        let d_hat_inv =
-            match invert_decoupling_hot(&lie_hat.decoupling, "D_hat", self.config.max_condition) {
-                Ok(inv) => inv,
-                Err(e) => return failed(e),
-            };
-        let (e, e_dot, eta, ua_cmd) =
-            certainty_equivalence(&self.config.gains, &lie_hat, &d_hat_inv, &r);
-        let ua_sat = match &self.config.u_max {
-            // `f64::clamp` without its `min <= max` assertion (validated: `u_max > 0`,
-            // finite): the same value, a NaN included (it stays NaN). A non-finite `u_cmd`
-            // is refused below, after the regressor, by the one finiteness test.
-            Some(u) => ua_cmd.zip_map(u, |c, m| {
-                if c < -m {
-                    -m
-                } else if c > m {
-                    m
-                } else {
-                    c
-                }
-            }),
-            None => ua_cmd,
+            &self.config,
+            (&q, &v),
+            &self.theta_hat,
+            (&self.zeta, &self.zeta_dot),
+            &r,
+            |d| invert_decoupling_hot(d, "D_hat", self.config.max_condition),
+            |ua_sat, js| {
+                self.regressor
+                    .regressor_with_output_jacobian(xm, ua_sat, js)
+            },
+            |w, eps, th| law.rate(w, eps, th),
+        ) {
+            Ok(eq) => eq,
+            Err(e) => return failed(e),
         };
-        let w = self
-            .regressor
-            .regressor_with_output_jacobian(xm, &ua_sat, &mech.js);
-        let alpha = self.config.gains.alpha();
-        let eps = match self.config.error {
-            AdaptationError::Paper => e_dot + alpha.component_mul(&e),
-            AdaptationError::SaturationAware => {
-                (e_dot - self.zeta_dot) + alpha.component_mul(&(e - self.zeta))
-            }
-        };
-        let theta_hat_dot = self.config.law.rate(&w, &eps, &self.theta_hat);
         // One test for u_cmd (an infinite one would be clipped to a finite u_sat), θ̂̇ and W
         // (W only where a finite θ̂̇ does not already prove it finite); the error names the
         // first of them that is not finite.
-        let finite = if self.config.law.rate_reflects_every_regressor_entry() {
-            all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice()])
+        let finite = if law.rate_reflects_every_regressor_entry() {
+            all_finite_by_sum([eq.ua_cmd.as_slice(), eq.theta_hat_dot.as_slice()])
         } else {
-            all_finite_by_sum([ua_cmd.as_slice(), theta_hat_dot.as_slice(), w.as_slice()])
+            all_finite_by_sum([
+                eq.ua_cmd.as_slice(),
+                eq.theta_hat_dot.as_slice(),
+                eq.w.as_slice(),
+            ])
         };
         if !finite {
             return failed(ControlError::NonFinite {
-                what: if all_finite_by_sum([ua_cmd.as_slice()]) {
+                what: if all_finite_by_sum([eq.ua_cmd.as_slice()]) {
                     "adaptation rate theta_hat_dot (or W)"
                 } else {
                     "ua_cmd"
@@ -318,27 +391,28 @@ where
             });
         }
         if let Some(dt) = dt {
-            next.0 = self.config.law.update(&self.theta_hat, &theta_hat_dot, dt);
+            next.0 = law.update(&self.theta_hat, &eq.theta_hat_dot, dt);
             if self.config.error == AdaptationError::SaturationAware {
-                let g = &self.config.gains;
-                let zeta_ddot = lie_hat.decoupling * (ua_sat - ua_cmd)
-                    - g.beta1().component_mul(&self.zeta_dot)
-                    - g.beta2().component_mul(&self.zeta);
-                next.1 = self.zeta + self.zeta_dot * dt;
-                next.2 = self.zeta_dot + zeta_ddot * dt;
+                (next.1, next.2) = zeta_step(
+                    &self.config.gains,
+                    &eq.lie_hat.decoupling,
+                    (&eq.ua_sat, &eq.ua_cmd),
+                    (&self.zeta, &self.zeta_dot),
+                    dt,
+                );
             }
         }
         Ok(ControlStep {
             reference: r,
-            lie_hat,
-            e,
-            e_dot,
-            eta,
-            ua_cmd,
-            ua_sat,
-            w,
-            eps,
-            theta_hat_dot,
+            lie_hat: eq.lie_hat,
+            e: eq.e,
+            e_dot: eq.e_dot,
+            eta: eq.eta,
+            ua_cmd: eq.ua_cmd,
+            ua_sat: eq.ua_sat,
+            w: eq.w,
+            eps: eq.eps,
+            theta_hat_dot: eq.theta_hat_dot,
         })
     }
 }

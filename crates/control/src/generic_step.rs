@@ -15,11 +15,13 @@
 //! No finiteness checks and no typed errors here (a generated function cannot return them):
 //! the callers check the inputs and outputs, as the controller does.
 
+use std::convert::Infallible;
+
 use nalgebra::{SMatrix, SVector};
-use num_dual::Dual;
 use pfaff_model::{MinMax, OutputMap, ParameterizedModel, Scalar, linalg, split_state};
 
-use crate::{AdaptationError, ControllerConfig, Modification};
+use crate::controller::{step_equations, zeta_step};
+use crate::{AdaptationError, ControllerConfig, ReferenceSample, acceleration_jacobian};
 
 /// The inputs of one control step: the measured state, the controller's state and the
 /// reference sample.
@@ -61,8 +63,13 @@ pub struct StepOutput<T: Scalar, const K: usize, const P: usize> {
 }
 
 /// One control step of [`crate::AdaptiveController`] with the AD regressor, generic over the
-/// scalar (see the module documentation). `model` is evaluated at `θ̂` for the Lie
-/// derivatives (eq. 15) and differentiated in `θ` for `W = J S ∂v̇/∂θ` (eq. 19).
+/// scalar (see the module documentation): the controller's own equations (the one
+/// implementation they share), with `D̂⁻¹` by [`inverse_with_condition`] (no typed error: the
+/// condition test's outcome is returned as `well_conditioned`), `W = J S ∂v̇/∂θ` by
+/// [`crate::acceleration_jacobian`] in the step's scalar (eq. 19), the law's
+/// [`crate::AdaptiveLaw::rate_generic`] and [`crate::AdaptiveLaw::update_generic`], and the `ζ`
+/// filter (spec S-7.2). `model` is evaluated at `θ̂` for the Lie derivatives (eq. 15) and
+/// differentiated in `θ` for `W`.
 #[inline(always)]
 pub fn control_step_generic<
     T,
@@ -85,98 +92,45 @@ where
 {
     let (q, v) = split_state::<T, N, K, NX>(&input.x);
     let th = &input.theta_hat;
-    let c = |x: f64| T::from(x);
-    let lift = |m: &SVector<f64, K>| m.map(T::from);
-
-    // Lie derivatives at θ̂ by the mechanical engine (eqs. 11, 12, 15).
-    let s = model.kinematics(&q);
-    let a = model.drift_acceleration(th, &q, &v);
-    let g = model.input_acceleration(th, &q);
-    let mut js = SMatrix::<T, K, K>::zeros();
-    let mut h = SVector::<T, K>::zeros();
-    for k in 0..K {
-        let qs = SVector::<Dual<T>, N>::from_fn(|i, _| Dual::new(q[i], s[(i, k)]));
-        let hk = output.output(&qs);
-        js.set_column(k, &hk.map(|d| d.eps));
-        h = hk.map(|d| d.re);
-    }
-    if K == 0 {
-        h = output.output(&q);
-    }
-    let lie_f_h = js * v;
-    let q_dot = s * v;
-    let qo = SVector::<Dual<T>, N>::from_fn(|i, _| Dual::new(q[i], q_dot[i]));
-    let vo = v.map(Dual::from_re);
-    let qdot_o = model.kinematics(&qo) * vo;
-    let qi = SVector::<Dual<Dual<T>>, N>::from_fn(|i, _| Dual::new(qo[i], qdot_o[i]));
-    let lie_f2_h = output.output(&qi).map(|d| d.eps.eps) + js * a;
-    let d_hat = js * g;
-
-    // e, ė, η (eq. 20), u_cmd (eq. 14).
-    let gains = &config.gains;
-    let (beta1, beta2, alpha) = (
-        lift(gains.beta1()),
-        lift(gains.beta2()),
-        lift(gains.alpha()),
+    let [y, y_dot, y_ddot] = input.reference;
+    let reference = ReferenceSample { y, y_dot, y_ddot };
+    let mut well_conditioned = false;
+    let eq = step_equations::<T, Infallible, Mdl, H, N, K, P>(
+        model,
+        output,
+        config,
+        (&q, &v),
+        th,
+        (&input.zeta, &input.zeta_dot),
+        &reference,
+        |d| {
+            let (inv, ok) = inverse_with_condition(d, config.max_condition);
+            well_conditioned = ok;
+            Ok(inv)
+        },
+        // W = J S Y at u_sat (eq. 19), Y = ∂v̇/∂θ at θ = 0 (v̇ is affine in θ).
+        |ua_sat, js| js * acceleration_jacobian(model, &q, &v, ua_sat, &SVector::zeros()).1,
+        |w, eps, theta_hat| config.law.rate_generic(w, eps, theta_hat),
     );
-    let [y_r, y_r_dot, y_r_ddot] = &input.reference;
-    let e = h - y_r;
-    let e_dot = lie_f_h - y_r_dot;
-    let eta = y_r_ddot - beta1.component_mul(&e_dot) - beta2.component_mul(&e);
-    let (d_inv, well_conditioned) = inverse_with_condition(&d_hat, config.max_condition);
-    let ua_cmd = d_inv * (eta - lie_f2_h);
-    let ua_sat = match &config.u_max {
-        Some(m) => ua_cmd.zip_map(m, |u, m| u.max_of(c(-m)).min_of(c(m))),
-        None => ua_cmd,
+    let eq = match eq {
+        Ok(eq) => eq,
+        Err(never) => match never {},
     };
-
-    // W = J S Y at u_sat (eq. 19), Y = ∂v̇/∂θ at θ = 0 (v̇ is affine in θ).
-    let qd = q.map(Dual::from_re);
-    let vd = v.map(Dual::from_re);
-    let mut w = SMatrix::<T, K, P>::zeros();
-    for p in 0..P {
-        let theta_p =
-            SVector::<Dual<T>, P>::from_fn(|i, _| Dual::new(T::zero(), c(f64::from(i == p))));
-        let ap = model.drift_acceleration(&theta_p, &qd, &vd);
-        let gp = model.input_acceleration(&theta_p, &qd);
-        let y_col = ap.map(|d| d.eps) + gp.map(|d| d.eps) * ua_sat;
-        w.set_column(p, &(js * y_col));
-    }
-
-    // ε (eq. 22 or spec S-7.2), θ̂̇ (eq. 13), Euler + projection.
-    let eps = match config.error {
-        AdaptationError::Paper => e_dot + alpha.component_mul(&e),
-        AdaptationError::SaturationAware => {
-            (e_dot - input.zeta_dot) + alpha.component_mul(&(e - input.zeta))
-        }
+    let theta_hat_next = config.law.update_generic(th, &eq.theta_hat_dot, input.dt);
+    let (zeta_next, zeta_dot_next) = match config.error {
+        AdaptationError::Paper => (input.zeta, input.zeta_dot),
+        AdaptationError::SaturationAware => zeta_step(
+            &config.gains,
+            &eq.lie_hat.decoupling,
+            (&eq.ua_sat, &eq.ua_cmd),
+            (&input.zeta, &input.zeta_dot),
+            input.dt,
+        ),
     };
-    let theta_hat_dot = adaptation_rate(config, &w, &eps, th);
-    let mut theta_hat_next = th + theta_hat_dot * input.dt;
-    if let Some(p) = config.law.projection() {
-        for i in 0..P {
-            let (lo, hi) = (p.lower()[i], p.upper()[i]);
-            if lo.is_finite() {
-                theta_hat_next[i] = theta_hat_next[i].max_of(c(lo));
-            }
-            if hi.is_finite() {
-                theta_hat_next[i] = theta_hat_next[i].min_of(c(hi));
-            }
-        }
-    }
-
-    // The ζ filter (spec S-7.2), one Euler step.
-    let (mut zeta_next, mut zeta_dot_next) = (input.zeta, input.zeta_dot);
-    if config.error == AdaptationError::SaturationAware {
-        let zeta_ddot = d_hat * (ua_sat - ua_cmd)
-            - beta1.component_mul(&input.zeta_dot)
-            - beta2.component_mul(&input.zeta);
-        zeta_next += input.zeta_dot * input.dt;
-        zeta_dot_next += zeta_ddot * input.dt;
-    }
     StepOutput {
-        ua_cmd,
-        ua_sat,
-        theta_hat_dot,
+        ua_cmd: eq.ua_cmd,
+        ua_sat: eq.ua_sat,
+        theta_hat_dot: eq.theta_hat_dot,
         theta_hat_next,
         zeta_next,
         zeta_dot_next,
@@ -184,60 +138,10 @@ where
     }
 }
 
-/// `θ̂̇ = Γ (Wᵀ ε − ℓ)` of [`crate::AdaptiveLaw::rate`] (eq. 13 with the law's
-/// modification, dead-zone and normalization), generic over the scalar.
-fn adaptation_rate<T: MinMax, const K: usize, const P: usize>(
-    config: &ControllerConfig<K, P>,
-    w: &SMatrix<T, K, P>,
-    eps: &SVector<T, K>,
-    theta_hat: &SVector<T, P>,
-) -> SVector<T, P> {
-    let law = &config.law;
-    let c = |x: f64| T::from(x);
-    let norm = |x: &[T]| x.iter().fold(T::zero(), |s, v| s + *v * *v).sqrt();
-    if let Some(eps0) = law.dead_zone()
-        && norm(eps.as_slice()) <= c(eps0)
-    {
-        return SVector::zeros();
-    }
-    let mut grad = w.transpose() * eps;
-    if let Some(nu) = law.normalization() {
-        let w2 = w.iter().fold(T::zero(), |s, v| s + *v * *v);
-        grad /= T::one() + c(nu) * w2;
-    }
-    let leak = match law.modification() {
-        Modification::None => SVector::zeros(),
-        Modification::Sigma(s) => s.map(T::from).component_mul(theta_hat),
-        Modification::LeakageToPrior { sigma, prior } => sigma
-            .map(T::from)
-            .component_mul(&(theta_hat - prior.map(T::from))),
-        Modification::SwitchingSigma { sigma0, threshold } => {
-            let n = norm(theta_hat.as_slice());
-            let s = if n <= c(*threshold) {
-                T::zero()
-            } else if n <= c(2.0 * threshold) {
-                (n / *threshold - 1.0) * *sigma0
-            } else {
-                c(*sigma0)
-            };
-            theta_hat * s
-        }
-        Modification::E1 { nu } => theta_hat * (norm(eps.as_slice()) * *nu),
-    };
-    let r = grad - leak;
-    let gamma = law.gamma();
-    let diagonal = (0..P).all(|i| (0..P).all(|j| i == j || gamma[(i, j)] == 0.0));
-    if diagonal {
-        SVector::from_fn(|i, _| r[i] * gamma[(i, i)])
-    } else {
-        gamma.map(T::from) * r
-    }
-}
-
 /// `D⁻¹` and whether `‖D‖²_F ‖D⁻¹‖²_F ≤ max_condition²` (the controller's acceptance test).
 /// `K = 1, 2` by the adjugate (no branch), larger `K` by [`linalg::solve`] (its pivot choices
 /// are branches a trace records).
-fn inverse_with_condition<T: MinMax, const K: usize>(
+pub(crate) fn inverse_with_condition<T: MinMax, const K: usize>(
     d: &SMatrix<T, K, K>,
     max_condition: f64,
 ) -> (SMatrix<T, K, K>, bool) {

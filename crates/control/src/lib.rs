@@ -53,8 +53,7 @@ pub use generic_step::{StepInput, StepOutput, control_step_generic};
 pub use input_gains::UnknownInputGains;
 pub use lie::{
     DecouplingDiagnostic, LieDerivatives, check_finite, decoupling_diagnostic, invert_decoupling,
-    lie_derivatives, lie_derivatives_generic, lie_derivatives_unchecked, lie_f_h_generic, lie_g_h,
-    relative_degree,
+    lie_derivatives, lie_derivatives_generic, lie_f_h_generic, lie_g_h, relative_degree,
 };
 pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
 pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};

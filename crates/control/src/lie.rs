@@ -14,17 +14,18 @@ use pfaff_model::{ControlAffine, Output, Scalar};
 
 use crate::ControlError;
 
-/// `h`, `L_f h`, `L_f²h` and `D` at one state (eqs. 11–12).
+/// `h`, `L_f h`, `L_f²h` and `D` at one state (eqs. 11–12), in the scalar `T` (`f64` unless
+/// said otherwise; a tracing scalar when the engine is traced into expressions).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LieDerivatives<const NY: usize, const NU: usize> {
+pub struct LieDerivatives<const NY: usize, const NU: usize, T = f64> {
     /// `y = h(x)` (eq. 9).
-    pub h: SVector<f64, NY>,
+    pub h: SVector<T, NY>,
     /// `ẏ = L_f h` (eq. 11).
-    pub lie_f_h: SVector<f64, NY>,
+    pub lie_f_h: SVector<T, NY>,
     /// `L_f²h` (eq. 11).
-    pub lie_f2_h: SVector<f64, NY>,
+    pub lie_f2_h: SVector<T, NY>,
     /// Decoupling matrix `D = L_g L_f h`, `D_jk = L_{g_k} L_f h_j` (eq. 12).
-    pub decoupling: SMatrix<f64, NY, NU>,
+    pub decoupling: SMatrix<T, NY, NU>,
 }
 
 /// `(h(x), L_f h(x))` for any scalar: one dual pass seeding `x + ε f(x)` (eq. 11).
@@ -72,7 +73,7 @@ where
     O: Output<NX, NY>,
 {
     check_finite("state x", x)?;
-    let lie = lie_derivatives_unchecked(sys, out, x);
+    let lie = lie_derivatives_generic(sys, out, x);
     if lie
         .lie_f2_h
         .iter()
@@ -85,23 +86,6 @@ where
         });
     }
     Ok(lie)
-}
-
-/// `(h, L_f h)` at `x + ε dir` with `ε` a scalar dual: the derivative parts are
-/// `Dh·dir` and `D(L_f h)·dir`.
-#[inline(always)]
-fn outer_pass<S, O, const NX: usize, const NU: usize, const NY: usize>(
-    sys: &S,
-    out: &O,
-    x: &SVector<f64, NX>,
-    dir: &SVector<f64, NX>,
-) -> (SVector<Dual64, NY>, SVector<Dual64, NY>)
-where
-    S: ControlAffine<NX, NU>,
-    O: Output<NX, NY>,
-{
-    let xs = x.zip_map(dir, Dual64::new);
-    lie_f_h_generic::<_, S, O, NX, NU, NY>(sys, out, &xs)
 }
 
 /// `L_g h` (`NY × NU`): zero in every row for relative degree ≥ 2 (eq. 11).
@@ -272,55 +256,22 @@ pub fn invert_decoupling<const K: usize>(
     Ok(inv_unit / scale)
 }
 
-/// [`lie_derivatives`] without the finiteness checks (the hot path of a caller that has
-/// checked already).
+/// `h`, `L_f h`, `L_f²h` and `D` at `x` (eqs. 11–12) for any scalar `T`, without the
+/// finiteness checks of [`lie_derivatives`]: the one general engine. `T = f64` is the hot path
+/// of a caller that has checked already; `T = pfaff_symbolic::Traced` traces the engine into
+/// expressions; a dual `T` differentiates it again. Allocation-free.
 ///
-/// `NU + 1` scalar outer passes (`Dual64` around the inner `Dual<Dual64>`), one per direction
-/// `f, g₁, …, g_NU`. A single vector-dual pass (`DualSVec64<NU + 1>`) does the same
+/// `NU + 1` scalar outer passes (`Dual<T>` around the inner `Dual<Dual<T>>`), one per
+/// direction `f, g₁, …, g_NU`. A single vector-dual pass (`DualSVec64<NU + 1>`) does the same
 /// arithmetic, but num-dual stores its derivative part as an `Option`, and on the WMR that
 /// pass measured ~4× slower than these plain scalar passes, whose identical real-part work
 /// (one `sin_cos`) the optimizer shares.
-#[inline(always)]
-pub fn lie_derivatives_unchecked<S, O, const NX: usize, const NU: usize, const NY: usize>(
-    sys: &S,
-    out: &O,
-    x: &SVector<f64, NX>,
-) -> LieDerivatives<NY, NU>
-where
-    S: ControlAffine<NX, NU>,
-    O: Output<NX, NY>,
-{
-    let f = sys.drift(x);
-    let g = sys.input_fields(x);
-    let (h, lf_h) = outer_pass(sys, out, x, &f);
-    let mut decoupling = SMatrix::<f64, NY, NU>::zeros();
-    for k in 0..NU {
-        let (_, lk) = outer_pass(sys, out, x, &g.column(k).into_owned());
-        decoupling.set_column(k, &lk.map(|d| d.eps));
-    }
-    LieDerivatives {
-        h: h.map(|d| d.re),
-        lie_f_h: lf_h.map(|d| d.re),
-        lie_f2_h: lf_h.map(|d| d.eps),
-        decoupling,
-    }
-}
-
-/// `(h, L_f h, L_f²h, D)` at `x` for any scalar `T` (eqs. 11–12): the same `NU + 1` outer
-/// passes as [`lie_derivatives_unchecked`], with `Dual<T>` around the inner `Dual<Dual<T>>`,
-/// so the engine can itself be traced (`T = pfaff_symbolic::Traced`) or differentiated again.
-/// No finiteness checks; allocation-free.
 #[inline(always)]
 pub fn lie_derivatives_generic<T, S, O, const NX: usize, const NU: usize, const NY: usize>(
     sys: &S,
     out: &O,
     x: &SVector<T, NX>,
-) -> (
-    SVector<T, NY>,
-    SVector<T, NY>,
-    SVector<T, NY>,
-    SMatrix<T, NY, NU>,
-)
+) -> LieDerivatives<NY, NU, T>
 where
     T: Scalar,
     S: ControlAffine<NX, NU>,
@@ -328,6 +279,7 @@ where
 {
     let f = sys.drift(x);
     let g = sys.input_fields(x);
+    // (h, L_f h) at x + ε dir: the derivative parts are Dh·dir and D(L_f h)·dir.
     let pass = |dir: &SVector<T, NX>| {
         let xs = x.zip_map(dir, Dual::new);
         lie_f_h_generic::<Dual<T>, S, O, NX, NU, NY>(sys, out, &xs)
@@ -338,10 +290,10 @@ where
         let (_, lk) = pass(&g.column(k).into_owned());
         decoupling.set_column(k, &lk.map(|d| d.eps));
     }
-    (
-        h.map(|d| d.re),
-        lf_h.map(|d| d.re),
-        lf_h.map(|d| d.eps),
+    LieDerivatives {
+        h: h.map(|d| d.re),
+        lie_f_h: lf_h.map(|d| d.re),
+        lie_f2_h: lf_h.map(|d| d.eps),
         decoupling,
-    )
+    }
 }

@@ -12,25 +12,28 @@
 //! `J S` is returned too: the AD regressor `W = J S Y` (eq. 19) reuses it.
 
 use nalgebra::{SMatrix, SVector};
-use num_dual::{Dual, Dual64};
-use pfaff_model::{OutputMap, ParameterizedModel};
+use num_dual::Dual;
+use pfaff_model::{OutputMap, ParameterizedModel, Scalar};
 
 use crate::LieDerivatives;
 
-/// [`LieDerivatives`] and the output-velocity Jacobian `J S = ∂ẏ/∂v`.
+/// [`LieDerivatives`] and the output-velocity Jacobian `J S = ∂ẏ/∂v`, in the scalar `T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MechanicalLie<const NY: usize, const K: usize> {
+pub struct MechanicalLie<const NY: usize, const K: usize, T = f64> {
     /// `h`, `L_f h`, `L_f²h`, `D`.
-    pub lie: LieDerivatives<NY, K>,
+    pub lie: LieDerivatives<NY, K, T>,
     /// `J S` (`NY × K`).
-    pub js: SMatrix<f64, NY, K>,
+    pub js: SMatrix<T, NY, K>,
 }
 
 /// `h`, `L_f h`, `L_f²h`, `D` and `J S` of a [`ParameterizedModel`] at `θ` with output `h(q)`,
-/// at `x = [q; v]`. No finiteness checks (see [`crate::lie_derivatives`] for the checked,
-/// fully general engine; both agree to rounding, which the tests check).
+/// at `x = [q; v]`, for any scalar `T`: the one mechanical engine, run with `f64` by
+/// [`crate::AdaptiveController`] and traced by [`crate::control_step_generic`]. No finiteness
+/// checks (see [`crate::lie_derivatives`] for the checked, fully general engine; both agree to
+/// rounding, which the tests check).
 #[inline(always)]
 pub fn lie_derivatives_mechanical<
+    T,
     Mdl,
     H,
     const N: usize,
@@ -39,23 +42,24 @@ pub fn lie_derivatives_mechanical<
     const NY: usize,
 >(
     model: &Mdl,
-    theta: &SVector<f64, P>,
+    theta: &SVector<T, P>,
     output: &H,
-    q: &SVector<f64, N>,
-    v: &SVector<f64, K>,
-) -> MechanicalLie<NY, K>
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> MechanicalLie<NY, K, T>
 where
+    T: Scalar,
     Mdl: ParameterizedModel<N, K, P>,
     H: OutputMap<N, NY>,
 {
     let s = model.kinematics(q);
     let a = model.drift_acceleration(theta, q, v);
     let g = model.input_acceleration(theta, q);
-    // J S, column by column.
-    let mut js = SMatrix::<f64, NY, K>::zeros();
-    let mut h = SVector::<f64, NY>::zeros();
+    // J S, column by column (eq. 11: ẏ = J S v).
+    let mut js = SMatrix::<T, NY, K>::zeros();
+    let mut h = SVector::<T, NY>::zeros();
     for k in 0..K {
-        let qs = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], s[(i, k)]));
+        let qs = SVector::<Dual<T>, N>::from_fn(|i, _| Dual::new(q[i], s[(i, k)]));
         let hk = output.output(&qs);
         js.set_column(k, &hk.map(|d| d.eps));
         h = hk.map(|d| d.re);
@@ -67,13 +71,13 @@ where
     // ∂(J(q) S(q) v)/∂q · q̇: the outer dual moves q along q̇ = S v; inside, J S v at the moved
     // point is one more dual pass of h along S(q_outer) v.
     let q_dot = s * v;
-    let qo = q.zip_map(&q_dot, Dual64::new);
+    let qo = q.zip_map(&q_dot, Dual::new);
     // S(q_outer) v with v constant: value S v (= q̇) and derivative Ṡ v, two real products
     // (a dual product would also multiply the zero derivative parts of v).
     let so = model.kinematics(&qo);
     let sdot_v = so.map(|d| d.eps) * v;
-    let qi = SVector::<Dual<Dual64>, N>::from_fn(|i, _| {
-        Dual::new(qo[i], Dual64::new(q_dot[i], sdot_v[i]))
+    let qi = SVector::<Dual<Dual<T>>, N>::from_fn(|i, _| {
+        Dual::new(qo[i], Dual::new(q_dot[i], sdot_v[i]))
     });
     let hi = output.output(&qi);
     let curvature = hi.map(|d| d.eps.eps);

@@ -2,15 +2,15 @@
 
 use nalgebra::{SVector, Vector2};
 
-/// `y_r`, `ẏ_r`, `ÿ_r` at one time (eq. 10).
+/// `y_r`, `ẏ_r`, `ÿ_r` at one time (eq. 10), in the scalar `T` (`f64` unless said otherwise).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceSample<const NY: usize> {
+pub struct ReferenceSample<const NY: usize, T = f64> {
     /// `y_r(t)`.
-    pub y: SVector<f64, NY>,
+    pub y: SVector<T, NY>,
     /// `ẏ_r(t)`.
-    pub y_dot: SVector<f64, NY>,
+    pub y_dot: SVector<T, NY>,
     /// `ÿ_r(t)`.
-    pub y_ddot: SVector<f64, NY>,
+    pub y_ddot: SVector<T, NY>,
 }
 
 /// A smooth bounded reference with bounded first and second derivatives (eq. 10).

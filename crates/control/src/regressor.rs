@@ -17,9 +17,9 @@
 //!   car's 30-s run 0.06 s with [`AdRegressor`], 0.15 s with this one).
 
 use nalgebra::{SMatrix, SVector};
-use num_dual::{Derivative, Dual64, DualSVec64};
+use num_dual::{Derivative, Dual, Dual64, DualSVec64};
 use pfaff_model::{
-    AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, split_state,
+    AtTheta, OnConfiguration, OutputMap, ParameterizedModel, Regressor, Scalar, split_state,
 };
 
 use crate::{ControlError, lie_derivatives};
@@ -97,25 +97,29 @@ ad_regressor!(
     acceleration_jacobian_sparse
 );
 
-/// `Y = ∂v̇/∂θ` (`K × P`) at `(q, v, u_a)`: one pass with `θ` seeded along the unit directions.
+/// `v̇` and `Y = ∂v̇/∂θ` (`K × P`) at `(q, v, u_a; θ)` (eq. 19: `W = J S Y`), for any scalar
+/// `T`: one scalar dual pass per `θ_p` with `θ` seeded along the unit directions. The
+/// controller's [`AdRegressor`] runs it with `f64`, [`crate::control_step_generic`] with the
+/// step's scalar (a tracing one for generated code).
 #[inline(always)]
-pub fn acceleration_jacobian<Mdl, const N: usize, const K: usize, const P: usize>(
+pub fn acceleration_jacobian<T, Mdl, const N: usize, const K: usize, const P: usize>(
     model: &Mdl,
-    q: &SVector<f64, N>,
-    v: &SVector<f64, K>,
-    ua: &SVector<f64, K>,
-    theta: &SVector<f64, P>,
-) -> (SVector<f64, K>, SMatrix<f64, K, P>)
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+    ua: &SVector<T, K>,
+    theta: &SVector<T, P>,
+) -> (SVector<T, K>, SMatrix<T, K, P>)
 where
+    T: Scalar,
     Mdl: ParameterizedModel<N, K, P>,
 {
-    let qd = q.map(Dual64::from);
-    let vd = v.map(Dual64::from);
-    let mut y = SMatrix::<f64, K, P>::zeros();
-    let mut vdot_re = SVector::<f64, K>::zeros();
+    let qd = q.map(Dual::from_re);
+    let vd = v.map(Dual::from_re);
+    let mut y = SMatrix::<T, K, P>::zeros();
+    let mut vdot_re = SVector::<T, K>::zeros();
     for p in 0..P {
-        let th = SVector::<Dual64, P>::from_fn(|i, _| {
-            Dual64::new(theta[i], if i == p { 1.0 } else { 0.0 })
+        let th = SVector::<Dual<T>, P>::from_fn(|i, _| {
+            Dual::new(theta[i], T::from(if i == p { 1.0 } else { 0.0 }))
         });
         // v̇ = a + G u with u constant: the θ-derivative of G u is (∂G/∂θ_p) u, a real
         // matrix-vector product (a dual one would also multiply the zero derivative parts

@@ -52,10 +52,14 @@ pub fn real_part<T: Scalar, const R: usize, const C: usize>(
 
 /// A [`Scalar`] with `min` and `max` as operations rather than branches: what saturation
 /// (`clip(u, ±u_max)`) and box projection (spec S-7.1) need in code that is generic over the
-/// scalar and may be traced. `f64` implements it with `f64::min`/`f64::max`; a tracing scalar
-/// records one `min`/`max` node instead of a branch on its sample value.
+/// scalar and may be traced. A tracing scalar records one `min`/`max` node instead of a branch
+/// on its sample value.
 ///
-/// For non-NaN arguments `x.max_of(lo).min_of(hi)` is `x.clamp(lo, hi)` (`lo ≤ hi`).
+/// `f64` implements them by one comparison each that keeps a NaN `self`
+/// (`x.max_of(lo)` is `if x < lo { lo } else { x }`), unlike `f64::max`, which would replace a
+/// NaN by the bound: saturation and projection never hide a NaN, and the controller's `f64`
+/// step is the same code as its traced form. For a NaN-free bound `lo ≤ hi`,
+/// `x.max_of(lo).min_of(hi)` is `x.clamp(lo, hi)`, a NaN `x` included.
 pub trait MinMax: Scalar {
     /// `min(self, other)`.
     fn min_of(self, other: Self) -> Self;
@@ -66,10 +70,10 @@ pub trait MinMax: Scalar {
 impl MinMax for f64 {
     #[inline(always)]
     fn min_of(self, other: f64) -> f64 {
-        self.min(other)
+        if self > other { other } else { self }
     }
     #[inline(always)]
     fn max_of(self, other: f64) -> f64 {
-        self.max(other)
+        if self < other { other } else { self }
     }
 }

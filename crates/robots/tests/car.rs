@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix2, Matrix4, SMatrix, SVector, Vector2, Vector4, Vector6};
 use pfaff_control::{
-    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_unchecked, reduced_matrices,
+    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_generic, reduced_matrices,
     relative_degree,
 };
 use pfaff_model::num_dual::{Derivative, Dual, Dual64, DualSVec64};
@@ -340,7 +340,7 @@ fn check_output<H: OutputMap<4, 2>>(
     let out = OnConfiguration(output);
     let lie = lie_derivatives(reduced, &out, x).unwrap();
     let h = |x: &Vector6<f64>| output.output(&x.fixed_rows::<4>(0).into_owned());
-    let lf_h = |x: &Vector6<f64>| lie_derivatives_unchecked(reduced, &out, x).lie_f_h;
+    let lf_h = |x: &Vector6<f64>| lie_derivatives_generic(reduced, &out, x).lie_f_h;
     assert_fd("L_f h", &lie.lie_f_h, &central(h, x, f, EPS));
     assert_fd("L_f^2 h", &lie.lie_f2_h, &central(lf_h, x, f, EPS));
     for k in 0..2 {

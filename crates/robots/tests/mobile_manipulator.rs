@@ -246,7 +246,7 @@ fn lie_derivatives_match_central_differences_and_both_engines() {
     let x: SVector<f64, 13> = join_state(&q, &v);
     let general =
         lie_derivatives::<_, _, 13, 6, 6>(&sys, &OnConfiguration::<_, 7>(&out), &x).unwrap();
-    let mech = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+    let mech = lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
         &mm,
         &SVector::from_element(1.0),
         &out,
@@ -298,7 +298,7 @@ fn decoupling_is_nonsingular_for_the_default_output_and_task_space_is_square() {
     let out = BaseAndJoints::default();
     for seed in 0..10 {
         let (q, v) = state(seed);
-        let d = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+        let d = lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
             &mm,
             &SVector::from_element(1.0),
             &out,
@@ -314,7 +314,7 @@ fn decoupling_is_nonsingular_for_the_default_output_and_task_space_is_square() {
     }
     let task = TaskSpace::new(&mm, 0.1, None).unwrap();
     let (q, v) = state(2);
-    let lie = lie_derivatives_mechanical::<_, _, 7, 6, 6, 6>(
+    let lie = lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
         &mm,
         &SVector::from_element(1.0),
         &task,

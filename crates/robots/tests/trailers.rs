@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use pfaff_control::{
-    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_unchecked, reduced_matrices,
+    Reduced, decoupling_diagnostic, lie_derivatives, lie_derivatives_generic, reduced_matrices,
     relative_degree,
 };
 use pfaff_model::num_dual::{Derivative, Dual, Dual64, DualSVec64};
@@ -200,7 +200,7 @@ fn check_lie<const NT: usize, const NQ: usize, const M: usize, const NX: usize>(
 
     let lie = lie_derivatives(&reduced, &out, &x).unwrap();
     let h = |x: &SVector<f64, NX>| output.output(&x.fixed_rows::<NQ>(0).into_owned());
-    let lf_h = |x: &SVector<f64, NX>| lie_derivatives_unchecked(&reduced, &out, x).lie_f_h;
+    let lf_h = |x: &SVector<f64, NX>| lie_derivatives_generic(&reduced, &out, x).lie_f_h;
     assert_fd("L_f h", &lie.lie_f_h, &central(h, &x, &f, EPS));
     assert_fd("L_f^2 h", &lie.lie_f2_h, &central(lf_h, &x, &f, EPS));
     for k in 0..2 {

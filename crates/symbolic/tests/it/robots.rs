@@ -36,7 +36,8 @@ fn wmr_lie_derivatives_trace_then_evaluate_equals_the_f64_engine() {
     let names = ["x0", "y0", "phi", "v", "omega"];
     let sample = [0.4, -0.3, 0.7, 0.5, -0.2];
     let x = SVector::<Traced, 5>::from_fn(|i, _| tracer.var(names[i], sample[i]));
-    let (h, lf, lf2, d) = lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&reduced, &out, &x);
+    let lie = lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&reduced, &out, &x);
+    let (h, lf, lf2, d) = (lie.h, lie.lie_f_h, lie.lie_f2_h, lie.decoupling);
     let e = Export::new(
         tracer.finish(),
         vec![
@@ -113,7 +114,8 @@ fn trace_kinked<const READ: bool>(options: ExportOptions) -> Result<Export, Symb
     let tracer = Tracer::begin()?;
     let sample = [0.5, 0.1, 0.3, 1.0, 0.4];
     let x = SVector::<Traced, 5>::from_fn(|i, _| tracer.var(&format!("x{i}"), sample[i]));
-    let (_, _, lf2, d) = lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&reduced, &out, &x);
+    let lie = lie_derivatives_generic::<Traced, _, _, 5, 2, 2>(&reduced, &out, &x);
+    let (lf2, d) = (lie.lie_f2_h, lie.decoupling);
     Export::with_options(
         tracer.finish(),
         vec![
