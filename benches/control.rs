@@ -9,12 +9,11 @@ use nalgebra::{SVector, Vector5, Vector6};
 use pfaff::control::{
     AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
 };
+use pfaff::registry::{Friction, Registry, RobotTable, WheelDisturbance, WmrPlant};
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
-use pfaff::scenario::Scenario;
-use pfaff::sim::{
-    ControllerKind, Friction, Integrator, MeasurementNoise, WheelDisturbance, WmrPlant, simulate,
-};
+use pfaff::runner::{Integrator, MeasurementNoise};
+use pfaff::scenario::ControllerKind;
 
 fn control_step(c: &mut Criterion) {
     let p = WmrParams::PAPER;
@@ -76,7 +75,7 @@ fn control_step(c: &mut Criterion) {
     });
     g.finish();
     let mut g = c.benchmark_group("simulation");
-    // One simulated step as `pfaff::sim::simulate` does it: measure (noise), control, plant.
+    // One simulated step as the runner does it: measure (noise), control, plant.
     let plant = WmrPlant::new(&p, Some(Friction::SPEC), Some(WheelDisturbance::SPEC));
     let mut noise = MeasurementNoise::new(SVector::from([0.01, 0.01, 0.005, 0.01, 0.01]), 1);
     let mut ctl2 = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
@@ -98,9 +97,16 @@ fn control_step(c: &mut Criterion) {
         })
     });
     g.sample_size(20);
-    let s = Scenario::paper_text();
+    let robot = Registry::builtin()
+        .build("paper-wmr", &RobotTable::new())
+        .unwrap();
+    let s = robot.scenario(Some("paper-text")).unwrap();
     g.bench_function("paper_run_140s", |b| {
-        b.iter(|| simulate(black_box(&s), ControllerKind::RobustAfl).map(|r| r.summary.rms_e1))
+        b.iter(|| {
+            robot
+                .simulate(black_box(&s), ControllerKind::RobustAfl)
+                .map(|r| r.summary.rms_e_last40)
+        })
     });
     g.finish();
 }

@@ -18,14 +18,14 @@ use pfaff::control::{
 };
 use pfaff::generated::GeneratedWmrController;
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
+use pfaff::registry::{Registry, RobotTable};
 use pfaff::robots::mobile_manipulator::{
     BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
 };
 use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
-use pfaff::scenario::Scenario;
-use pfaff::sim::{ControllerKind, simulate};
+use pfaff::scenario::ControllerKind;
 
 /// The mobile manipulator's Lie derivatives as generated code (regenerated and checked by
 /// tests/export.rs). Release builds only: in the dev profile's full debug info LLVM's DWARF
@@ -207,12 +207,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ms,
     );
     // One 140-s paper run (7000 Euler steps, noise, friction, saturation), no file output.
-    let scenario = Scenario::paper_text();
+    let registry = Registry::builtin();
+    let paper = registry.build("paper-wmr", &RobotTable::new())?;
+    let scenario = paper.scenario(Some("paper-text"))?;
     let run_ns = ns_per_call(
         || {
             black_box(
-                simulate(black_box(&scenario), ControllerKind::RobustAfl)
-                    .map(|r| r.summary.rms_e1)
+                paper
+                    .simulate(black_box(&scenario), ControllerKind::RobustAfl)
+                    .map(|r| r.summary.rms_e_last40)
                     .ok(),
             );
         },
@@ -236,7 +239,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The mobile manipulator (TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, N = 7, K = 6):
     // L_f h + L_f^2 h + D by the mechanical engine, and the full control step.
     let mm = MobileManipulator4::from_urdf_str(
-        pfaff::mm::TURTLEBOT3_MANIPULATION_URDF,
+        pfaff::registry::TURTLEBOT3_MANIPULATION_URDF,
         &MobileManipulatorOptions::default(),
     )?;
     let mm_out = BaseAndJoints::default();
@@ -294,8 +297,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     #[cfg(debug_assertions)]
     let mm_gen: Option<(f64, f64, f64, f64)> = None;
-    let mm_scenario = pfaff::mm::MmScenario::default();
-    let mm_cfg = pfaff::mm::mm_controller_config::<6>(&mm_scenario, ControllerKind::RobustAfl)?;
+    // The registry's mobile-manipulator scenario, resolved for the 4-joint arm.
+    let mm_scenario = registry
+        .build("mobile-manipulator", &RobotTable::new())?
+        .scenario(None)?
+        .resolve::<6, 6, 13>(ControllerKind::RobustAfl, &ones)?;
     let mut mm_ctl = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
         &mm,
         &mm_out,
@@ -303,19 +309,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             robot: &mm,
             output: &mm_out,
         },
-        mm_cfg,
+        mm_scenario.config,
         ones,
     )?;
-    let [o, a, w] = mm_scenario.arm_reference(4)?;
-    let mm_ref = pfaff::mm::MmReferenceTrajectory::<6> {
-        base: Lissajous {
-            xg: 0.0,
-            yg: 0.0,
-            r: 1.0,
-            wr: 0.1,
-        },
-        arm: (0..4).map(|i| [o[i], a[i], w[i]]).collect(),
-    };
+    let mm_ref = mm_scenario.reference;
     let mm_step = ns_per_call(
         || {
             black_box(&mm_ctl.step(black_box(3.0), black_box(&mx), &mm_ref, 0.01));

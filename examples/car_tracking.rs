@@ -14,7 +14,7 @@ use pfaff::control::{
 };
 use pfaff::model::{DcMotor, OutputMap, join_state};
 use pfaff::robots::car::{Car, SteeredLookAhead};
-use pfaff::sim::{AffinePlant, Integrator};
+use pfaff::runner::{AffinePlant, Integrator};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let car = Car::typical();

@@ -19,7 +19,14 @@ fn main() {
     for _ in 0..5 {
         let t0 = Instant::now();
         for _ in 0..n {
-            let r = pfaff::eval::eval_wmr(&wmr, black_box(&x), None, 10.0, &Lissajous::TEXT);
+            let r = pfaff::eval::eval_wmr(
+                &wmr,
+                &pfaff::robots::wmr::LookAhead::PAPER,
+                black_box(&x),
+                None,
+                10.0,
+                &Lissajous::TEXT,
+            );
             black_box(r.expect("eval"));
         }
         best = best.min(t0.elapsed().as_secs_f64() / n as f64);

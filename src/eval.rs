@@ -1,11 +1,12 @@
-//! `pfaff eval`: the cross-check interface. One JSON object with the model, Lie-derivative and
-//! control quantities of the paper's WMR at one state, keys and conventions exactly as in the
-//! spec's reference file `tests/data/wmr_reference.json` (spec S-8; matrices as arrays of rows).
+//! `pfaff eval`: the cross-check interface. For the paper's WMR one JSON object with the model,
+//! Lie-derivative and control quantities at one state, keys and conventions exactly as in the
+//! spec's reference file `tests/data/wmr_reference.json` (spec S-8; matrices as arrays of
+//! rows); for every other robot the reduction and the Lie derivatives ([`eval_reduced`]).
 
 use nalgebra::{SVector, Vector2, Vector5, Vector6};
 use pfaff_control::Lissajous;
-use pfaff_control::{ControlError, Reduced, lie_derivatives, reduced_matrices};
-use pfaff_model::{AtTheta, ControlAffine, OnConfiguration};
+use pfaff_control::{ControlError, Reduced, invert_decoupling, lie_derivatives, reduced_matrices};
+use pfaff_model::{Actuator, AtTheta, ControlAffine, OnConfiguration, OutputMap, PfaffianSystem};
 use pfaff_robots::wmr::{LookAhead, Wmr, WmrTheta};
 use serde::Serialize;
 
@@ -243,10 +244,11 @@ impl EvalReport {
 
 /// Everything `pfaff eval` prints, for the WMR `wmr` at the state `x = [x₀, y₀, φ, v, ω]`, the
 /// estimate `theta_hat` (default `θ̂(0)` of spec S-6), time `t` and the reference `reference`
-/// (eq. 51), with the paper's look-ahead output (eq. 49). The one function behind the CLI and
-/// the Python module.
+/// (eq. 51), with the look-ahead output `output` (eq. 49; the paper's is
+/// [`LookAhead::PAPER`]). The one function behind the CLI and the Python module.
 pub fn eval_wmr(
     wmr: &Wmr,
+    output: &LookAhead,
     x: &Vector5<f64>,
     theta_hat: Option<&Vector6<f64>>,
     t: f64,
@@ -256,11 +258,187 @@ pub fn eval_wmr(
     let theta_hat = theta_hat
         .copied()
         .unwrap_or_else(|| crate::paper::theta_hat0(wmr.params()));
-    let output = LookAhead::PAPER;
     Ok(EvalReport {
-        model: model_report(wmr, &output, x, &theta_hat)?,
-        control: control_report(wmr, &output, x, &theta_hat, t, reference)?,
+        model: model_report(wmr, output, x, &theta_hat)?,
+        control: control_report(wmr, output, x, &theta_hat, t, reference)?,
     })
+}
+
+impl EvalReport {
+    /// The report as an [`Evaluation`] (the same keys, in order).
+    pub fn evaluation(&self) -> Evaluation {
+        Evaluation {
+            fields: self
+                .fields()
+                .into_iter()
+                .map(|(k, f)| {
+                    let v = match f {
+                        Field::Scalar(v) => EvalValue::Scalar(v),
+                        Field::Vector(v) => EvalValue::Vector(v.to_vec()),
+                        Field::Matrix(m) => EvalValue::Matrix(m.to_vec()),
+                    };
+                    (k.to_owned(), v)
+                })
+                .collect(),
+        }
+    }
+}
+
+/// One value of an [`Evaluation`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum EvalValue {
+    /// A number.
+    Scalar(f64),
+    /// A vector.
+    Vector(Vec<f64>),
+    /// A matrix as its rows.
+    Matrix(Vec<Vec<f64>>),
+    /// A text (the robot's name).
+    Text(String),
+    /// Names (of states, inputs, outputs).
+    Names(Vec<String>),
+}
+
+/// What `pfaff eval` prints for a robot: named values in order (JSON: an object with these
+/// keys, matrices as arrays of rows).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Evaluation {
+    /// The keys and values, in order.
+    pub fields: Vec<(String, EvalValue)>,
+}
+
+impl Evaluation {
+    /// The value of `key`.
+    pub fn get(&self, key: &str) -> Option<&EvalValue> {
+        self.fields.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    fn push(&mut self, key: &str, v: EvalValue) {
+        self.fields.push((key.to_owned(), v));
+    }
+}
+
+impl Serialize for Evaluation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.fields.len()))?;
+        for (k, v) in &self.fields {
+            match v {
+                EvalValue::Scalar(x) => m.serialize_entry(k, x)?,
+                EvalValue::Vector(x) => m.serialize_entry(k, x)?,
+                EvalValue::Matrix(x) => m.serialize_entry(k, x)?,
+                EvalValue::Text(x) => m.serialize_entry(k, x)?,
+                EvalValue::Names(x) => m.serialize_entry(k, x)?,
+            }
+        }
+        m.end()
+    }
+}
+
+/// The options of `pfaff eval` beyond the state: the paper WMR's `θ̂`, time and reference.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EvalRequest {
+    /// `θ̂` (the paper's WMR: 6 entries; default `θ̂(0)` of spec S-6).
+    pub theta_hat: Option<Vec<f64>>,
+    /// Time `t` at which the reference is evaluated, s (default 0).
+    pub t: Option<f64>,
+    /// The reference (eq. 51; default the text's).
+    pub reference: Option<Lissajous>,
+}
+
+impl EvalRequest {
+    /// Refuses the options only the paper's WMR reads, naming them, for `robot`.
+    pub fn refuse_wmr_options(&self, robot: &str) -> Result<(), crate::Error> {
+        let refuse = |flag: &str| crate::Error::InvalidArgument {
+            what: flag.into(),
+            reason: format!(
+                "not used by robot {robot} (its evaluation has no θ-parametrized model or reference)"
+            ),
+        };
+        if self.theta_hat.is_some() {
+            return Err(refuse("--theta-hat"));
+        }
+        if self.t.is_some() {
+            return Err(refuse("--t"));
+        }
+        if self.reference.is_some() {
+            return Err(refuse("--reference"));
+        }
+        Ok(())
+    }
+}
+
+/// The largest condition estimate of `D` an evaluation accepts (the controller's limit for the
+/// paper's WMR): beyond it the state is singular and `L_f²h`, `D⁻¹` are meaningless.
+pub const MAX_CONDITION: f64 = 1e12;
+
+/// `pfaff eval` for any robot made of a [`PfaffianSystem`], an [`Actuator`] and an output
+/// `h(q)`: `robot`, `state_names`, `input_names`, `output_names`, `look_ahead` (when given),
+/// `h` (eq. 9), `Lf_h`, `Lf2_h` (eq. 11), `D` (eq. 12), `det_D`, `M2`, `C2`, `B2` (eq. 7),
+/// `G2` (the reduced known forces), `f_x`, `g_x` (eq. 8), by the general engine on the
+/// reduction (eqs. 5–8). A state of the wrong length or not finite, and a singular state
+/// (`D`'s condition estimate above [`MAX_CONDITION`]), are typed errors.
+pub fn eval_reduced<Sys, Act, H, const N: usize, const M: usize, const K: usize, const NX: usize>(
+    robot: &str,
+    system: &Sys,
+    actuator: &Act,
+    output: &H,
+    names: &crate::runner::Names,
+    look_ahead: Option<f64>,
+    state: &[f64],
+) -> Result<Evaluation, crate::Error>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+    H: OutputMap<N, K>,
+{
+    if state.len() != NX {
+        return Err(crate::Error::InvalidArgument {
+            what: "--state".into(),
+            reason: format!(
+                "has {} entries, {robot} has {NX} ({})",
+                state.len(),
+                names.state.join(",")
+            ),
+        });
+    }
+    let x = SVector::<f64, NX>::from_column_slice(state);
+    pfaff_control::check_finite("state x", &x)?;
+    let reduced = Reduced::new(system, actuator);
+    let (q, v) = pfaff_model::split_state::<f64, N, K, NX>(&x);
+    let rm = reduced_matrices(system, actuator, &q, &v);
+    let lie = lie_derivatives(&reduced, &OnConfiguration::<_, N>(output), &x)?;
+    let f: SVector<f64, NX> = reduced.drift(&x);
+    let g = ControlAffine::<NX, K>::input_fields(&reduced, &x);
+    if !f.iter().chain(g.iter()).all(|v| v.is_finite()) {
+        return Err(ControlError::NonFinite { what: "f(x), g(x)" }.into());
+    }
+    invert_decoupling(&lie.decoupling, "D", MAX_CONDITION)?;
+    let mut e = Evaluation::default();
+    e.push("robot", EvalValue::Text(robot.into()));
+    e.push("state_names", EvalValue::Names(names.state.clone()));
+    e.push("input_names", EvalValue::Names(names.input.clone()));
+    e.push("output_names", EvalValue::Names(names.output.clone()));
+    if let Some(l) = look_ahead {
+        e.push("look_ahead", EvalValue::Scalar(l));
+    }
+    e.push("h", EvalValue::Vector(vector(&lie.h)));
+    e.push("Lf_h", EvalValue::Vector(vector(&lie.lie_f_h)));
+    e.push("Lf2_h", EvalValue::Vector(vector(&lie.lie_f2_h)));
+    e.push("D", EvalValue::Matrix(rows(&lie.decoupling)));
+    e.push(
+        "det_D",
+        EvalValue::Scalar(
+            nalgebra::DMatrix::from_column_slice(K, K, lie.decoupling.as_slice()).determinant(),
+        ),
+    );
+    e.push("M2", EvalValue::Matrix(rows(&rm.m2)));
+    e.push("C2", EvalValue::Matrix(rows(&rm.c2)));
+    e.push("B2", EvalValue::Matrix(rows(&rm.b2)));
+    e.push("G2", EvalValue::Vector(vector(&rm.g2)));
+    e.push("f_x", EvalValue::Vector(vector(&f)));
+    e.push("g_x", EvalValue::Matrix(rows(&g)));
+    Ok(e)
 }
 
 #[cfg(test)]
@@ -270,7 +448,15 @@ mod tests {
     #[test]
     fn fields_are_the_json_keys_in_order() {
         let x = Vector5::new(2.5, 6.0, -0.5, 0.1, 0.0);
-        let r = eval_wmr(&Wmr::paper(), &x, None, 0.0, &Lissajous::TEXT).unwrap();
+        let r = eval_wmr(
+            &Wmr::paper(),
+            &LookAhead::PAPER,
+            &x,
+            None,
+            0.0,
+            &Lissajous::TEXT,
+        )
+        .unwrap();
         let json = serde_json::to_value(&r).unwrap();
         let keys: Vec<&str> = json
             .as_object()
@@ -293,9 +479,16 @@ mod tests {
             }
         }
         let bad = Vector5::new(f64::NAN, 6.0, -0.5, 0.1, 0.0);
-        let msg = eval_wmr(&Wmr::paper(), &bad, None, 0.0, &Lissajous::TEXT)
-            .unwrap_err()
-            .to_string();
+        let msg = eval_wmr(
+            &Wmr::paper(),
+            &LookAhead::PAPER,
+            &bad,
+            None,
+            0.0,
+            &Lissajous::TEXT,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(msg.contains("state"), "{msg}");
     }
 }

@@ -91,7 +91,7 @@ pub fn function_name(error: AdaptationError) -> &'static str {
 /// a small `ζ`, a reference sample and `dt = 0.02`. (Nothing in the step branches on it but
 /// the condition test on `D̂`, which holds there.)
 pub fn sample_inputs(params: &WmrParams) -> [f64; 22] {
-    let x = crate::export::sample_state(5);
+    let x = sample_state(5);
     let th = crate::paper::theta_hat0(params);
     let mut s = [0.0; 22];
     s[..5].copy_from_slice(&x);
@@ -99,6 +99,48 @@ pub fn sample_inputs(params: &WmrParams) -> [f64; 22] {
     s[11..21].copy_from_slice(&[0.01, -0.02, 0.03, -0.01, 0.4, 0.5, 0.1, -0.2, 0.05, 0.02]);
     s[21] = 0.02;
     s
+}
+
+/// A state of `n` entries away from special values (no zero angles or speeds), where the
+/// exports are traced: `0.3 + 0.1 k`, alternating sign from the fourth entry.
+pub fn sample_state(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            let s = if k >= 3 && k % 2 == 1 { -1.0 } else { 1.0 };
+            s * (0.3 + 0.1 * k as f64)
+        })
+        .collect()
+}
+
+/// The control step's outputs ([`CONTROL_OUTPUTS`]) at the inputs `x` ([`CONTROL_INPUTS`],
+/// 22 values) by the generic step in `f64` (what the export of the step must equal).
+pub fn direct_control_values(
+    params: &WmrParams,
+    l: f64,
+    x: &[f64],
+) -> Result<Vec<(&'static str, Vec<f64>)>, Error> {
+    let inputs: [f64; 22] = x.try_into().map_err(|_| Error::InvalidArgument {
+        what: "state".into(),
+        reason: format!(
+            "{} values given, the control step has 22 inputs ({})",
+            x.len(),
+            CONTROL_INPUTS.join(",")
+        ),
+    })?;
+    let step = control_step_generic::<f64, _, _, 3, 2, 6, 5>(
+        &WmrTheta::new(params),
+        &LookAhead { l },
+        &paper_config(AdaptationError::SaturationAware)?,
+        &step_input(&inputs),
+    );
+    let entries = output_entries(&step);
+    let mut at = 0;
+    let mut v = Vec::new();
+    for (name, n) in CONTROL_OUTPUTS {
+        v.push((name, entries[at..at + n].to_vec()));
+        at += n;
+    }
+    Ok(v)
 }
 
 /// [`StepInput`] from the generated functions' input layout ([`CONTROL_INPUTS`]).

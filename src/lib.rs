@@ -5,7 +5,11 @@
 //! decoupling matrix, and the robust adaptive feedback-linearizing tracking controller
 //! ([`control`]) of Shojaei, Tarakameh & Mohammad Shahri (ISME2010), and robots ([`robots`]).
 //!
-//! This facade re-exports the four crates (with [`symbolic`], the expression export) and holds the command-line tool's building blocks.
+//! This facade re-exports the four crates (with [`symbolic`], the expression export) and holds
+//! what turns a robot into a product: the closed-loop [`runner`], one scenario schema
+//! ([`scenario`]), one [`registry`] of robots behind every command, the [`sweep`], the
+//! evaluation and export of any robot ([`eval`], [`export`]), the figures ([`plot`]) and the
+//! `pfaff` command line ([`cli`], with [`cli::main_with`] for a registry of one's own).
 //!
 //! Equation numbers "eq. (N)" are the paper's; "spec S-k" is section S-k of the reconstructed
 //! specification, `docs/model.md` in the pfaff repository (its first table maps each S-k to a
@@ -23,14 +27,13 @@ pub mod eval;
 pub mod export;
 pub mod generated;
 pub mod json;
-pub mod mm;
 pub mod paper;
 pub mod plot;
 pub mod progress;
+pub mod registry;
+pub mod runner;
 pub mod scenario;
-pub mod sim;
 pub mod sweep;
-pub mod vehicle;
 
 pub use error::Error;
 

@@ -7,6 +7,12 @@ use pfaff_control::{
 };
 use pfaff_robots::wmr::WmrParams;
 
+/// `β₁ = 6` on both channels (spec S-6).
+pub const BETA1: f64 = 6.0;
+/// `β₂ = 9` (spec S-6).
+pub const BETA2: f64 = 9.0;
+/// `α = 3` (spec S-6; `0 < α < β₁`, eq. 23).
+pub const ALPHA: f64 = 3.0;
 /// `Γ = diag(2e-4, 0.05, 0.01, 0.02, 0.05, 0.05)` (spec S-6).
 pub const GAMMA_DIAG: [f64; 6] = [2e-4, 0.05, 0.01, 0.02, 0.05, 0.05];
 /// `σ = 0.1` of the robust law (spec S-6).
@@ -25,6 +31,16 @@ pub const PRIOR_SIGMA: f64 = 0.1;
 pub const THETA_FLOORS_45: [f64; 2] = [0.01, 0.01];
 /// Largest accepted condition estimate of `D̂`.
 pub const MAX_CONDITION: f64 = 1e12;
+/// End time of the experiment, s (spec S-6).
+pub const T_END: f64 = 140.0;
+/// Controller period and Euler step, s (spec S-6).
+pub const DT: f64 = 0.02;
+/// `x(0) = [x₀, y₀, φ, v, ω] = [2.5, 6, −π/6, 0, 0]` (spec S-6). `−π/6` as
+/// `tests/data/wmr_reference.json` writes it, −0.5235987755982988 (π rounded, then /6), one
+/// ulp from the correctly rounded `−FRAC_PI_6` (docs/model.md §8).
+pub const INITIAL_STATE: [f64; 5] = [2.5, 6.0, -std::f64::consts::PI / 6.0, 0.0, 0.0];
+/// Measurement noise standard deviations of `[x₀, y₀, φ, v, ω]` (spec S-6).
+pub const NOISE_STD: [f64; 5] = [0.01, 0.01, 0.005, 0.01, 0.01];
 
 /// `θ̂(0)` for a robot (spec S-6).
 pub fn theta_hat0(params: &WmrParams) -> Vector6<f64> {
@@ -34,73 +50,26 @@ pub fn theta_hat0(params: &WmrParams) -> Vector6<f64> {
 }
 
 /// The controller settings of spec S-6 with leakage `sigma` (0: the paper's comparison law),
-/// the adaptation `error` and the projection of S-7.1 on or off.
+/// the adaptation `error` and the projection of S-7.1 (`θ̂₁, θ̂₃ ≥ 0.01`) on or off: gains
+/// `β₁ = 6, β₂ = 9, α = 3`, `Γ` = [`GAMMA_DIAG`], `|u_a,i| ≤` [`U_MAX`].
 pub fn controller_config(
     sigma: f64,
     error: AdaptationError,
     projection: bool,
-) -> Result<ControllerConfig<2, 6>, ControlError> {
-    let spec = crate::scenario::ControllerSpec {
-        projection,
-        ..Default::default()
-    };
-    config_from_spec(&spec, sigma, error)
-}
-
-/// Controller settings from a scenario's `[controller]` table (gains, `Γ`, floors, `u_max`)
-/// with leakage `sigma` (`0`: no modification) and the adaptation `error`. The table's own
-/// `sigma` and `error` are not read: the caller chooses them (per controller kind).
-pub fn config_from_spec(
-    c: &crate::scenario::ControllerSpec,
-    sigma: f64,
-    error: AdaptationError,
 ) -> Result<ControllerConfig<2, 6>, ControlError> {
     let modification = if sigma == 0.0 {
         Modification::None
     } else {
         Modification::sigma(sigma)
     };
-    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
-    if c.projection {
-        law = law.with_projection(BoxProjection::floors(&[
-            (0, c.theta_floors[0]),
-            (2, c.theta_floors[1]),
-        ])?);
+    let mut law = AdaptiveLaw::diagonal(SVector::from(GAMMA_DIAG), modification)?;
+    if projection {
+        law = law.with_projection(BoxProjection::floors(&THETA_FLOORS)?);
     }
     Ok(ControllerConfig {
-        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
+        gains: TrackingGains::uniform(BETA1, BETA2, ALPHA)?,
         law,
-        u_max: Some(Vector2::repeat(c.u_max)),
-        error,
-        max_condition: MAX_CONDITION,
-    })
-}
-
-/// The `recommended` controller (beyond the paper): eq. (13) with the σ-term's centre moved
-/// from 0 to the prior `θ₀` (`θ̂̇ = Γ Wᵀ E₁ − Γ σ (θ̂ − θ₀)`, `σ = c.prior_sigma`,
-/// [`Modification::LeakageToPrior`]) and, while `c.projection` is on, the projection of
-/// `θ̂₁, θ̂₃, θ̂₄, θ̂₅` onto their floors (`c.theta_floors`, `c.theta_floors_45`): the signs of
-/// these four parameters are known from eq. (50). Gains, `Γ`, `u_max` as for the other two
-/// controllers. The simulator passes `prior = θ̂(0)`.
-pub fn recommended_config(
-    c: &crate::scenario::ControllerSpec,
-    prior: Vector6<f64>,
-    error: AdaptationError,
-) -> Result<ControllerConfig<2, 6>, ControlError> {
-    let modification = Modification::sigma_to_prior(c.prior_sigma, prior);
-    let mut law = AdaptiveLaw::diagonal(SVector::from(c.gamma), modification)?;
-    if c.projection {
-        law = law.with_projection(BoxProjection::floors(&[
-            (0, c.theta_floors[0]),
-            (2, c.theta_floors[1]),
-            (3, c.theta_floors_45[0]),
-            (4, c.theta_floors_45[1]),
-        ])?);
-    }
-    Ok(ControllerConfig {
-        gains: TrackingGains::uniform(c.beta1, c.beta2, c.alpha)?,
-        law,
-        u_max: Some(Vector2::repeat(c.u_max)),
+        u_max: Some(Vector2::repeat(U_MAX)),
         error,
         max_condition: MAX_CONDITION,
     })
@@ -115,15 +84,14 @@ pub fn paper_literal(sigma: f64) -> Result<ControllerConfig<2, 6>, ControlError>
 /// The spec S-6 settings for the hand-written closed-form control step (benchmarks only):
 /// the same gains, `Γ`, `u_max` and floors as [`controller_config`], leakage `sigma`, period `dt`.
 pub fn closed_form_settings(sigma: f64, dt: f64) -> pfaff_robots::wmr::closed_form::StepSettings {
-    let c = crate::scenario::ControllerSpec::default();
     pfaff_robots::wmr::closed_form::StepSettings {
-        beta1: c.beta1,
-        beta2: c.beta2,
-        alpha: c.alpha,
-        gamma: nalgebra::Vector6::from(c.gamma),
+        beta1: BETA1,
+        beta2: BETA2,
+        alpha: ALPHA,
+        gamma: nalgebra::Vector6::from(GAMMA_DIAG),
         sigma,
-        u_max: c.u_max,
-        floors: c.theta_floors,
+        u_max: U_MAX,
+        floors: [THETA_FLOORS[0].1, THETA_FLOORS[1].1],
         dt,
     }
 }

@@ -14,8 +14,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::Error;
-use crate::scenario::Scenario;
-use crate::sim::{ControllerKind, Summary, simulate};
+use crate::registry::RobotInstance;
+use crate::runner::{Summary, write_file_atomically};
+use crate::scenario::{ControllerKind, Scenario};
 
 /// Statistics of one metric over the seeds (NaN values, e.g. empty windows of a diverged run,
 /// are left out and counted). Non-finite statistics (the mean, min and max of an empty set)
@@ -133,44 +134,6 @@ impl Aggregate {
     }
 }
 
-/// The metrics of a summary as (name, value), in `summary.json` order.
-pub fn metrics(s: &Summary) -> Vec<(String, f64)> {
-    let mut m = vec![
-        ("rms_e1".to_string(), s.rms_e1),
-        ("rms_e2".into(), s.rms_e2),
-        ("max_e1".into(), s.max_e1),
-        ("max_e2".into(), s.max_e2),
-        ("rms_e_last40".into(), s.rms_e_last40),
-    ];
-    m.extend(
-        s.theta_hat_final
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (format!("theta_hat_final{}", i + 1), *v)),
-    );
-    m.push(("theta_hat_norm_final".into(), s.theta_hat_norm_final));
-    m.push(("saturation_fraction".into(), s.saturation_fraction));
-    m.push(("diverged".into(), if s.diverged { 1.0 } else { 0.0 }));
-    m.push(("max_abs_lambda".into(), s.max_abs_lambda));
-    m.push(("min_slip_margin".into(), s.min_slip_margin));
-    m
-}
-
-/// The metric names, in column order.
-pub fn metric_names() -> Vec<String> {
-    let s = Summary::of(&Default::default(), 1.0, [0.0; 6], false);
-    metrics(&s).into_iter().map(|(n, _)| n).collect()
-}
-
-/// Aggregates per-seed summaries metric by metric.
-pub fn aggregate(rows: &[(u64, Summary)]) -> Vec<Aggregate> {
-    let table: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|(_, s)| metrics(s).into_iter().map(|(_, v)| v).collect())
-        .collect();
-    aggregate_table(&metric_names(), &table)
-}
-
 fn aggregate_table(names: &[String], table: &[Vec<f64>]) -> Vec<Aggregate> {
     if table.is_empty() {
         return Vec::new();
@@ -279,19 +242,21 @@ impl SweepResult {
         };
         std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
         let csv_path = dir.join(format!("seeds_{a}_{b}.csv"));
-        let mut w = csv::Writer::from_path(&csv_path).map_err(|e| io(&csv_path, &e))?;
-        let mut header = vec!["seed".to_string()];
-        header.extend(self.names.iter().cloned());
-        w.write_record(&header).map_err(|e| io(&csv_path, &e))?;
-        for (seed, row) in self.seeds.iter().zip(&self.values) {
-            let mut rec = vec![seed.to_string()];
-            rec.extend(row.iter().map(f64::to_string));
-            w.write_record(&rec).map_err(|e| io(&csv_path, &e))?;
-        }
-        w.flush().map_err(|e| io(&csv_path, &e))?;
+        write_file_atomically(&csv_path, |w| {
+            let mut c = csv::Writer::from_writer(w);
+            let mut header = vec!["seed".to_string()];
+            header.extend(self.names.iter().cloned());
+            c.write_record(&header)?;
+            for (seed, row) in self.seeds.iter().zip(&self.values) {
+                let mut rec = vec![seed.to_string()];
+                rec.extend(row.iter().map(f64::to_string));
+                c.write_record(&rec)?;
+            }
+            c.flush()
+        })?;
         let agg_path = dir.join(format!("aggregate_{a}_{b}.json"));
         let text = serde_json::to_string_pretty(&self.aggregate).map_err(|e| io(&agg_path, &e))?;
-        std::fs::write(&agg_path, text).map_err(|e| io(&agg_path, &e))?;
+        write_file_atomically(&agg_path, |w| std::io::Write::write_all(w, text.as_bytes()))?;
         Ok((csv_path, agg_path))
     }
 
@@ -358,9 +323,11 @@ impl SweepResult {
     }
 }
 
-/// Runs `seed_count` seeds from `seed_start` of scenario `base` (noise on) with controller
-/// `kind`, in parallel (rayon); `progress` draws a progress bar on stderr.
+/// Runs `seed_count` seeds from `seed_start` of scenario `base` (noise on) on `robot` with
+/// controller `kind`, in parallel (rayon); `progress` draws a progress bar on stderr. The
+/// metrics are the run summary's ([`crate::runner::Summary::metrics`]).
 pub fn sweep(
+    robot: &dyn RobotInstance,
     base: &Scenario,
     kind: ControllerKind,
     seed_start: u64,
@@ -370,10 +337,15 @@ pub fn sweep(
     if !base.noise.enabled {
         return Err(bad("noise", "a sweep over noise seeds needs noise on"));
     }
-    sweep_with(metric_names(), seed_start, seed_count, progress, |seed| {
+    let info = robot.info();
+    let names = Summary::metric_names(&info.output_names, info.p);
+    sweep_with(names, seed_start, seed_count, progress, |seed| {
         let mut s = base.clone();
         s.noise.seed = seed;
-        Ok(metrics(&simulate(&s, kind)?.summary)
+        Ok(robot
+            .simulate(&s, kind)?
+            .summary
+            .metrics()
             .into_iter()
             .map(|(_, v)| v)
             .collect())

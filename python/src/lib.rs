@@ -1,29 +1,27 @@
 //! Python bindings of pfaff (module `pfaff._pfaff`, re-exported by the `pfaff` package).
 //!
-//! Every number comes from the Rust crates: `eval_wmr` is [`pfaff::eval::eval_wmr`] (what
-//! `pfaff eval` prints), `simulate` is [`pfaff::sim::simulate`] (what `pfaff simulate` writes),
-//! `sweep` / `merge_sweeps` / `write_sweep` are [`pfaff::sweep`] (what `pfaff sweep` and
-//! `pfaff sweep-merge` write), `urdf` is the `pfaff urdf --json` summary. This layer only
-//! converts arguments and results and maps errors: bad input → `ValueError` with the typed
-//! error's message, a missing file → `FileNotFoundError`, another I/O failure → `OSError`.
+//! Every number comes from the Rust crates, through the same registry of robots the `pfaff`
+//! command line reads: `robots` is `pfaff robots --json`, `simulate` is `pfaff simulate` (the
+//! columns of `trajectory.csv` and the keys of `summary.json`), `sweep` / `merge_sweeps` /
+//! `write_sweep` are `pfaff sweep` and `pfaff sweep-merge`, `eval_robot` is `pfaff eval`
+//! (`eval_wmr` its paper-WMR form with the WMR's options), `urdf` and `dynamics` the `pfaff
+//! urdf --json` and `pfaff dynamics --json` reports. This layer only converts arguments and
+//! results and maps errors: bad input → `ValueError` with the typed error's message, a missing
+//! file → `FileNotFoundError`, another I/O failure → `OSError`.
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Vector5, Vector6};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use pfaff::control::Lissajous;
-use pfaff::eval::Field;
-use pfaff::robots::wmr::Wmr;
-use pfaff::scenario::{ErrorKind, Overrides, ScenarioError};
-use pfaff::sim::{ControllerKind, Integrator, Summary};
+use pfaff::eval::{EvalRequest, EvalValue, Evaluation};
+use pfaff::registry::{Registry, RobotInstance, table_of};
+use pfaff::runner::{Integrator, Run, Summary};
+use pfaff::scenario::{ControllerKind, ErrorKind, Overrides, ScenarioError};
 use pfaff::sweep::{Aggregate, SweepResult};
-
-/// The robots `simulate` knows (`sweep` runs the paper's WMR only).
-const ROBOTS: [&str; 2] = ["paper-wmr", "mobile-manipulator"];
 
 /// A pfaff error as a Python exception (the orphan rule forbids `From<pfaff::Error> for PyErr`
 /// here).
@@ -57,19 +55,6 @@ fn must_exist(what: &str, path: &Path) -> PyResult<()> {
     }
 }
 
-fn fixed<const N: usize>(what: &str, v: &[f64]) -> PyResult<[f64; N]> {
-    let arr: [f64; N] = v.try_into().map_err(|_| {
-        value_err(format!(
-            "{what} must have {N} entries, got {} ({v:?})",
-            v.len()
-        ))
-    })?;
-    if let Some((i, x)) = arr.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(value_err(format!("{what}[{i}] = {x} is not finite")));
-    }
-    Ok(arr)
-}
-
 fn reference(name: &str) -> PyResult<Lissajous> {
     match name {
         "text" => Ok(Lissajous::TEXT),
@@ -84,25 +69,35 @@ fn controller(name: &str) -> PyResult<ControllerKind> {
     match name {
         "afl" => Ok(ControllerKind::Afl),
         "robust-afl" => Ok(ControllerKind::RobustAfl),
+        "recommended" => Ok(ControllerKind::Recommended),
         other => Err(value_err(format!(
-            "unknown controller {other:?}: expected \"afl\" or \"robust-afl\""
+            "unknown controller {other:?}: expected \"afl\", \"robust-afl\" or \"recommended\""
         ))),
     }
 }
 
-fn robot(name: &str) -> PyResult<()> {
-    if ROBOTS.contains(&name) {
-        Ok(())
-    } else {
-        Err(value_err(format!(
-            "unknown robot {name:?}: the simulated robots are {ROBOTS:?}"
-        )))
+/// The registry the module reads: the built-in robots.
+fn registry() -> Registry {
+    Registry::builtin()
+}
+
+/// Emits a robot's file warnings through Python's `warnings` module.
+fn warn(py: Python<'_>, robot: &dyn RobotInstance) -> PyResult<()> {
+    let w = robot.warnings();
+    if w.is_empty() {
+        return Ok(());
     }
+    let warnings = py.import("warnings")?;
+    for line in w {
+        warnings.call_method1("warn", (line,))?;
+    }
+    Ok(())
 }
 
 /// Arguments shared by `simulate` and `sweep` that modify a scenario, as the CLI's flags.
 struct ScenarioOpts<'a> {
-    scenario: &'a str,
+    scenario: Option<&'a str>,
+    robot: Option<&'a str>,
     error: Option<&'a str>,
     noise: bool,
     seed: Option<u64>,
@@ -111,6 +106,7 @@ struct ScenarioOpts<'a> {
     integrator: Option<&'a str>,
     projection: bool,
     urdf: Option<PathBuf>,
+    look_ahead: Option<f64>,
 }
 
 impl ScenarioOpts<'_> {
@@ -144,24 +140,50 @@ impl ScenarioOpts<'_> {
             dt: self.dt,
             integrator,
             t_end: self.t_end,
-            urdf: self.urdf.clone(),
         })
     }
 
-    fn load(&self) -> PyResult<pfaff::scenario::Scenario> {
+    fn load(
+        &self,
+        py: Python<'_>,
+    ) -> PyResult<(Box<dyn RobotInstance>, pfaff::scenario::Scenario)> {
         let o = self.overrides()?;
-        if !pfaff::scenario::BUILT_IN.contains(&self.scenario) {
-            let p = Path::new(self.scenario);
-            if self.scenario.ends_with(".toml") {
-                must_exist("scenario", p)?;
-            }
+        if let Some(sc) = self.scenario
+            && sc.ends_with(".toml")
+        {
+            must_exist("scenario", Path::new(sc))?;
         }
         if let Some(u) = &self.urdf {
             must_exist("urdf", u)?;
         }
-        o.load(self.scenario)
-            .map_err(|e| py_err(pfaff::Error::Scenario(e)))
+        let (robot, s) = registry()
+            .load(
+                self.scenario,
+                self.robot,
+                &table_of(self.urdf.as_ref(), self.look_ahead),
+                &o,
+            )
+            .map_err(py_err)?;
+        warn(py, &*robot)?;
+        Ok((robot, s))
     }
+}
+
+fn evaluation_dict<'py>(py: Python<'py>, e: &Evaluation) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in &e.fields {
+        match v {
+            EvalValue::Scalar(x) => d.set_item(k, x)?,
+            EvalValue::Vector(x) => d.set_item(k, PyArray1::from_slice(py, x))?,
+            EvalValue::Matrix(rows) => d.set_item(
+                k,
+                PyArray2::from_vec2(py, rows).map_err(|e| value_err(e.to_string()))?,
+            )?,
+            EvalValue::Text(x) => d.set_item(k, x)?,
+            EvalValue::Names(x) => d.set_item(k, x.clone())?,
+        }
+    }
+    Ok(d)
 }
 
 /// Model, Lie-derivative and control quantities of the paper's WMR at one state: the keys of
@@ -202,76 +224,147 @@ fn eval_wmr<'py>(
     reference: &str,
     urdf: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let x = Vector5::from(fixed::<5>("state", &state)?);
-    let th = match &theta_hat {
-        Some(v) => Some(Vector6::from(fixed::<6>("theta_hat", v)?)),
-        None => None,
+    let request = EvalRequest {
+        theta_hat,
+        t,
+        reference: Some(self::reference(reference)?),
     };
-    let lissajous = self::reference(reference)?;
-    let wmr = match &urdf {
-        Some(p) => {
-            must_exist("urdf", p)?;
-            pfaff::urdf_robot(p).map_err(py_err)?
-        }
-        None => Wmr::paper(),
-    };
-    let report = pfaff::eval::eval_wmr(&wmr, &x, th.as_ref(), t.unwrap_or(0.0), &lissajous)
-        .map_err(py_err)?;
-    let d = PyDict::new(py);
-    for (k, f) in report.fields() {
-        match f {
-            Field::Scalar(v) => d.set_item(k, v)?,
-            Field::Vector(v) => d.set_item(k, PyArray1::from_slice(py, v))?,
-            Field::Matrix(rows) => d.set_item(
-                k,
-                PyArray2::from_vec2(py, rows).map_err(|e| value_err(e.to_string()))?,
-            )?,
-        }
+    eval_with(py, "paper-wmr", &state, urdf, None, &request)
+}
+
+fn eval_with<'py>(
+    py: Python<'py>,
+    robot: &str,
+    state: &[f64],
+    urdf: Option<PathBuf>,
+    look_ahead: Option<f64>,
+    request: &EvalRequest,
+) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(p) = &urdf {
+        must_exist("urdf", p)?;
     }
-    Ok(d)
+    if let Some(t) = request.t
+        && !t.is_finite()
+    {
+        return Err(value_err(format!("t = {t} is not finite")));
+    }
+    let r = registry()
+        .build(robot, &table_of(urdf.as_ref(), look_ahead))
+        .map_err(py_err)?;
+    warn(py, &*r)?;
+    let e = r.eval(state, request).map_err(py_err)?;
+    evaluation_dict(py, &e)
+}
+
+/// A robot's model and Lie-derivative quantities at one state, as ``pfaff eval --robot R``
+/// (any robot :func:`robots` lists; ``state`` in its ``state_names`` order).
+///
+/// ``robot="paper-wmr"``: the keys of :func:`eval_wmr` (``theta_hat``, ``t``, ``reference``
+/// as there). Every other robot: ``robot``, ``state_names``, ``input_names``,
+/// ``output_names``, ``look_ahead``, ``h`` (eq. 9), ``Lf_h``, ``Lf2_h`` (eq. 11), ``D``
+/// (eq. 12), ``det_D``, ``M2``, ``C2``, ``B2`` (eq. 7), ``G2``, ``f_x``, ``g_x`` (eq. 8); a
+/// singular state (condition of ``D`` above 1e12) is a ``ValueError``. ``urdf`` and
+/// ``look_ahead`` are the robot's options of those names. Raises ``ValueError`` on an unknown
+/// robot, an option it does not take, wrong lengths or non-finite input.
+#[pyfunction]
+#[pyo3(signature = (robot, state, urdf=None, look_ahead=None, theta_hat=None, t=None, reference=None))]
+#[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
+fn eval_robot<'py>(
+    py: Python<'py>,
+    robot: &str,
+    state: Vec<f64>,
+    urdf: Option<PathBuf>,
+    look_ahead: Option<f64>,
+    theta_hat: Option<Vec<f64>>,
+    t: Option<f64>,
+    reference: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let request = EvalRequest {
+        theta_hat,
+        t,
+        reference: reference.map(self::reference).transpose()?,
+    };
+    eval_with(py, robot, &state, urdf, look_ahead, &request)
+}
+
+fn json_value<'py>(
+    py: Python<'py>,
+    v: &[pfaff::registry::RobotInfo],
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(v).map_err(|e| value_err(e.to_string()))?;
+    json_to_py(py, &v)
+}
+
+/// The registered robots (``pfaff robots --json``): a list of dicts with ``name``, ``N``,
+/// ``M``, ``K``, ``P``, ``state_names``, ``input_names``, ``output_names``, ``options``,
+/// ``default_scenario``, ``scenarios`` (a family also ``instances`` and ``sizes_of``).
+#[pyfunction]
+fn robots<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let list = registry().list().map_err(py_err)?;
+    json_value(py, &list)
 }
 
 fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("rms_e1", s.rms_e1)?;
-    d.set_item("rms_e2", s.rms_e2)?;
-    d.set_item("max_e1", s.max_e1)?;
-    d.set_item("max_e2", s.max_e2)?;
+    d.set_item("robot", &s.robot)?;
+    d.set_item("outputs", s.outputs.clone())?;
+    d.set_item("rms_e", PyArray1::from_slice(py, &s.rms_e))?;
+    d.set_item("max_e", PyArray1::from_slice(py, &s.max_e))?;
     d.set_item("rms_e_last40", s.rms_e_last40)?;
+    d.set_item("saturation_fraction", s.saturation_fraction)?;
+    d.set_item("diverged", s.diverged)?;
     d.set_item(
         "theta_hat_final",
         PyArray1::from_slice(py, &s.theta_hat_final),
     )?;
     d.set_item("theta_hat_norm_final", s.theta_hat_norm_final)?;
-    d.set_item("saturation_fraction", s.saturation_fraction)?;
-    d.set_item("diverged", s.diverged)?;
     d.set_item("max_abs_lambda", s.max_abs_lambda)?;
+    match &s.wheel_loads {
+        Some(w) => d.set_item("wheel_loads", PyArray1::from_slice(py, w))?,
+        None => d.set_item("wheel_loads", py.None())?,
+    }
     d.set_item("min_slip_margin", s.min_slip_margin)?;
+    d.set_item("mu", s.mu)?;
     Ok(d)
 }
 
-/// One closed-loop run of the paper's experiment (what ``pfaff simulate`` writes).
+fn run_dict<'py>(py: Python<'py>, run: &Run) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, col) in run.named_columns() {
+        d.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    d.set_item("summary", summary_dict(py, &run.summary)?)?;
+    d.set_item("failure", run.failure.clone())?;
+    Ok(d)
+}
+
+/// One closed-loop run of a registered robot (what ``pfaff simulate`` writes).
 ///
 /// Per controller step ``t_k = k dt``: measure ``x + n`` (seeded Gaussian noise), control
-/// ``ua_cmd = D_hat^-1 (eta - Lf2_h_hat)`` (eq. 14) saturated at +-24 V, adapt
+/// ``ua_cmd = D_hat^-1 (eta - Lf2_h_hat)`` (eq. 14) with saturation, adapt
 /// ``theta_hat' = Gamma W(x, ua_sat)^T eps - sigma Gamma theta_hat`` (eq. 13; sigma = 0 for
-/// "afl", 0.1 for "robust-afl"; ``eps`` of eq. 22 or the saturation-aware error of spec S-7.2)
-/// with the projection floors of S-7.1, then advance the true plant (friction, disturbance
-/// ``10 sin 3t``) under a zero-order hold.
+/// "afl", ``controller.sigma`` for "robust-afl"; leakage to theta_hat(0) for "recommended";
+/// ``eps`` of eq. 22 or the saturation-aware error of spec S-7.2) with the projection of
+/// S-7.1, then advance the robot's true plant under a zero-order hold.
 ///
-/// ``scenario``: "paper-text", "paper-figure" or a path to a TOML scenario file. ``error``:
-/// None (the scenario's, default "sat-aware"), "paper" or "sat-aware". ``noise=False`` and
-/// ``projection=False`` turn those off (as ``--no-noise``, ``--no-projection``; True keeps the
-/// scenario's setting). ``seed``, ``t_end``, ``dt``, ``integrator`` ("euler", "rk4"), ``urdf``:
-/// None keeps the scenario's. ``robot``: only "paper-wmr" is simulated.
+/// ``robot``: a name :func:`robots` lists (None: the scenario's robot, else "paper-wmr").
+/// ``scenario``: a built-in scenario of the robot (None: its default; "paper-text",
+/// "paper-figure" for paper-wmr) or a TOML file. ``error``: None (the scenario's), "paper"
+/// or "sat-aware". ``noise=False`` and ``projection=False`` turn those off (as
+/// ``--no-noise``, ``--no-projection``; True keeps the scenario's setting). ``seed``,
+/// ``t_end``, ``dt``, ``integrator`` ("euler", "rk4"): None keeps the scenario's. ``urdf``,
+/// ``look_ahead``: the robot's options of those names.
 ///
-/// Returns a dict with one float64 array per ``trajectory.csv`` column (``t, x0, y0, phi, v,
-/// omega, yr1, yr2, e1, e2, uR, uL, theta_hat1..theta_hat6``), ``"summary"`` (the
-/// ``summary.json`` keys) and ``"failure"`` (why the run stopped early, or None).
+/// Returns a dict with one float64 array per ``trajectory.csv`` column (``t``, the state,
+/// ``yr_<output>``, ``e_<output>``, the inputs, ``theta_hat<i>``, the robot's extra columns,
+/// ``lambda<j>``), ``"summary"`` (the ``summary.json`` keys; arrays for ``rms_e``, ``max_e``,
+/// ``theta_hat_final``, ``wheel_loads``) and ``"failure"`` (why the run stopped early, or
+/// None).
 #[pyfunction]
 #[pyo3(signature = (
     scenario=None, controller="robust-afl", error=None, noise=true, seed=None,
-    t_end=None, dt=None, projection=true, urdf=None, robot="paper-wmr", integrator=None
+    t_end=None, dt=None, projection=true, urdf=None, robot=None, integrator=None,
+    look_ahead=None
 ))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn simulate<'py>(
@@ -285,27 +378,14 @@ fn simulate<'py>(
     dt: Option<f64>,
     projection: bool,
     urdf: Option<PathBuf>,
-    robot: &str,
+    robot: Option<&str>,
     integrator: Option<&str>,
+    look_ahead: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    self::robot(robot)?;
     let kind = self::controller(controller)?;
-    if robot == "mobile-manipulator" {
-        let opts = ScenarioOpts {
-            scenario: scenario.unwrap_or("mobile-manipulator"),
-            error,
-            noise,
-            seed,
-            t_end,
-            dt,
-            integrator,
-            projection,
-            urdf,
-        };
-        return simulate_mm(py, &opts, kind);
-    }
-    let s = ScenarioOpts {
-        scenario: scenario.unwrap_or("paper-figure"),
+    let (robot, s) = ScenarioOpts {
+        scenario,
+        robot,
         error,
         noise,
         seed,
@@ -314,18 +394,11 @@ fn simulate<'py>(
         integrator,
         projection,
         urdf,
+        look_ahead,
     }
-    .load()?;
-    let run = py
-        .detach(|| pfaff::sim::simulate(&s, kind))
-        .map_err(py_err)?;
-    let d = PyDict::new(py);
-    for (name, col) in pfaff::sim::columns(&run.trajectory) {
-        d.set_item(name, PyArray1::from_vec(py, col))?;
-    }
-    d.set_item("summary", summary_dict(py, &run.summary)?)?;
-    d.set_item("failure", run.failure)?;
-    Ok(d)
+    .load(py)?;
+    let run = py.detach(|| robot.simulate(&s, kind)).map_err(py_err)?;
+    run_dict(py, &run)
 }
 
 fn aggregate_dict<'py>(py: Python<'py>, a: &Aggregate) -> PyResult<Bound<'py, PyDict>> {
@@ -361,8 +434,17 @@ fn item<'py>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Bound<'py, PyAny>> {
         .ok_or_else(|| value_err(format!("sweep result has no key {key:?}")))
 }
 
+/// A sweep result back from its dict: the metric columns are every key but `seed` and
+/// `aggregate`, in order.
 fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
-    let names = pfaff::sweep::metric_names();
+    let names: Vec<String> = d
+        .keys()
+        .iter()
+        .map(|k| k.extract::<String>())
+        .collect::<PyResult<Vec<_>>>()?
+        .into_iter()
+        .filter(|k| k != "seed" && k != "aggregate")
+        .collect();
     let seeds: Vec<u64> = item(d, "seed")?.extract()?;
     let cols: Vec<Vec<f64>> = names
         .iter()
@@ -412,25 +494,27 @@ fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
     })
 }
 
-/// Monte Carlo over noise seeds ``seed_start .. seed_start + seed_count - 1`` (what
-/// ``pfaff sweep`` writes), run in parallel in Rust.
+/// Monte Carlo over noise seeds ``seed_start .. seed_start + seed_count - 1`` of a registered
+/// robot (what ``pfaff sweep`` writes), run in parallel in Rust.
 ///
-/// Scenario arguments as for :func:`simulate` (noise must be on). Returns a dict: ``"seed"``
-/// (uint64 array), one float64 array per metric of ``seeds_<a>_<b>.csv`` (``rms_e1, rms_e2,
-/// max_e1, max_e2, rms_e_last40, theta_hat_final1..6, theta_hat_norm_final,
-/// saturation_fraction, diverged``) and ``"aggregate"``: per metric the
-/// ``aggregate_<a>_<b>.json`` statistics ``mean = sum / count``, ``std = sqrt(m2 / (count -
-/// 1))``, ``min``, ``max``, ``count`` (finite values), ``sum``, ``sum_sq = sum v^2`` and
-/// ``m2 = sum (v - mean)^2``, from which :func:`merge_sweeps` merges shards exactly.
+/// Scenario and robot arguments as for :func:`simulate` (noise must be on). Returns a dict:
+/// ``"seed"`` (uint64 array), one float64 array per metric of ``seeds_<a>_<b>.csv``
+/// (``rms_e_<output>``, ``max_e_<output>``, ``rms_e_last40``, ``theta_hat_final<i>``,
+/// ``theta_hat_norm_final``, ``saturation_fraction``, ``diverged``, ``max_abs_lambda``,
+/// ``min_slip_margin``) and ``"aggregate"``: per metric the ``aggregate_<a>_<b>.json``
+/// statistics ``mean = sum / count``, ``std = sqrt(m2 / (count - 1))``, ``min``, ``max``,
+/// ``count`` (finite values), ``sum``, ``sum_sq = sum v^2`` and ``m2 = sum (v - mean)^2``,
+/// from which :func:`merge_sweeps` merges shards exactly.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario="paper-figure", controller="robust-afl", seed_start=0, seed_count=100, error=None,
-    t_end=None, dt=None, projection=true, urdf=None, robot="paper-wmr", integrator=None
+    scenario=None, controller="robust-afl", seed_start=0, seed_count=100, error=None,
+    t_end=None, dt=None, projection=true, urdf=None, robot=None, integrator=None,
+    look_ahead=None
 ))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn sweep<'py>(
     py: Python<'py>,
-    scenario: &str,
+    scenario: Option<&str>,
     controller: &str,
     seed_start: u64,
     seed_count: u64,
@@ -439,17 +523,14 @@ fn sweep<'py>(
     dt: Option<f64>,
     projection: bool,
     urdf: Option<PathBuf>,
-    robot: &str,
+    robot: Option<&str>,
     integrator: Option<&str>,
+    look_ahead: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if robot != "paper-wmr" {
-        return Err(value_err(format!(
-            "unknown robot {robot:?}: sweep runs [\"paper-wmr\"]"
-        )));
-    }
     let kind = self::controller(controller)?;
-    let s = ScenarioOpts {
+    let (robot, s) = ScenarioOpts {
         scenario,
+        robot,
         error,
         noise: true,
         seed: None,
@@ -458,10 +539,11 @@ fn sweep<'py>(
         integrator,
         projection,
         urdf,
+        look_ahead,
     }
-    .load()?;
+    .load(py)?;
     let r = py
-        .detach(|| pfaff::sweep::sweep(&s, kind, seed_start, seed_count, false))
+        .detach(|| pfaff::sweep::sweep(&*robot, &s, kind, seed_start, seed_count, false))
         .map_err(py_err)?;
     sweep_dict(py, &r)
 }
@@ -528,103 +610,6 @@ fn urdf<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
         .map_err(|e| py_err(e.into()))?;
     let v = serde_json::to_value(wmr.summary()).map_err(|e| value_err(e.to_string()))?;
     json_to_py(py, &v)
-}
-
-/// The mobile manipulator's closed loop (`pfaff simulate --robot mobile-manipulator`).
-fn simulate_mm<'py>(
-    py: Python<'py>,
-    opts: &ScenarioOpts<'_>,
-    kind: ControllerKind,
-) -> PyResult<Bound<'py, PyDict>> {
-    let o = opts.overrides()?;
-    if let Some(p) = &o.urdf {
-        must_exist("urdf", p)?;
-    }
-    if opts.scenario.ends_with(".toml") {
-        must_exist("scenario", Path::new(opts.scenario))?;
-    }
-    let s = pfaff::mm::MmScenario::load_with(opts.scenario, &o).map_err(|e| py_err(e.into()))?;
-    let run = py
-        .detach(|| pfaff::mm::simulate_mobile_manipulator(&s, kind))
-        .map_err(py_err)?;
-    let d = PyDict::new(py);
-    for (j, name) in run.header.iter().enumerate() {
-        let col: Vec<f64> = run.rows.iter().map(|r| r[j]).collect();
-        d.set_item(name, PyArray1::from_vec(py, col))?;
-    }
-    let m = &run.summary;
-    let sd = PyDict::new(py);
-    sd.set_item("outputs", m.outputs.clone())?;
-    sd.set_item("rms_e", PyArray1::from_slice(py, &m.rms_e))?;
-    sd.set_item("max_e", PyArray1::from_slice(py, &m.max_e))?;
-    sd.set_item("saturation_fraction", m.saturation_fraction)?;
-    sd.set_item("diverged", m.diverged)?;
-    sd.set_item(
-        "theta_hat_final",
-        PyArray1::from_slice(py, &m.theta_hat_final),
-    )?;
-    sd.set_item("max_abs_lambda", m.max_abs_lambda)?;
-    d.set_item("summary", sd)?;
-    d.set_item("failure", run.failure.clone())?;
-    Ok(d)
-}
-
-/// A robot's model and Lie-derivative quantities at one state, as ``pfaff eval --robot R``.
-///
-/// ``robot="paper-wmr"``: the keys of :func:`eval_wmr` (``state`` is ``[x0, y0, phi, v,
-/// omega]``). ``robot="mobile-manipulator"``: ``state_names``, ``input_names``, ``h`` (eq. 9:
-/// look-ahead point, arm angles), ``Lf_h``, ``Lf2_h`` (eq. 11), ``D`` (eq. 12), ``M2`` (eq. 7),
-/// for ``state = [x0, y0, phi, q1..qn, v, omega, dq1..dqn]`` and direct joint torques;
-/// ``urdf`` defaults to the embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, ``look_ahead``
-/// to 0.1 m. Raises ``ValueError`` on an unknown robot, wrong lengths or non-finite input.
-#[pyfunction]
-#[pyo3(signature = (robot, state, urdf=None, look_ahead=None))]
-fn eval_robot<'py>(
-    py: Python<'py>,
-    robot: &str,
-    state: Vec<f64>,
-    urdf: Option<PathBuf>,
-    look_ahead: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    match robot {
-        "paper-wmr" => {
-            if look_ahead.is_some() {
-                return Err(value_err(
-                    "look_ahead is only for robot=\"mobile-manipulator\" (the paper's WMR has L = 0.1 m)",
-                ));
-            }
-            eval_wmr(py, state, None, None, "text", urdf)
-        }
-        "mobile-manipulator" => {
-            if let Some((i, x)) = state.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(value_err(format!("state[{i}] = {x} is not finite")));
-            }
-            if let Some(p) = &urdf {
-                must_exist("urdf", p)?;
-            }
-            let xml = pfaff::mm::urdf_text(urdf.as_deref()).map_err(py_err)?;
-            let opts = pfaff::robots::mobile_manipulator::MobileManipulatorOptions::default();
-            let l = look_ahead
-                .unwrap_or(pfaff::robots::mobile_manipulator::BaseAndJoints::DEFAULT_LOOK_AHEAD);
-            let r = pfaff::mm::eval_mobile_manipulator(&xml, &opts, &state, l).map_err(py_err)?;
-            let d = PyDict::new(py);
-            d.set_item("state_names", r.state_names.clone())?;
-            d.set_item("input_names", r.input_names.clone())?;
-            for (k, v) in [("h", &r.h), ("Lf_h", &r.Lf_h), ("Lf2_h", &r.Lf2_h)] {
-                d.set_item(k, PyArray1::from_slice(py, v))?;
-            }
-            for (k, m) in [("D", &r.D), ("M2", &r.M2)] {
-                d.set_item(
-                    k,
-                    PyArray2::from_vec2(py, m).map_err(|e| value_err(e.to_string()))?,
-                )?;
-            }
-            Ok(d)
-        }
-        other => Err(value_err(format!(
-            "unknown robot {other:?}: eval_robot knows \"paper-wmr\" and \"mobile-manipulator\""
-        ))),
-    }
 }
 
 /// Coordinates of `model` from `None` (zeros), a dict ``{joint name: value}`` (others 0) or
@@ -701,13 +686,14 @@ fn dynamics<'py>(
 #[pymodule]
 fn _pfaff(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(robots, m)?)?;
     m.add_function(wrap_pyfunction!(eval_wmr, m)?)?;
+    m.add_function(wrap_pyfunction!(eval_robot, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(merge_sweeps, m)?)?;
     m.add_function(wrap_pyfunction!(write_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(urdf, m)?)?;
-    m.add_function(wrap_pyfunction!(eval_robot, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics, m)?)?;
     Ok(())
 }

@@ -1,11 +1,14 @@
-//! `pfaff export`.
+//! `pfaff export`: a robot traced into SymPy, LaTeX or Rust.
 
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
 use crate::Error;
-use crate::export::{ExportFormat, ExportRequest, ExportRobot, ExportWhat, export_text};
+use crate::cli::args::RobotArgs;
+use crate::cli::parse::parse_list;
+use crate::export::{ExportFormat, ExportWhat, export_text};
+use crate::registry::Registry;
 
 /// Output formats of `pfaff export`.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -36,13 +39,9 @@ pub enum WhatName {
 /// Arguments of `pfaff export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
-    /// The robot: paper-wmr, car, trailers-N (N = 1..10), mobile-manipulator.
-    #[arg(long)]
-    pub robot: String,
-    /// A URDF file (paper-wmr: geometry and inertia; mobile-manipulator: the robot, default
-    /// the embedded TurtleBot3 manipulator).
-    #[arg(long)]
-    pub urdf: Option<PathBuf>,
+    /// The robot and its options.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// The output format.
     #[arg(long, value_enum)]
     pub format: FormatName,
@@ -52,59 +51,49 @@ pub struct ExportArgs {
     /// θ̂ (paper-wmr, 6 entries): also export Lf2_h_hat, D_hat (eq. 15).
     #[arg(long, allow_hyphen_values = true)]
     pub theta_hat: Option<String>,
-    /// The output's look-ahead distance L in m (default: paper-wmr 0.1, car 0.3,
-    /// trailers 0.3, mobile-manipulator 0.1).
-    #[arg(long)]
-    pub look_ahead: Option<f64>,
     /// Write to this file instead of stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
-fn parse_list(what: &str, text: &str) -> Result<Vec<f64>, Error> {
-    text.split(',')
-        .map(str::trim)
-        .enumerate()
-        .map(|(i, p)| {
-            p.parse::<f64>().map_err(|_| Error::InvalidArgument {
-                what: what.into(),
-                reason: format!("entry {} ({p:?}) is not a number", i + 1),
-            })
-        })
-        .collect()
+impl From<WhatName> for ExportWhat {
+    fn from(w: WhatName) -> Self {
+        match w {
+            WhatName::All => ExportWhat::All,
+            WhatName::Model => ExportWhat::Model,
+            WhatName::Lie => ExportWhat::Lie,
+            WhatName::Control => ExportWhat::Control,
+        }
+    }
+}
+
+impl From<FormatName> for ExportFormat {
+    fn from(f: FormatName) -> Self {
+        match f {
+            FormatName::Sympy => ExportFormat::Sympy,
+            FormatName::Latex => ExportFormat::Latex,
+            FormatName::Rust => ExportFormat::Rust,
+        }
+    }
 }
 
 /// Runs `pfaff export`.
-pub fn run(args: &ExportArgs) -> Result<(), Error> {
-    let robot = ExportRobot::parse(&args.robot)?;
-    let what = match args.what {
-        WhatName::All => ExportWhat::All,
-        WhatName::Model => ExportWhat::Model,
-        WhatName::Lie => ExportWhat::Lie,
-        WhatName::Control => ExportWhat::Control,
-    };
-    let format = match args.format {
-        FormatName::Sympy => ExportFormat::Sympy,
-        FormatName::Latex => ExportFormat::Latex,
-        FormatName::Rust => ExportFormat::Rust,
-    };
+pub fn run(args: &ExportArgs, registry: &Registry) -> Result<(), Error> {
+    let robot = args.robot.build(registry)?;
     let theta_hat = args
         .theta_hat
         .as_deref()
         .map(|t| parse_list("--theta-hat", t))
         .transpose()?;
-    let req = ExportRequest {
-        robot,
-        urdf: args.urdf.clone(),
-        what,
-        theta_hat,
-        look_ahead: args.look_ahead,
-    };
-    let text = export_text(&req, format)?;
+    let text = export_text(
+        &*robot,
+        args.what.into(),
+        theta_hat.as_deref(),
+        args.format.into(),
+    )?;
     match &args.out {
-        Some(p) => std::fs::write(p, &text).map_err(|e| Error::Io {
-            path: p.display().to_string(),
-            message: e.to_string(),
+        Some(p) => crate::runner::write_file_atomically(p, |w| {
+            std::io::Write::write_all(w, text.as_bytes())
         })?,
         None => crate::out!("{text}"),
     }

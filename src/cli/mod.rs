@@ -1,4 +1,6 @@
-//! The `pfaff` command line (clap).
+//! The `pfaff` command line (clap), over a [`Registry`]: every command finds its robot there,
+//! so a program that registers its own robot gets the whole command line with
+//! [`main_with`].
 
 /// `println!` that returns [`crate::Error::Io`] instead of panicking when stdout is closed
 /// (e.g. `pfaff paper | head`); `main` treats a broken pipe as a normal end.
@@ -21,18 +23,22 @@ macro_rules! out {
     }};
 }
 
+pub mod args;
 pub mod dynamics_cmd;
 pub mod eval_cmd;
 pub mod export_cmd;
-pub mod mm_cmd;
 pub mod paper_cmd;
 pub mod parse;
-pub mod robot;
+pub mod robots_cmd;
 pub mod sim_cmd;
 pub mod sweep_cmd;
 pub mod urdf_cmd;
 
+use std::process::ExitCode;
+
 use clap::{Parser, Subcommand};
+
+use crate::registry::{Registry, RobotInstance};
 
 /// pfaff: nonholonomic mechanical systems — AD Lie derivatives and robust adaptive
 /// feedback-linearizing tracking control (Shojaei et al., ISME2010).
@@ -50,8 +56,8 @@ pub enum Command {
     /// The joint-space dynamics of a URDF tree on a fixed root at (q, q̇): M, G, C q̇, frame
     /// origins, total mass and centre of mass.
     Dynamics(dynamics_cmd::DynamicsArgs),
-    /// Print the model, Lie-derivative and control quantities at one state as JSON
-    /// (keys and conventions of the spec's reference file, tests/data/wmr_reference.json).
+    /// Print a robot's model and Lie-derivative quantities at one state as JSON (the paper's
+    /// WMR: the keys of the spec's reference file, tests/data/wmr_reference.json).
     Eval(eval_cmd::EvalArgs),
     /// A robot's model and Lie-derivative quantities as expressions (SymPy, LaTeX or Rust),
     /// traced from its own trait impls.
@@ -59,6 +65,8 @@ pub enum Command {
     /// The paper's experiment: both set-ups × both controllers, CSV/JSON per run, Fig. 2, Fig. 3
     /// and θ̂(t) as PNG and SVG, and a comparison table.
     Paper(paper_cmd::PaperArgs),
+    /// The registered robots: sizes, names, options, scenarios.
+    Robots(robots_cmd::RobotsArgs),
     /// One closed-loop run.
     Simulate(sim_cmd::SimulateArgs),
     /// Monte Carlo over noise seeds, in parallel.
@@ -69,16 +77,83 @@ pub enum Command {
     Urdf(urdf_cmd::UrdfArgs),
 }
 
-/// Runs a parsed command line.
-pub fn run(cli: Cli) -> Result<(), crate::Error> {
+/// Runs a parsed command line on the robots of `registry`.
+pub fn run(cli: Cli, registry: &Registry) -> Result<(), crate::Error> {
     match cli.command {
         Command::Dynamics(args) => dynamics_cmd::run(&args),
-        Command::Eval(args) => eval_cmd::run(&args),
-        Command::Export(args) => export_cmd::run(&args),
-        Command::Paper(args) => paper_cmd::run(&args),
-        Command::Simulate(args) => sim_cmd::run(&args),
-        Command::Sweep(args) => sweep_cmd::run(&args),
+        Command::Eval(args) => eval_cmd::run(&args, registry),
+        Command::Export(args) => export_cmd::run(&args, registry),
+        Command::Paper(args) => paper_cmd::run(&args, registry),
+        Command::Robots(args) => robots_cmd::run(&args, registry),
+        Command::Simulate(args) => sim_cmd::run(&args, registry),
+        Command::Sweep(args) => sweep_cmd::run(&args, registry),
         Command::SweepMerge(args) => sweep_cmd::run_merge(&args),
         Command::Urdf(args) => urdf_cmd::run(&args),
+    }
+}
+
+/// The whole `pfaff` command line on `registry`, from the process arguments: what the `pfaff`
+/// binary runs with [`Registry::builtin`], and what a program that registers robots of its
+/// own calls to get every command for them. Errors are one line on stderr,
+/// `pfaff: error: …`, exit code 1 (argument errors included); `--help` and `--version` print
+/// and exit 0.
+pub fn main_with(registry: Registry) -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return argument_error(e),
+    };
+    match run(cli, &registry) {
+        Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`pfaff paper | head`): not an error.
+        Err(crate::Error::Io { path, message })
+            if path == "<stdout>" && message.contains("Broken pipe") =>
+        {
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("pfaff: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// clap's error as one line (`pfaff: error: …`, exit 1), or help and version as clap prints
+/// them (exit 0).
+fn argument_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            ExitCode::FAILURE
+        } else {
+            ExitCode::SUCCESS
+        };
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("invalid arguments")
+        .trim();
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let hint = text
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("tip:"))
+        .map(|t| format!(" ({t})"))
+        .unwrap_or_default();
+    eprintln!("pfaff: error: {first}{hint}");
+    ExitCode::FAILURE
+}
+
+/// Prints what reading a robot's files warned about, one line each on stderr.
+pub fn print_warnings(robot: &dyn RobotInstance) {
+    for w in robot.warnings() {
+        eprintln!("pfaff: warning: {w}");
     }
 }

@@ -6,9 +6,11 @@ use clap::Args;
 use rayon::prelude::*;
 
 use crate::Error;
+use crate::plot::Trace;
 use crate::progress::DelayedProgress;
-use crate::scenario::{ErrorKind, Scenario};
-use crate::sim::{ControllerKind, RunResult, simulate, write_run};
+use crate::registry::{Registry, RobotTable};
+use crate::runner::{Run, write_run};
+use crate::scenario::{ControllerKind, ErrorKind, Scenario};
 
 /// Arguments of `pfaff paper`.
 #[derive(Debug, Args)]
@@ -29,13 +31,15 @@ pub struct PaperRun {
     /// The controller.
     pub controller: ControllerKind,
     /// The result.
-    pub result: RunResult,
+    pub result: Run,
 }
 
-/// The four runs (both set-ups × both controllers), in parallel.
-pub fn run_experiment(paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
+/// The four runs (both set-ups × both controllers) of the registry's `paper-wmr`, in parallel.
+pub fn run_experiment(registry: &Registry, paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
+    let robot = registry.build("paper-wmr", &RobotTable::new())?;
     let mut jobs = Vec::new();
-    for mut s in [Scenario::paper_text(), Scenario::paper_figure()] {
+    for name in ["paper-text", "paper-figure"] {
+        let mut s = robot.scenario(Some(name))?;
         if paper_literal {
             s.controller.error = ErrorKind::Paper;
             s.controller.projection = false;
@@ -48,7 +52,7 @@ pub fn run_experiment(paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
     let runs: Result<Vec<PaperRun>, Error> = jobs
         .into_par_iter()
         .map(|(scenario, controller)| {
-            let result = simulate(&scenario, controller);
+            let result = robot.simulate(&scenario, controller);
             progress.bar().inc(1);
             Ok(PaperRun {
                 scenario,
@@ -61,36 +65,38 @@ pub fn run_experiment(paper_literal: bool) -> Result<Vec<PaperRun>, Error> {
     runs
 }
 
-/// Writes every run's folder and the figures into `out`.
-pub fn write_experiment(out: &Path, runs: &[PaperRun]) -> Result<(), Error> {
-    for r in runs {
+/// Writes every run's folder and the figures into `out`; `theta` is the robot's true `θ`
+/// (eq. 50), for the `θ̂/θ` figure.
+pub fn write_experiment(out: &Path, runs: &[PaperRun], theta: &[f64; 6]) -> Result<(), Error> {
+    runs.par_iter().try_for_each(|r| {
         write_run(
             &out.join(&r.scenario.name).join(r.controller.name()),
             &r.result,
-        )?;
-    }
-    let theta = runs
-        .first()
-        .map(|r| crate::sim::scenario_params(&r.scenario))
-        .transpose()?
-        .map(|p| p.theta());
+        )
+    })?;
+    let traces: Vec<Trace> = runs.iter().map(|r| Trace::of(&r.result)).collect();
     for name in ["paper-text", "paper-figure"] {
-        let group: Vec<&PaperRun> = runs.iter().filter(|r| r.scenario.name == name).collect();
-        let Some(first) = group.first() else { continue };
-        let labelled: Vec<(&str, &crate::sim::Trajectory)> = group
+        let group: Vec<(&PaperRun, &Trace)> = runs
             .iter()
-            .map(|r| (r.controller.name(), &r.result.trajectory))
+            .zip(&traces)
+            .filter(|(r, _)| r.scenario.name == name)
+            .collect();
+        let Some((first, _)) = group.first() else {
+            continue;
+        };
+        let labelled: Vec<(&str, &Trace)> = group
+            .iter()
+            .map(|(r, t)| (r.controller.name(), *t))
             .collect();
         // The reference from the longest run (a run that stopped early holds only part of it).
         let longest = group
             .iter()
-            .max_by_key(|r| r.result.trajectory.len())
-            .unwrap_or(first);
-        let reference: Vec<[f64; 2]> = longest.result.trajectory.yr.clone();
-        let title = format!(
-            "{name}: (xg, yg, R) = ({}, {}, {})",
-            first.scenario.reference.xg, first.scenario.reference.yg, first.scenario.reference.r
-        );
+            .max_by_key(|(_, t)| t.len())
+            .map(|(_, t)| *t)
+            .unwrap_or(group[0].1);
+        let reference: Vec<[f64; 2]> = longest.yr.clone();
+        let r = &first.scenario.reference;
+        let title = format!("{name}: (xg, yg, R) = ({}, {}, {})", r.xg, r.yg, r.r);
         crate::plot::plot_paths(
             &out.join(format!("fig2_{name}")),
             &format!("Fig. 2 — {title}"),
@@ -102,15 +108,12 @@ pub fn write_experiment(out: &Path, runs: &[PaperRun]) -> Result<(), Error> {
             &format!("Fig. 3 — {title}"),
             &labelled,
         )?;
-        if let Some(th) = &theta {
-            let th: [f64; 6] = (*th).into();
-            crate::plot::plot_theta_hat(
-                &out.join(format!("theta_hat_{name}")),
-                &format!("theta_hat(t) / theta — {title}"),
-                &labelled,
-                &th,
-            )?;
-        }
+        crate::plot::plot_theta_hat(
+            &out.join(format!("theta_hat_{name}")),
+            &format!("theta_hat(t) / theta — {title}"),
+            &labelled,
+            theta,
+        )?;
     }
     Ok(())
 }
@@ -122,14 +125,15 @@ pub fn comparison_table(runs: &[PaperRun]) -> String {
     );
     for r in runs {
         let m = &r.result.summary;
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
         s.push_str(&format!(
             "{:<13} {:<12} {:>10.4}  {:>10.4}  {:>10.4}  {:>10.4}  {:>16.4}  {:>11.4}  {:>8.1} %  {}\n",
             r.scenario.name,
             r.controller.name(),
-            m.rms_e1,
-            m.rms_e2,
-            m.max_e1,
-            m.max_e2,
+            at(&m.rms_e, 0),
+            at(&m.rms_e, 1),
+            at(&m.max_e, 0),
+            at(&m.max_e, 1),
             m.rms_e_last40,
             m.theta_hat_norm_final,
             100.0 * m.saturation_fraction,
@@ -140,9 +144,10 @@ pub fn comparison_table(runs: &[PaperRun]) -> String {
 }
 
 /// Runs `pfaff paper`.
-pub fn run(args: &PaperArgs) -> Result<(), Error> {
-    let runs = run_experiment(args.paper_literal)?;
-    write_experiment(&args.out, &runs)?;
+pub fn run(args: &PaperArgs, registry: &Registry) -> Result<(), Error> {
+    let runs = run_experiment(registry, args.paper_literal)?;
+    let theta: [f64; 6] = crate::registry::PaperWmr::paper()?.params().theta().into();
+    write_experiment(&args.out, &runs, &theta)?;
     crate::out!("{}", comparison_table(&runs));
     for r in &runs {
         if let Some(f) = &r.result.failure {

@@ -31,6 +31,12 @@ pub fn parse_vector(what: &str, text: &str, n: usize) -> Result<Vec<f64>, Error>
         .collect()
 }
 
+/// Parses comma-separated finite numbers for the argument `what` (any count).
+pub fn parse_list(what: &str, text: &str) -> Result<Vec<f64>, Error> {
+    let n = text.split(',').count();
+    parse_vector(what, text, n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,19 +6,17 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::Error;
-use crate::cli::robot::{RobotArg, resolve_robot};
-use crate::cli::sim_cmd::ScenarioArgs;
-pub use crate::sweep::{Aggregate, aggregate, metrics};
+use crate::cli::args::{RobotArgs, ScenarioArgs};
+use crate::registry::Registry;
 use crate::sweep::{SweepResult, sweep};
 
 /// Arguments of `pfaff sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// The robot: paper-wmr, car, trailers-N (N = 1..=10), mobile-manipulator [default: the
-    /// scenario's `robot`, else paper-wmr].
-    #[arg(long, value_parser = crate::cli::sim_cmd::parse_robot)]
-    pub robot: Option<RobotArg>,
-    /// Scenario and overrides (`--seed` is ignored: use --seed-start/--seed-count).
+    /// The robot and its options.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Scenario and overrides (the seeds are --seed-start and --seed-count; --seed is refused).
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// First noise seed (to shard a sweep over a batch scheduler).
@@ -55,87 +53,40 @@ fn print_table(result: &SweepResult) -> Result<(), Error> {
 }
 
 /// Runs `pfaff sweep`.
-pub fn run(args: &SweepArgs) -> Result<(), Error> {
+pub fn run(args: &SweepArgs, registry: &Registry) -> Result<(), Error> {
     if args.seed_count == 0 {
         return Err(Error::InvalidArgument {
             what: "--seed-count".into(),
             reason: "must be >= 1".into(),
         });
     }
-    let no_noise = || Error::InvalidArgument {
-        what: "--no-noise".into(),
-        reason: "a sweep over noise seeds needs noise on".into(),
-    };
-    let robot = resolve_robot(args.robot, args.scenario.scenario.as_deref())?;
+    if args.scenario.seed.is_some() {
+        return Err(Error::InvalidArgument {
+            what: "--seed".into(),
+            reason: "a sweep runs the seeds --seed-start .. --seed-start + --seed-count - 1".into(),
+        });
+    }
+    if args.scenario.no_noise {
+        return Err(Error::InvalidArgument {
+            what: "--no-noise".into(),
+            reason: "a sweep over noise seeds needs noise on".into(),
+        });
+    }
+    let (robot, base) = args.scenario.load(registry, &args.robot)?;
     let kind = args.scenario.controller;
     let started = std::time::Instant::now();
-    let (name, result) = match robot {
-        RobotArg::PaperWmr => {
-            let base = args.scenario.scenario()?;
-            if !base.noise.enabled {
-                return Err(no_noise());
-            }
-            let r = sweep(&base, kind, args.seed_start, args.seed_count, true)?;
-            (base.name, r)
-        }
-        RobotArg::Car | RobotArg::Trailers(_) => {
-            let base = crate::cli::sim_cmd::vehicle_scenario(robot, &args.scenario)?;
-            if !base.noise.enabled {
-                return Err(no_noise());
-            }
-            let run = |seed: u64| {
-                let mut s = base.clone();
-                s.noise.seed = seed;
-                let m = crate::vehicle::vehicle_metrics(
-                    &crate::vehicle::simulate_named(&s, kind)?.summary,
-                );
-                Ok::<_, Error>(m)
-            };
-            let names = run(args.seed_start)?.into_iter().map(|(n, _)| n).collect();
-            let r =
-                crate::sweep::sweep_with(names, args.seed_start, args.seed_count, true, |seed| {
-                    Ok(run(seed)?.into_iter().map(|(_, v)| v).collect())
-                })?;
-            (base.name, r)
-        }
-        RobotArg::MobileManipulator => {
-            let base = crate::cli::mm_cmd::scenario_of(&args.scenario)?;
-            if !base.noise.enabled {
-                return Err(no_noise());
-            }
-            let run = |seed: u64| {
-                let mut s = base.clone();
-                s.noise.seed = seed;
-                let m = crate::mm::mm_metrics(
-                    &crate::mm::simulate_mobile_manipulator(&s, kind)?.summary,
-                );
-                Ok::<_, Error>(m)
-            };
-            let names = {
-                let mut s = base.clone();
-                s.t_end = s.dt;
-                crate::mm::mm_metrics(&crate::mm::simulate_mobile_manipulator(&s, kind)?.summary)
-                    .into_iter()
-                    .map(|(n, _)| n)
-                    .collect()
-            };
-            let r =
-                crate::sweep::sweep_with(names, args.seed_start, args.seed_count, true, |seed| {
-                    Ok(run(seed)?.into_iter().map(|(_, v)| v).collect())
-                })?;
-            (base.name, r)
-        }
-    };
+    let result = sweep(&*robot, &base, kind, args.seed_start, args.seed_count, true)?;
     let wall = started.elapsed().as_secs_f64();
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out/sweep").join(&name).join(kind.name()));
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out/sweep")
+            .join(&base.name)
+            .join(kind.name())
+    });
     let (csv_path, agg_path) = result.write(&dir)?;
     let (a, b) = result.range().unwrap_or_default();
     crate::outln!(
         "{} / {}: {} seeds [{a}, {b}] in {wall:.2} s",
-        name,
+        base.name,
         kind.name(),
         result.seeds.len(),
     );

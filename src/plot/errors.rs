@@ -8,6 +8,7 @@ use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
 use super::PlotError;
+use super::Trace;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
 use super::mesh::draw_mesh;
@@ -16,7 +17,6 @@ use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_ra
 use super::render::{DrawFail, Figure, Target, write_png_and_svg};
 use super::series::draw_line;
 use super::style::{self, LINE_WIDTH};
-use crate::sim::Trajectory;
 
 /// The y-range is cut to the settled data when all the data spans more than this many times
 /// as much.
@@ -41,11 +41,7 @@ const FLOOR_M: f64 = 0.05;
 /// [`PlotError::NoData`] if `runs` is empty or no row has a finite time and error;
 /// [`PlotError::Io`], [`PlotError::Font`] or [`PlotError::Draw`] if the files cannot be
 /// written.
-pub fn plot_errors(
-    out_base: &Path,
-    title: &str,
-    runs: &[(&str, &Trajectory)],
-) -> Result<(), PlotError> {
+pub fn plot_errors(out_base: &Path, title: &str, runs: &[(&str, &Trace)]) -> Result<(), PlotError> {
     let no_data = |what: &str| PlotError::NoData {
         path: out_base.to_path_buf(),
         what: what.into(),

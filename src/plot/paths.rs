@@ -9,6 +9,7 @@ use plotters::prelude::{BLACK, DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
 use super::PlotError;
+use super::Trace;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
 use super::mesh::draw_mesh;
@@ -17,7 +18,6 @@ use super::range::{Extent, TRIM_QUANTILE, equal_aspect, quantile_extent, tame, u
 use super::render::{DrawFail, Figure, Target, write_png_and_svg};
 use super::series::draw_line;
 use super::style::{self, LINE_WIDTH, REFERENCE};
-use crate::sim::Trajectory;
 
 /// Draws the x–y plane (Fig. 2) into `<out_base>.png` and `<out_base>.svg`: the `reference`
 /// path (grey, dashed) and, for each run, its output path `y = y_r + e` (the output `h(x)`),
@@ -37,7 +37,7 @@ pub fn plot_paths(
     out_base: &Path,
     title: &str,
     reference: &[[f64; 2]],
-    runs: &[(&str, &Trajectory)],
+    runs: &[(&str, &Trace)],
 ) -> Result<(), PlotError> {
     let no_data = |what: &str| PlotError::NoData {
         path: out_base.to_path_buf(),

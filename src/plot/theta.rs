@@ -8,6 +8,7 @@ use plotters::prelude::{DrawingArea, DrawingBackend, WHITE};
 use plotters::style::Color;
 
 use super::PlotError;
+use super::Trace;
 use super::font::FAMILY;
 use super::header::{self, Header};
 use super::legend::{Entry, Swatch};
@@ -17,7 +18,6 @@ use super::range::{Extent, Limits, RunExtent, panel_limits, settle_time, time_ra
 use super::render::{DrawFail, Figure, Target, write_png_and_svg};
 use super::series::draw_line;
 use super::style::{self, CAPTION_SIZE, LINE_WIDTH, REFERENCE};
-use crate::sim::Trajectory;
 
 /// A normalised panel's range is cut to the settled data when all the data spans more than
 /// this many times as much (the settled span counted as at least 1).
@@ -45,7 +45,7 @@ const SUBSCRIPTS: [&str; 6] = ["₁", "₂", "₃", "₄", "₅", "₆"];
 pub fn plot_theta_hat(
     out_base: &Path,
     title: &str,
-    runs: &[(&str, &Trajectory)],
+    runs: &[(&str, &Trace)],
     theta_true: &[f64; 6],
 ) -> Result<(), PlotError> {
     let no_data = |what: &str| PlotError::NoData {

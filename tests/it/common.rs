@@ -38,3 +38,35 @@ pub(crate) fn assert_close(key: &str, got: &[f64], want: &[f64], rel: f64, abs: 
         );
     }
 }
+
+/// A built-in robot with its default table.
+pub(crate) fn robot(name: &str) -> Box<dyn pfaff::registry::RobotInstance> {
+    pfaff::registry::Registry::builtin()
+        .build(name, &Default::default())
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// A built-in scenario of a built-in robot.
+pub(crate) fn scenario(robot_name: &str, scenario: &str) -> pfaff::scenario::Scenario {
+    robot(robot_name).scenario(Some(scenario)).unwrap()
+}
+
+/// A scenario from TOML text (robot from the text, else paper-wmr).
+pub(crate) fn scenario_from_toml(
+    text: &str,
+) -> Result<
+    (
+        Box<dyn pfaff::registry::RobotInstance>,
+        pfaff::scenario::Scenario,
+    ),
+    pfaff::Error,
+> {
+    pfaff::registry::Registry::builtin().load_text(
+        text,
+        "test.toml",
+        "test",
+        None,
+        None,
+        &Default::default(),
+    )
+}

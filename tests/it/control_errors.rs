@@ -196,7 +196,7 @@ fn bad_command_lines_fail_with_a_message() {
     );
     assert_fails_naming(
         &["eval", "--state", "1,2,3,0,0", "--t", "NaN"],
-        &["invalid t", "not finite"],
+        &["invalid --t", "not finite"],
     );
 }
 

@@ -14,9 +14,10 @@ use pfaff::control::{
     solve_lyapunov, ultimate_bound,
 };
 use pfaff::model::{ParameterizedModel, Regressor, Scalar};
+use pfaff::registry::{Friction, WheelDisturbance, WmrPlant};
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
-use pfaff::sim::{Friction, Integrator, WheelDisturbance, WmrPlant};
+use pfaff::runner::Integrator;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;

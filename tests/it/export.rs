@@ -4,10 +4,51 @@
 //! numbers; the committed generated Rust (`tests/generated/wmr_lie.rs`) is what the emitter
 //! prints today and evaluates equal to pfaff; typed errors name the flag.
 
-use pfaff::export::{
-    DirectValue, ExportFormat, ExportRequest, ExportRobot, ExportWhat, direct_values, export_text,
-    state_names, trace_robot,
-};
+use pfaff::export::{DirectValue, ExportFormat, ExportWhat, RobotTrace, export_text};
+use pfaff::registry::{Registry, RobotInstance, table_of};
+
+/// What to export: a robot of the registry by name, with its options.
+#[derive(Debug, Clone)]
+struct ExportRequest {
+    robot: String,
+    what: ExportWhat,
+    theta_hat: Option<Vec<f64>>,
+    urdf: Option<std::path::PathBuf>,
+    look_ahead: Option<f64>,
+}
+
+impl ExportRequest {
+    fn new(robot: &str) -> Self {
+        Self {
+            robot: robot.into(),
+            what: ExportWhat::All,
+            theta_hat: None,
+            urdf: None,
+            look_ahead: None,
+        }
+    }
+    fn instance(&self) -> Result<Box<dyn RobotInstance>, pfaff::Error> {
+        Registry::builtin().build(&self.robot, &table_of(self.urdf.as_ref(), self.look_ahead))
+    }
+}
+
+fn trace_robot(req: &ExportRequest) -> Result<RobotTrace, pfaff::Error> {
+    req.instance()?.trace(req.what, req.theta_hat.as_deref())
+}
+
+fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>, pfaff::Error> {
+    req.instance()?
+        .direct_values(req.what, req.theta_hat.as_deref(), x)
+}
+
+fn text(req: &ExportRequest, format: ExportFormat) -> Result<String, pfaff::Error> {
+    export_text(
+        &*req.instance()?,
+        req.what,
+        req.theta_hat.as_deref(),
+        format,
+    )
+}
 
 #[expect(
     unreachable_pub,
@@ -36,11 +77,11 @@ impl Rng {
     }
 }
 
-fn random_state(robot: ExportRobot, names: &[String], rng: &mut Rng) -> Vec<f64> {
+fn random_state(robot: &str, names: &[String], rng: &mut Rng) -> Vec<f64> {
     names
         .iter()
         .map(|n| {
-            if robot == ExportRobot::Car && n == "phi" {
+            if robot == "car" && n == "phi" {
                 rng.next(-1.0, 1.0)
             } else if n == "v" || n == "omega" || n == "v_r" || n.ends_with("_dot") {
                 rng.next(-2.0, 2.0)
@@ -51,10 +92,10 @@ fn random_state(robot: ExportRobot, names: &[String], rng: &mut Rng) -> Vec<f64>
         .collect()
 }
 
-fn robots() -> Vec<ExportRobot> {
-    let mut r = vec![ExportRobot::PaperWmr, ExportRobot::Car];
-    r.extend((1..=10).map(ExportRobot::Trailers));
-    r.push(ExportRobot::MobileManipulator);
+fn robots() -> Vec<String> {
+    let mut r = vec!["paper-wmr".to_string(), "car".into()];
+    r.extend((1..=10).map(|n| format!("trailers-{n}")));
+    r.push("mobile-manipulator".into());
     r
 }
 
@@ -77,12 +118,16 @@ fn compare(what: &str, got: &[Vec<f64>], names: &[&str], want: &[DirectValue]) {
 #[test]
 fn trace_then_evaluate_equals_direct_evaluation_for_every_robot_and_key() {
     for robot in robots() {
-        let mut req = ExportRequest::new(robot);
-        if robot == ExportRobot::PaperWmr {
+        let mut req = ExportRequest::new(&robot);
+        if robot == "paper-wmr" {
             req.theta_hat = Some(vec![0.5, 0.01, 0.2, 0.9, 0.3, 0.02]);
         }
-        let t = trace_robot(&req, None).unwrap();
-        assert_eq!(t.state_names, state_names(&req).unwrap(), "{robot:?}");
+        let t = trace_robot(&req).unwrap();
+        assert_eq!(
+            t.state_names,
+            req.instance().unwrap().info().state_names,
+            "{robot:?}"
+        );
         let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
         for key in ["M2", "C2", "B2", "f_x", "g_x", "h", "Lf_h", "Lf2_h", "D"] {
             assert!(
@@ -92,7 +137,7 @@ fn trace_then_evaluate_equals_direct_evaluation_for_every_robot_and_key() {
         }
         let mut rng = Rng(42);
         for _ in 0..20 {
-            let x = random_state(robot, &t.state_names, &mut rng);
+            let x = random_state(&robot, &t.state_names, &mut rng);
             let got = t.export.eval(&x).unwrap();
             let want = direct_values(&req, &x).unwrap();
             compare(&format!("{robot:?} at {x:?}"), &got, &names, &want);
@@ -102,7 +147,7 @@ fn trace_then_evaluate_equals_direct_evaluation_for_every_robot_and_key() {
 
 #[test]
 fn the_paper_wmr_export_has_exactly_the_contract_keys() {
-    let t = trace_robot(&ExportRequest::new(ExportRobot::PaperWmr), None).unwrap();
+    let t = trace_robot(&ExportRequest::new("paper-wmr")).unwrap();
     let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
     assert_eq!(
         names,
@@ -110,15 +155,11 @@ fn the_paper_wmr_export_has_exactly_the_contract_keys() {
     );
     assert_eq!(t.state_names, ["x0", "y0", "phi", "v", "omega"]);
     assert!(t.export.value_reads().is_empty());
-    let py = export_text(
-        &ExportRequest::new(ExportRobot::PaperWmr),
-        ExportFormat::Sympy,
-    )
-    .unwrap();
+    let py = text(&ExportRequest::new("paper-wmr"), ExportFormat::Sympy).unwrap();
     assert!(py.contains("state = [x0, y0, phi, v, omega]\n"));
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let mut req = ExportRequest::new("paper-wmr");
     req.what = ExportWhat::Model;
-    let t = trace_robot(&req, None).unwrap();
+    let t = trace_robot(&req).unwrap();
     let names: Vec<&str> = t.export.outputs().iter().map(|m| m.name.as_str()).collect();
     assert_eq!(
         names,
@@ -143,7 +184,7 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
         "paper-wmr, car, trailers-1..10, mobile-manipulator, paper-wmr-control"
     );
     for (name, r) in robots {
-        let robot = ExportRobot::parse(name.strip_suffix("-control").unwrap_or(name)).unwrap();
+        let robot = name.strip_suffix("-control").unwrap_or(name);
         let mut req = ExportRequest::new(robot);
         if name.ends_with("-control") {
             req.what = ExportWhat::Control;
@@ -163,13 +204,13 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
             .iter()
             .map(|n| n.as_str().unwrap().to_owned())
             .collect();
-        assert_eq!(names, state_names(&req).unwrap(), "{name}");
+        assert_eq!(names, trace_robot(&req).unwrap().state_names, "{name}");
         let values = r["values"].as_object().unwrap();
         let mut worst = 0.0f64;
         // The mobile manipulator's M₂ is ill-conditioned (light gripper links next to a
         // 1.6 kg base): pfaff's f64 rounding there reaches ~1e-12 of the largest entry (measured
         // 1.04e-12 for Lf2_h), so its bound is 1e-11; every other robot is held to 1e-12.
-        let tol = if robot == ExportRobot::MobileManipulator {
+        let tol = if robot == "mobile-manipulator" {
             1e-11
         } else {
             TOL
@@ -211,9 +252,9 @@ fn committed_sympy_values_equal_pfaffs_numbers() {
 
 #[test]
 fn committed_generated_rust_is_current_and_evaluates_like_pfaff() {
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let mut req = ExportRequest::new("paper-wmr");
     req.what = ExportWhat::Lie;
-    let now = export_text(&req, ExportFormat::Rust).unwrap();
+    let now = text(&req, ExportFormat::Rust).unwrap();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/generated/wmr_lie.rs");
     let committed = std::fs::read_to_string(path).unwrap();
     assert!(
@@ -223,9 +264,9 @@ fn committed_generated_rust_is_current_and_evaluates_like_pfaff() {
     );
     let names = ["f_x", "g_x", "h", "Lf_h", "Lf2_h", "D"];
     let mut rng = Rng(3);
-    let state = state_names(&req).unwrap();
+    let state = trace_robot(&req).unwrap().state_names;
     for _ in 0..20 {
-        let x = random_state(ExportRobot::PaperWmr, &state, &mut rng);
+        let x = random_state("paper-wmr", &state, &mut rng);
         let mut out = [0.0; 25];
         let valid = generated::paper_wmr_lie(&x.clone().try_into().unwrap(), &mut out);
         assert!(valid, "the WMR's pivot conditions hold everywhere");
@@ -245,40 +286,43 @@ fn committed_generated_rust_is_current_and_evaluates_like_pfaff() {
 #[test]
 fn bad_requests_are_typed_errors_naming_the_flag() {
     let msg = |e: pfaff::Error| e.to_string();
-    assert!(msg(ExportRobot::parse("tank").unwrap_err()).contains("--robot"));
+    assert!(msg(ExportRequest::new("tank").instance().err().unwrap()).contains("--robot"));
     for bad in ["trailers-0", "trailers-11", "trailers-x"] {
-        let m = msg(ExportRobot::parse(bad).unwrap_err());
-        assert!(m.contains("--robot") && m.contains("1..=10"), "{m}");
+        let m = msg(ExportRequest::new(bad).instance().err().unwrap());
+        assert!(m.contains("--robot") && m.contains(bad), "{m}");
     }
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let m = msg(ExportRequest::new("trailers-N").instance().err().unwrap());
+    assert!(m.contains("family") && m.contains("trailers-10"), "{m}");
+    let mut req = ExportRequest::new("paper-wmr");
     req.theta_hat = Some(vec![1.0, 2.0]);
-    let m = msg(trace_robot(&req, None).unwrap_err());
+    let m = msg(trace_robot(&req).unwrap_err());
     assert!(m.contains("--theta-hat") && m.contains("6"), "{m}");
-    let mut req = ExportRequest::new(ExportRobot::Car);
+    let mut req = ExportRequest::new("car");
     req.theta_hat = Some(vec![1.0; 6]);
-    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--theta-hat"));
-    let mut req = ExportRequest::new(ExportRobot::Car);
+    assert!(msg(trace_robot(&req).unwrap_err()).contains("--theta-hat"));
+    let mut req = ExportRequest::new("car");
     req.what = ExportWhat::Control;
-    let m = msg(export_text(&req, ExportFormat::Sympy).unwrap_err());
+    let m = msg(text(&req, ExportFormat::Sympy).unwrap_err());
     assert!(m.contains("--what") && m.contains("paper-wmr"), "{m}");
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let mut req = ExportRequest::new("paper-wmr");
     req.what = ExportWhat::Control;
     req.theta_hat = Some(vec![1.0; 6]);
-    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--theta-hat"));
-    let mut req = ExportRequest::new(ExportRobot::Trailers(2));
+    assert!(msg(trace_robot(&req).unwrap_err()).contains("--theta-hat"));
+    let mut req = ExportRequest::new("trailers-2");
     req.urdf = Some("robot.urdf".into());
-    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--urdf"));
-    let mut req = ExportRequest::new(ExportRobot::Car);
+    let m = msg(trace_robot(&req).unwrap_err());
+    assert!(m.contains("urdf") && m.contains("trailers-2"), "{m}");
+    let mut req = ExportRequest::new("car");
     req.look_ahead = Some(-1.0);
-    assert!(msg(trace_robot(&req, None).unwrap_err()).contains("--look-ahead"));
+    assert!(msg(trace_robot(&req).unwrap_err()).contains("look_ahead"));
 }
 
 #[test]
 fn committed_generated_mobile_manipulator_lie_is_current() {
     // The bench report times it against the AD engine (and checks its values there first).
-    let mut req = ExportRequest::new(ExportRobot::MobileManipulator);
+    let mut req = ExportRequest::new("mobile-manipulator");
     req.what = ExportWhat::Lie;
-    let now = export_text(&req, ExportFormat::Rust).unwrap();
+    let now = text(&req, ExportFormat::Rust).unwrap();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/generated/mm_lie.rs");
     let committed = std::fs::read_to_string(path).unwrap();
     assert!(
@@ -290,10 +334,10 @@ fn committed_generated_mobile_manipulator_lie_is_current() {
 
 #[test]
 fn control_step_export_is_the_committed_step_and_evaluates_like_the_generic_step() {
-    let mut req = ExportRequest::new(ExportRobot::PaperWmr);
+    let mut req = ExportRequest::new("paper-wmr");
     req.what = ExportWhat::Control;
     // The Rust export is the saturation-aware function of src/generated/wmr_control_step.rs.
-    let rust = export_text(&req, ExportFormat::Rust).unwrap();
+    let rust = text(&req, ExportFormat::Rust).unwrap();
     assert!(rust.contains("pub fn paper_wmr_control_step(x: &[f64; 22], out: &mut [f64; 20])"));
     let module = include_str!("../../src/generated/wmr_control_step.rs");
     assert!(
@@ -301,7 +345,7 @@ fn control_step_export_is_the_committed_step_and_evaluates_like_the_generic_step
         "the export differs from the committed module"
     );
     // SymPy and LaTeX exports name the step's inputs and outputs.
-    let py = export_text(&req, ExportFormat::Sympy).unwrap();
+    let py = text(&req, ExportFormat::Sympy).unwrap();
     for key in [
         "theta_hat_next",
         "zeta_dot_next",
@@ -311,15 +355,10 @@ fn control_step_export_is_the_committed_step_and_evaluates_like_the_generic_step
     ] {
         assert!(py.contains(key), "no {key} in the SymPy export");
     }
-    assert!(
-        export_text(&req, ExportFormat::Latex)
-            .unwrap()
-            .contains(r"\max")
-    );
+    assert!(text(&req, ExportFormat::Latex).unwrap().contains(r"\max"));
     // Trace-then-evaluate equals the generic step evaluated in f64, at random inputs.
-    let t = trace_robot(&req, None).unwrap();
-    let names = state_names(&req).unwrap();
-    assert_eq!(names, t.state_names);
+    let t = trace_robot(&req).unwrap();
+    let names = t.state_names.clone();
     assert_eq!(names.len(), 22);
     let mut rng = Rng(17);
     let keys = [

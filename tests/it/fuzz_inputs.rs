@@ -1,14 +1,14 @@
-//! Property-based fuzzing of the facade's text inputs: the TOML scenario parsers
-//! (`Scenario::from_toml`, `MmScenario::from_toml`) and the command line's number lists
+//! Property-based fuzzing of the facade's text inputs: the one TOML scenario loader
+//! (`Registry::load_text`, every robot) and the command line's number lists
 //! (`cli::parse::parse_vector`, `cli::dynamics_cmd::assignments`). On any input each returns
 //! `Ok` or a typed error whose message names the input, never panics, and what it accepts
 //! holds its contract (counts, finiteness, bounded step count, TOML round trip).
 //!
 //! Inputs, [`CASES`] per target per run (`PFAFF_FUZZ_CASES` overrides): arbitrary strings, lossy
 //! UTF-8 of arbitrary bytes, strings shaped like the input (`key = value` lines, number lists),
-//! and mutated copies of the built-in scenarios and `data/scenarios/*.toml`
+//! and mutated copies of every robot's built-in scenario and `data/scenarios/*.toml`
 //! (`crates/robots/tests/support/mutate.rs`). Run:
-//! `cargo test --test fuzz_inputs -- --nocapture` (each target prints its count and time).
+//! `cargo test --test it fuzz_inputs -- --nocapture` (each target prints its count and time).
 //! The named `#[test]`s at the end hold the minimal input of each fault class found.
 
 #[path = "../../crates/robots/tests/support/mutate.rs"]
@@ -19,10 +19,9 @@ use std::time::Instant;
 
 use pfaff::cli::dynamics_cmd::assignments;
 use pfaff::cli::parse::parse_vector;
-use pfaff::mm::MmScenario;
+use pfaff::registry::Registry;
 use pfaff::robots::multibody::{MultibodyModel, MultibodyOptions};
-use pfaff::scenario::{MAX_STEPS, MAX_SUBSTEPS, Overrides, Scenario, ScenarioError};
-use pfaff::vehicle::VehicleScenario;
+use pfaff::scenario::{MAX_STEPS, MAX_SUBSTEPS, Overrides, ScenarioError};
 use proptest::prelude::*;
 use proptest::test_runner::TestRunner;
 
@@ -67,80 +66,40 @@ fn fuzz<S: Strategy>(name: &str, strategy: S, check: impl Fn(S::Value) -> bool) 
     }
 }
 
-/// Every f64 a scenario holds is finite after validation, so its TOML text reads back equal.
+fn load(text: &str) -> Result<(String, pfaff::scenario::Scenario), pfaff::Error> {
+    thread_local! {
+        static REGISTRY: Registry = Registry::builtin();
+    }
+    REGISTRY.with(|r| {
+        r.load_text(text, "fuzz.toml", "fuzz", None, None, &Default::default())
+            .map(|(robot, s)| (robot.info().name, s))
+    })
+}
+
+/// An accepted scenario (any robot) has a bounded step count and a safe name, its values
+/// pass validation, and its TOML text reads back equal for the same robot; an error is
+/// one line naming the input.
 fn check_scenario(text: &str) -> bool {
-    match Scenario::from_toml(text, "fuzz.toml") {
-        Ok(s) => {
+    match load(text) {
+        Ok((robot, s)) => {
             assert!((s.t_end / s.dt).round() <= MAX_STEPS);
             assert!((1..=MAX_SUBSTEPS).contains(&s.substeps));
             assert!(!s.name.is_empty() && !s.name.contains('/'));
-            let again = toml::to_string(&s).expect("an accepted scenario serializes");
-            let back = Scenario::from_toml(&again, "round trip").expect("and reads back");
+            s.validate().expect("an accepted scenario is valid");
+            let again = s.to_toml().expect("an accepted scenario serializes");
+            let again = format!("robot = {robot:?}\n{again}");
+            let (r2, back) = load(&again).expect("and reads back");
+            assert_eq!(r2, robot);
             assert_eq!(back, s);
             true
         }
         Err(e) => {
             let msg = e.to_string();
             assert!(!msg.is_empty());
-            if matches!(e, ScenarioError::Toml { .. }) {
+            assert!(!msg.contains('\n'), "one line: {msg}");
+            if matches!(e, pfaff::Error::Scenario(ScenarioError::Toml { .. })) {
                 assert!(msg.starts_with("fuzz.toml"), "{msg}");
             }
-            false
-        }
-    }
-}
-
-fn check_mm_scenario(text: &str) -> bool {
-    match MmScenario::from_toml(text, "fuzz.toml") {
-        Ok(s) => {
-            assert!((s.t_end / s.dt).round() <= MAX_STEPS);
-            assert!((1..=MAX_SUBSTEPS).contains(&s.substeps));
-            for g in [s.controller.base_gains, s.controller.arm_gains] {
-                assert!(
-                    g.iter().all(|x| x.is_finite()) && 0.0 < g[2] && g[2] < g[0],
-                    "{g:?}"
-                );
-            }
-            // The per-joint lists are checked against the robot's size; any size must give
-            // Ok or a typed error.
-            for n in [0, 1, 4, 7] {
-                if let Ok(r) = s.arm_reference(n) {
-                    assert!(
-                        r.iter()
-                            .all(|v| v.len() == n && v.iter().all(|x| x.is_finite()))
-                    );
-                }
-                let _ = s.initial_arm(n);
-            }
-            let again = toml::to_string(&s).expect("an accepted scenario serializes");
-            assert_eq!(MmScenario::from_toml(&again, "round trip"), Ok(s));
-            true
-        }
-        Err(e) => {
-            assert!(!e.to_string().is_empty());
-            false
-        }
-    }
-}
-
-/// A car / trailer scenario: accepted ones have a known robot, a bounded step count and
-/// an initial configuration of the robot's size, and read back equal.
-fn check_vehicle_scenario(text: &str) -> bool {
-    match VehicleScenario::from_toml(text, "fuzz.toml", "car") {
-        Ok(s) => {
-            assert!((s.t_end / s.dt).round() <= MAX_STEPS);
-            assert!((1..=MAX_SUBSTEPS).contains(&s.substeps));
-            let n = s.configuration_size().expect("validated");
-            assert_eq!(s.initial_configuration().expect("validated").len(), n);
-            let again = toml::to_string(&s).expect("an accepted scenario serializes");
-            assert_eq!(
-                VehicleScenario::from_toml(&again, "round trip", "car"),
-                Ok(s)
-            );
-            true
-        }
-        Err(e) => {
-            assert!(!e.to_string().is_empty());
             false
         }
     }
@@ -178,13 +137,29 @@ fn check_assignments(model: &MultibodyModel, text: &str) -> bool {
     }
 }
 
-/// The scenario texts to mutate: the built-ins written out, and the shipped file.
+/// The scenario texts to mutate: every robot's built-in scenario written out (with its
+/// robot's name), and the shipped file.
 fn scenario_seeds() -> Vec<String> {
-    let mut seeds: Vec<String> = [Scenario::paper_text(), Scenario::paper_figure()]
-        .iter()
-        .map(|s| toml::to_string(s).expect("built-in serializes"))
-        .collect();
-    seeds.push(toml::to_string(&MmScenario::default()).expect("built-in serializes"));
+    let reg = Registry::builtin();
+    let mut seeds = Vec::new();
+    for name in [
+        "paper-wmr",
+        "car",
+        "trailers-1",
+        "trailers-3",
+        "mobile-manipulator",
+    ] {
+        let r = reg
+            .build(name, &Default::default())
+            .expect("built-in robot");
+        for s in r.info().scenarios {
+            let sc = r.scenario(Some(&s)).expect("built-in scenario");
+            seeds.push(format!(
+                "robot = {name:?}\n{}",
+                sc.to_toml().expect("built-in serializes")
+            ));
+        }
+    }
     seeds.push(MM_TOML.to_owned());
     seeds
 }
@@ -210,11 +185,14 @@ fn toml_shaped() -> impl Strategy<Value = String> {
             "alpha",
             "gamma",
             "sigma",
-            "base_gains",
-            "arm_gains",
-            "initial_arm",
-            "arm_offset",
-            "theta_bounds",
+            "u_max",
+            "theta_min",
+            "theta_max",
+            "theta_hat0",
+            "theta_hat0_factors",
+            "offset",
+            "amplitude",
+            "projection",
             "error",
             "regressor",
             "m_c",
@@ -234,6 +212,9 @@ fn toml_shaped() -> impl Strategy<Value = String> {
                 "\"a/b\"",
                 "\"rk4\"",
                 "\"paper\"",
+                "\"car\"",
+                "\"trailers-2\"",
+                "\"mobile-manipulator\"",
                 "[]",
                 "[1.0, 2.0]",
                 "[nan]",
@@ -255,9 +236,11 @@ fn toml_shaped() -> impl Strategy<Value = String> {
             "[controller]\n",
             "[noise]\n",
             "[robot]\n",
-            "[plant]\n",
-            "[friction]\n",
-            "[disturbance]\n",
+            "[robot.plant]\n",
+            "[robot.friction]\n",
+            "[robot.disturbance]\n",
+            "[robot.motor]\n",
+            "[slip]\n",
         ][..],
     );
     proptest::collection::vec((table, key, value), 0..10).prop_map(|lines| {
@@ -296,48 +279,6 @@ fn scenario_mutated() {
     let input = (0..seeds.len(), mutate::mutations());
     fuzz("Scenario: mutated files", input, |(k, ms)| {
         check_scenario(&mutate::apply(&seeds[k], &ms))
-    });
-}
-
-#[test]
-fn vehicle_scenario_arbitrary_strings() {
-    fuzz("VehicleScenario: arbitrary strings", any::<String>(), |s| {
-        check_vehicle_scenario(&s)
-    });
-}
-
-#[test]
-fn vehicle_scenario_mutated() {
-    let seeds: Vec<String> = ["car", "trailers-1", "trailers-3", "trailers-10"]
-        .iter()
-        .map(|r| toml::to_string(&VehicleScenario::for_robot(r).unwrap()).unwrap())
-        .collect();
-    let input = (0..seeds.len(), mutate::mutations());
-    fuzz("VehicleScenario: mutated files", input, |(k, ms)| {
-        check_vehicle_scenario(&mutate::apply(&seeds[k], &ms))
-    });
-}
-
-#[test]
-fn mm_scenario_arbitrary_strings() {
-    fuzz("MmScenario: arbitrary strings", any::<String>(), |s| {
-        check_mm_scenario(&s)
-    });
-}
-
-#[test]
-fn mm_scenario_toml_shaped() {
-    fuzz("MmScenario: TOML-shaped", toml_shaped(), |s| {
-        check_mm_scenario(&s)
-    });
-}
-
-#[test]
-fn mm_scenario_mutated() {
-    let seeds = scenario_seeds();
-    let input = (0..seeds.len(), mutate::mutations());
-    fuzz("MmScenario: mutated files", input, |(k, ms)| {
-        check_mm_scenario(&mutate::apply(&seeds[k], &ms))
     });
 }
 
@@ -403,15 +344,16 @@ fn assignments_name_value_lists() {
 /// [`MAX_SUBSTEPS`].
 #[test]
 fn regression_step_count_is_bounded() {
+    let field_of = |e: pfaff::Error| match e {
+        pfaff::Error::Scenario(ScenarioError::Invalid { field, reason }) => (field, reason),
+        other => panic!("{other:?}"),
+    };
     for text in ["t_end = 1e300\ndt = 1e-300\n", "t_end = 1e9\ndt = 1e-3\n"] {
-        for e in [
-            Scenario::from_toml(text, "s.toml").unwrap_err(),
-            MmScenario::from_toml(text, "s.toml").unwrap_err(),
-        ] {
+        for robot in ["", "robot = \"mobile-manipulator\"\n", "robot = \"car\"\n"] {
+            let (field, reason) = field_of(load(&format!("{robot}{text}")).unwrap_err());
             assert!(
-                matches!(&e, ScenarioError::Invalid { field, reason }
-                    if field == "dt" && reason.contains("controller periods")),
-                "{e:?}"
+                field == "dt" && reason.contains("controller periods"),
+                "{field}: {reason}"
             );
         }
     }
@@ -420,56 +362,50 @@ fn regression_step_count_is_bounded() {
         dt: Some(1e-300),
         ..Overrides::default()
     };
-    assert!(
-        matches!(o.load("paper-text"), Err(ScenarioError::Invalid { field, .. }) if field == "dt")
-    );
-    assert!(MmScenario::load_with("mobile-manipulator", &o).is_err());
-    let e = Scenario::from_toml("substeps = 18446744073709551615\n", "s.toml");
-    assert!(e.is_err(), "{e:?}");
-    let e = Scenario::from_toml("substeps = 10001\n", "s.toml").unwrap_err();
-    assert!(
-        matches!(&e, ScenarioError::Invalid { field, .. } if field == "substeps"),
-        "{e:?}"
-    );
+    for robot in [None, Some("mobile-manipulator")] {
+        let e = Registry::builtin()
+            .load(None, robot, &Default::default(), &o)
+            .err()
+            .unwrap();
+        assert_eq!(field_of(e).0, "dt");
+    }
+    assert!(load("substeps = 18446744073709551615\n").is_err());
+    let (field, _) = field_of(load("substeps = 10001\n").unwrap_err());
+    assert_eq!(field, "substeps");
     // The edge is accepted: 10⁷ periods.
-    assert!(Scenario::from_toml("t_end = 1e5\ndt = 0.01\n", "s.toml").is_ok());
+    assert!(load("t_end = 1e5\ndt = 0.01\n").is_ok());
 }
 
 /// Fault class "non-finite numbers accepted by the mobile-manipulator scenario" (found as
-/// `nan` in the shipped file's `arm_offset`): the per-joint lists and the tracking gains were
-/// not checked until the robot's size was known, or not at all (`base_gains = [nan, 9, 3]`
-/// passed `validate`). Now refused by name.
+/// `nan` in the shipped file's `arm_offset`): per-entry lists and gains are checked for
+/// finiteness whatever the robot's size, and refused by name.
 #[test]
-fn regression_mm_scenario_lists_and_gains_must_be_finite() {
+fn regression_scenario_lists_and_gains_must_be_finite() {
     for (text, field) in [
+        ("[reference]\noffset = [nan, -0.3]\n", "reference.offset[0]"),
         (
-            "[reference]\narm_offset = [nan, -0.3]\n",
-            "reference.arm_offset",
+            "[reference]\nfrequency = [0.1, inf]\n",
+            "reference.frequency[1]",
         ),
+        ("initial_state = [0.0, -inf]\n", "initial_state[1]"),
         (
-            "[reference]\narm_frequency = [0.1, inf]\n",
-            "reference.arm_frequency",
+            "[controller]\nbeta1 = [nan, 9.0, 3.0]\n",
+            "controller.beta1[0]",
         ),
-        ("initial_arm = [0.0, -inf]\n", "initial_arm"),
-        (
-            "[controller]\nbase_gains = [nan, 9.0, 3.0]\n",
-            "controller.base_gains",
-        ),
-        (
-            "[controller]\narm_gains = [20.0, 100.0, 30.0]\n",
-            "controller.arm_gains",
-        ),
+        ("[controller]\ngamma = inf\n", "controller.gamma"),
     ] {
-        let e = MmScenario::from_toml(text, "s.toml").unwrap_err();
-        assert!(
-            matches!(&e, ScenarioError::Invalid { field: f, .. } if f == field),
-            "{text}: {e:?}"
-        );
+        for robot in ["", "robot = \"mobile-manipulator\"\n"] {
+            let e = load(&format!("{robot}{text}")).unwrap_err();
+            assert!(
+                matches!(&e, pfaff::Error::Scenario(ScenarioError::Invalid { field: f, .. }) if f == field),
+                "{text}: {e:?}"
+            );
+        }
     }
 }
 
 /// Fault class "a name that leaves the output folder": `name = ".."` was accepted and the run
-/// is written under `out/simulate/<name>/`. Both scenario kinds now refuse it.
+/// is written under `out/simulate/<name>/`. Every robot's scenario now refuses it.
 #[test]
 fn regression_scenario_name_cannot_leave_the_output_folder() {
     for text in [
@@ -478,12 +414,10 @@ fn regression_scenario_name_cannot_leave_the_output_folder() {
         "name = \"a/b\"\n",
         "name = \"\"\n",
     ] {
-        for e in [
-            Scenario::from_toml(text, "s.toml").unwrap_err(),
-            MmScenario::from_toml(text, "s.toml").unwrap_err(),
-        ] {
+        for robot in ["", "robot = \"mobile-manipulator\"\n"] {
+            let e = load(&format!("{robot}{text}")).unwrap_err();
             assert!(
-                matches!(&e, ScenarioError::Invalid { field, .. } if field == "name"),
+                matches!(&e, pfaff::Error::Scenario(ScenarioError::Invalid { field, .. }) if field == "name"),
                 "{e:?}"
             );
         }

@@ -220,7 +220,7 @@ fn generated_controller_follows_the_generic_controller_in_closed_loop() {
         .unwrap();
         let mut generated = GeneratedWmrController::new(error, th0).unwrap();
         // The paper's initial state (spec S-6).
-        let mut x = Vector5::from(pfaff::scenario::Scenario::paper_text().initial_state);
+        let mut x = Vector5::from(pfaff::paper::INITIAL_STATE);
         let dt = 0.02;
         let mut saturated = 0;
         let mut worst_free = 0.0_f64;

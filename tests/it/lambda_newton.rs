@@ -5,11 +5,11 @@
 //! backward from the state with the input held).
 
 use nalgebra::{SVector, Vector2};
-use pfaff::mm::{MmPlantModel, TURTLEBOT3_MANIPULATION_URDF};
 use pfaff::model::PfaffianSystem;
 use pfaff::model::num_dual::{Dual2_64, Dual64};
+use pfaff::registry::{MmPlantModel, TURTLEBOT3_MANIPULATION_URDF};
 use pfaff::robots::mobile_manipulator::{MobileManipulator4, MobileManipulatorOptions};
-use pfaff::sim::{Integrator, Plant};
+use pfaff::runner::{Integrator, Plant};
 
 /// `x(t0 ± h)` of `plant` by RK4 in `n` steps with `u` held.
 fn shifted<P: Plant<NX, K>, const NX: usize, const K: usize>(
@@ -153,7 +153,7 @@ fn car_lambda_satisfies_newton_for_the_whole_car() {
     use pfaff::control::Reduced;
     use pfaff::model::{Actuator, DcMotor, PfaffianSystem, constraint_forces};
     use pfaff::robots::car::Car;
-    use pfaff::sim::AffinePlant;
+    use pfaff::runner::AffinePlant;
     let car = Car::typical();
     let motor = DcMotor::new(1.0, 4.0, nalgebra::Matrix2::new(1.0, 0.0, 0.0, 0.05)).unwrap();
     let plant = AffinePlant(Reduced::new(&car, &motor));

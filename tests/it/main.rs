@@ -19,6 +19,7 @@ mod model_no_alloc;
 mod model_small_items;
 mod plot;
 mod recommended_controller;
+mod recorded;
 mod robots_cli;
 mod sim_experiment;
 mod urdf_cli;

@@ -51,15 +51,26 @@ fn eval_on_the_paper_robot_matches_eqs_47_to_49_by_hand() {
     assert_eq!(
         keys,
         [
+            "B2",
+            "C2",
             "D",
+            "G2",
             "Lf2_h",
             "Lf_h",
             "M2",
+            "det_D",
+            "f_x",
+            "g_x",
             "h",
             "input_names",
+            "look_ahead",
+            "output_names",
+            "robot",
             "state_names"
         ]
     );
+    assert_eq!(j["robot"], "mobile-manipulator");
+    assert_eq!(j["look_ahead"], 0.1);
     assert_eq!(j["state_names"].as_array().unwrap().len(), 5);
     assert_eq!(j["input_names"][0], "tau_R");
     // eq. (52) robot, wheels spinning: m̄ = m + 2 I_w/r², Ī = I + 2 b² I_w/r².
@@ -173,16 +184,23 @@ fn bad_input_is_an_error_naming_it() {
     ]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("bogus_key"));
+    // The arm's references: one per arm joint (4 here), not 2.
+    std::fs::write(&toml, "[reference]\noffset = [0.0, 0.1]\n").unwrap();
     let o = pfaff(&[
         "simulate",
         "--robot",
         "mobile-manipulator",
-        "--integrator",
-        "euler",
+        "--scenario",
+        toml.to_str().unwrap(),
     ]);
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--integrator"));
-    std::fs::write(&toml, "[reference]\narm_offset = [0.0, 0.1]\n").unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("reference.offset") && e.contains("2 entries"),
+        "{e}"
+    );
+    // The old key names the new one's table in its message.
+    std::fs::write(&toml, "[reference]\narm_offset = [0.0, 0.1, 0.2, 0.3]\n").unwrap();
     let o = pfaff(&[
         "simulate",
         "--robot",
@@ -236,7 +254,7 @@ fn closed_loop_on_the_real_manipulator_meets_the_targets() {
         6002,
         "header + 6001 rows (60 s at 0.01 s)"
     );
-    for fig in ["base_path", "arm_joints", "end_effector"] {
+    for fig in ["path", "errors", "outputs", "extras", "lambda"] {
         for ext in ["png", "svg"] {
             let p = dir.join(format!("{fig}.{ext}"));
             assert!(
@@ -266,7 +284,13 @@ fn wmr_only_flags_are_refused_for_the_mobile_manipulator() {
             "{extra:?}"
         );
     }
-    let o = pfaff(&["eval", "--state", "1,2,0.3,0.5,-0.2", "--look-ahead", "0.2"]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--look-ahead"));
+    // --look-ahead is every built-in robot's option, the paper's WMR's too: h moves with it.
+    let j = json(&pfaff(&[
+        "eval",
+        "--state",
+        "1,2,0.3,0.5,-0.2",
+        "--look-ahead",
+        "0.2",
+    ]));
+    assert!((vec_of(&j["h"])[0] - (1.0 + 0.2 * 0.3f64.cos())).abs() < 1e-15);
 }

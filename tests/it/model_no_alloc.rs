@@ -228,7 +228,7 @@ fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
         BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
     };
     let mm = MobileManipulator4::from_urdf_str(
-        pfaff::mm::TURTLEBOT3_MANIPULATION_URDF,
+        pfaff::registry::TURTLEBOT3_MANIPULATION_URDF,
         &MobileManipulatorOptions::default(),
     )
     .unwrap();
@@ -244,9 +244,14 @@ fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
         ),
         0
     );
-    let s = pfaff::mm::MmScenario::default();
-    let cfg =
-        pfaff::mm::mm_controller_config::<6>(&s, pfaff::sim::ControllerKind::RobustAfl).unwrap();
+    let cfg = pfaff::registry::Registry::builtin()
+        .build("mobile-manipulator", &Default::default())
+        .unwrap()
+        .scenario(None)
+        .unwrap()
+        .resolve::<6, 6, 13>(pfaff::scenario::ControllerKind::RobustAfl, &ones)
+        .unwrap()
+        .config;
     let mut ctl = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
         &mm,
         &out,

@@ -7,9 +7,9 @@ use pfaff::control::{
     Circle, FromFn, Lissajous, Reduced, Reference, ReferenceSample, StraightLine,
 };
 use pfaff::model::{Actuator, DcMotor, Disturbance, NoDisturbance, Regressor};
+use pfaff::registry::{Friction, WheelDisturbance, WmrPlant};
 use pfaff::robots::wmr::{LookAhead, Wmr, WmrParams, WmrRegressor, WmrRegressorP5};
-use pfaff::scenario::Scenario;
-use pfaff::sim::{Friction, Plant, WheelDisturbance, WmrPlant};
+use pfaff::runner::Plant;
 
 #[test]
 fn disturbance_field_of_eq_8_matches_the_plant_and_spec_s5() {
@@ -154,21 +154,31 @@ fn p5_variant_is_the_first_five_entries_and_columns() {
 
 #[test]
 fn scenario_defaults_are_spec_s6() {
-    let s = Scenario::default();
+    use pfaff::scenario::PerEntry;
+    let robot = pfaff::registry::Registry::builtin()
+        .build("paper-wmr", &Default::default())
+        .unwrap();
+    let s = robot.scenario(None).unwrap();
+    assert_eq!(s.name, "paper-text");
     assert_eq!(
         s.initial_state,
         [2.5, 6.0, -std::f64::consts::PI / 6.0, 0.0, 0.0]
     );
-    assert_eq!((s.t_end, s.dt, s.look_ahead), (140.0, 0.02, 0.1));
-    assert_eq!(s.noise.std, [0.01, 0.01, 0.005, 0.01, 0.01]);
+    assert_eq!((s.t_end, s.dt), (140.0, 0.02));
+    let wmr = pfaff::registry::PaperWmr::paper().unwrap();
     assert_eq!(
-        (s.friction.viscous, s.friction.coulomb, s.friction.smoothing),
-        (0.9, 0.75, 0.1)
+        pfaff::registry::Robot::<3, 1, 2, 5>::look_ahead(&wmr),
+        Some(0.1)
     );
     assert_eq!(
-        (s.disturbance.amplitude, s.disturbance.frequency),
-        (10.0, 3.0)
+        s.noise.std,
+        PerEntry::Each(vec![0.01, 0.01, 0.005, 0.01, 0.01])
     );
+    let plant = wmr.plant();
+    let f = plant.friction.unwrap();
+    assert_eq!((f.viscous, f.coulomb, f.smoothing), (0.9, 0.75, 0.1));
+    let d = plant.disturbance.unwrap();
+    assert_eq!((d.amplitude, d.frequency), (10.0, 3.0));
     assert_eq!(
         (
             s.reference.xg,
@@ -178,24 +188,38 @@ fn scenario_defaults_are_spec_s6() {
         ),
         (10.0, 25.0, 7.5, 0.05)
     );
-    let f = Scenario::paper_figure();
+    let f = robot.scenario(Some("paper-figure")).unwrap();
     assert_eq!(
         (f.reference.xg, f.reference.yg, f.reference.r),
         (2.5, 5.5, 2.5)
     );
-    assert_eq!(s.controller.gamma, [2e-4, 0.05, 0.01, 0.02, 0.05, 0.05]);
+    let c = &s.controller;
     assert_eq!(
-        s.controller.theta_hat0_factors,
-        [0.1, 0.05, 0.3, 2.0, 2.0, 0.05]
+        c.gamma,
+        PerEntry::Each(vec![2e-4, 0.05, 0.01, 0.02, 0.05, 0.05])
     );
     assert_eq!(
+        c.theta_hat0_factors,
+        Some(PerEntry::Each(vec![0.1, 0.05, 0.3, 2.0, 2.0, 0.05]))
+    );
+    assert_eq!(
+        (&c.beta1, &c.beta2, &c.alpha, c.sigma, &c.u_max),
         (
-            s.controller.beta1,
-            s.controller.beta2,
-            s.controller.alpha,
-            s.controller.sigma,
-            s.controller.u_max
-        ),
-        (6.0, 9.0, 3.0, 0.1, 24.0)
+            &PerEntry::One(6.0),
+            &PerEntry::One(9.0),
+            &PerEntry::One(3.0),
+            0.1,
+            &PerEntry::One(24.0)
+        )
+    );
+    // The S-7.1 floors on θ̂₁, θ̂₃ (and θ̂₄, θ̂₅ for the recommended controller).
+    let inf = f64::INFINITY;
+    assert_eq!(
+        c.theta_min,
+        PerEntry::Each(vec![0.01, -inf, 0.01, -inf, -inf, -inf])
+    );
+    assert_eq!(
+        c.recommended_theta_min,
+        PerEntry::Each(vec![0.01, -inf, 0.01, 0.01, 0.01, -inf])
     );
 }

@@ -3,8 +3,8 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
+use pfaff::plot::Trace as Trajectory;
 use pfaff::plot::{FIGURE_SIZE, PlotError, plot_errors, plot_paths, plot_theta_hat};
-use pfaff::sim::Trajectory;
 
 const THETA: [f64; 6] = [2.0, 0.8, 0.06, 0.02, 0.5, 0.3];
 const NAMES: [&str; 2] = ["P5 unmodified", "P6 sat-aware"];
@@ -50,7 +50,7 @@ fn reference(t: f64) -> [f64; 2] {
 fn run(e0: [f64; 2], tau: f64, wiggle: f64, t_end: f64) -> Trajectory {
     let dt = 0.02;
     let n = (t_end / dt).round() as usize + 1;
-    let mut tr = Trajectory::with_capacity(n);
+    let mut tr = Trajectory::default();
     let factors = [0.1, 0.05, 0.3, 2.0, 2.0, 0.05];
     for k in 0..n {
         let t = k as f64 * dt;
@@ -61,11 +61,8 @@ fn run(e0: [f64; 2], tau: f64, wiggle: f64, t_end: f64) -> Trajectory {
         ];
         let yr = reference(t);
         tr.t.push(t);
-        tr.x.push([yr[0] + e[0], yr[1] + e[1], 0.0, 0.0, 0.0]);
         tr.yr.push(yr);
         tr.e.push(e);
-        tr.ua.push([0.0; 2]);
-        tr.saturated.push(false);
         let conv = (-t / (3.0 * tau)).exp();
         tr.theta_hat.push(std::array::from_fn(|i| {
             THETA[i] * (1.0 + (factors[i] - 1.0) * conv + 0.02 * (0.3 * t + i as f64).sin())

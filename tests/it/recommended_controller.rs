@@ -5,9 +5,18 @@ use std::process::Command;
 
 use nalgebra::{Vector6, vector};
 use pfaff::paper;
-use pfaff::scenario::{Scenario, ScenarioError};
-use pfaff::sim::{ControllerKind, controller_config, simulate};
-use pfaff_control::{AdaptationError, Modification};
+use pfaff::scenario::{ControllerKind, PerEntry, Scenario, ScenarioError};
+use pfaff_control::{AdaptationError, ControllerConfig, Modification};
+
+use crate::common::{robot, scenario, scenario_from_toml};
+
+/// The controller settings of a paper-wmr scenario for `kind`.
+fn controller_config(
+    s: &Scenario,
+    kind: ControllerKind,
+) -> Result<ControllerConfig<2, 6>, ScenarioError> {
+    Ok(s.resolve::<2, 6, 5>(kind, &theta_by_hand())?.config)
+}
 
 /// The requirement of issue 11: rms ‖e‖ over the last 40 s of a 600-s run.
 const LIMIT: f64 = 0.10;
@@ -30,9 +39,10 @@ fn theta_by_hand() -> Vector6<f64> {
 /// the 1000-seed sweep in docs/paper-results.md (578 on paper-text, 507 on paper-figure).
 #[test]
 fn recommended_holds_600_s_with_noise_on_both_setups() {
+    let wmr = robot("paper-wmr");
     for (base, seeds) in [
-        (Scenario::paper_text(), [1, 578]),
-        (Scenario::paper_figure(), [1, 507]),
+        (scenario("paper-wmr", "paper-text"), [1, 578]),
+        (scenario("paper-wmr", "paper-figure"), [1, 507]),
     ] {
         for seed in seeds {
             let mut s = Scenario {
@@ -40,8 +50,8 @@ fn recommended_holds_600_s_with_noise_on_both_setups() {
                 ..base.clone()
             };
             s.noise.seed = seed;
-            assert!(s.noise.enabled && s.friction.enabled && s.disturbance.enabled);
-            let r = simulate(&s, ControllerKind::Recommended).unwrap();
+            assert!(s.noise.enabled);
+            let r = wmr.simulate(&s, ControllerKind::Recommended).unwrap();
             let m = &r.summary;
             eprintln!(
                 "{} seed {seed}: rms_e_last40 = {:.4} m, |theta_hat| = {:.3}, saturated {:.1} %",
@@ -51,7 +61,7 @@ fn recommended_holds_600_s_with_noise_on_both_setups() {
                 100.0 * m.saturation_fraction
             );
             assert!(!m.diverged, "{} seed {seed}: {:?}", s.name, r.failure);
-            assert_eq!(r.trajectory.len(), 30001);
+            assert_eq!(r.len(), 30001);
             assert!(
                 m.rms_e_last40 <= LIMIT,
                 "{} seed {seed}: rms_e_last40 = {} m > {LIMIT} m",
@@ -59,10 +69,15 @@ fn recommended_holds_600_s_with_noise_on_both_setups() {
                 m.rms_e_last40
             );
             // The floors hold: θ̂₁, θ̂₃, θ̂₄, θ̂₅ never below 0.01.
-            for th in &r.trajectory.theta_hat {
-                for i in [0, 2, 3, 4] {
-                    assert!(th[i] >= 0.01, "{} seed {seed}: theta_hat = {th:?}", s.name);
-                }
+            for i in [0, 2, 3, 4] {
+                let th = r.column(&format!("theta_hat{}", i + 1)).unwrap();
+                let low = th.iter().copied().fold(f64::INFINITY, f64::min);
+                assert!(
+                    low >= 0.01,
+                    "{} seed {seed}: min theta_hat{} = {low}",
+                    s.name,
+                    i + 1
+                );
             }
         }
     }
@@ -74,7 +89,7 @@ fn recommended_holds_600_s_with_noise_on_both_setups() {
 /// two extra floors.
 #[test]
 fn afl_and_robust_afl_stay_the_papers_laws() {
-    let s = Scenario::paper_text();
+    let s = scenario("paper-wmr", "paper-text");
     let afl = controller_config(&s, ControllerKind::Afl).unwrap();
     let robust = controller_config(&s, ControllerKind::RobustAfl).unwrap();
     let rec = controller_config(&s, ControllerKind::Recommended).unwrap();
@@ -115,33 +130,35 @@ fn afl_and_robust_afl_reproduce_the_recorded_140_s_table() {
     // (scenario, controller, rms e₁, rms e₂, max e₁, max e₂, rms ‖e‖ last 40 s, ‖θ̂‖)
     let table = [
         (
-            Scenario::paper_text(),
+            "paper-text",
             ControllerKind::Afl,
             [0.1776, 0.0908, 0.8686, 0.9690, 0.0589, 3.357],
         ),
         (
-            Scenario::paper_text(),
+            "paper-text",
             ControllerKind::RobustAfl,
             [0.0734, 0.0407, 0.2284, 0.1311, 0.0607, 3.445],
         ),
         (
-            Scenario::paper_figure(),
+            "paper-figure",
             ControllerKind::Afl,
             [0.0506, 0.0304, 0.1246, 0.0995, 0.0461, 2.383],
         ),
         (
-            Scenario::paper_figure(),
+            "paper-figure",
             ControllerKind::RobustAfl,
             [0.0468, 0.0283, 0.1119, 0.0881, 0.0410, 1.237],
         ),
     ];
-    for (s, kind, want) in table {
-        let m = simulate(&s, kind).unwrap().summary;
+    let wmr = robot("paper-wmr");
+    for (name, kind, want) in table {
+        let s = scenario("paper-wmr", name);
+        let m = wmr.simulate(&s, kind).unwrap().summary;
         let got = [
-            m.rms_e1,
-            m.rms_e2,
-            m.max_e1,
-            m.max_e2,
+            m.rms_e[0],
+            m.rms_e[1],
+            m.max_e[0],
+            m.max_e[1],
             m.rms_e_last40,
             m.theta_hat_norm_final,
         ];
@@ -160,9 +177,8 @@ fn afl_and_robust_afl_reproduce_the_recorded_140_s_table() {
 
 #[test]
 fn recommended_scenario_keys_are_read_validated_and_named() {
-    let s = Scenario::from_toml(
-        "[controller]\nprior_sigma = 0.05\ntheta_floors_45 = [0.02, 0.03]\n",
-        "keys.toml",
+    let (_, s) = scenario_from_toml(
+        "[controller]\nprior_sigma = 0.05\nrecommended_theta_min = [0.01, -inf, 0.01, 0.02, 0.03, -inf]\n",
     )
     .unwrap();
     let c = controller_config(&s, ControllerKind::Recommended).unwrap();
@@ -188,24 +204,43 @@ fn recommended_scenario_keys_are_read_validated_and_named() {
             "controller.prior_sigma",
         ),
         (
-            "[controller]\ntheta_floors_45 = [0.0, 0.01]\n",
-            "controller.theta_floors_45[0]",
+            "[controller]\nrecommended_theta_min = [0.0, nan, 0.0, 0.0, 0.0, 0.0]\n",
+            "controller.recommended_theta_min[1]",
         ),
     ] {
-        match Scenario::from_toml(text, "bad.toml") {
-            Err(ScenarioError::Invalid { field: f, .. }) => assert_eq!(f, field),
-            other => panic!("{text:?}: {other:?}"),
+        match scenario_from_toml(text) {
+            Err(pfaff::Error::Scenario(ScenarioError::Invalid { field: f, .. })) => {
+                assert_eq!(f, field)
+            }
+            Err(other) => panic!("{text:?}: {other}"),
+            Ok(_) => panic!("{text:?} accepted"),
         }
     }
-    let err = Scenario::from_toml("[controller]\nprior_sigmaa = 0.1\n", "typo.toml").unwrap_err();
+    let err = scenario_from_toml("[controller]\nprior_sigmaa = 0.1\n")
+        .err()
+        .unwrap()
+        .to_string();
     assert!(
-        matches!(err, ScenarioError::Toml { .. }) && err.to_string().contains("prior_sigmaa"),
+        err.contains("prior_sigmaa") && err.contains("test.toml:2"),
+        "{err}"
+    );
+    // An array of the wrong length for the six parameters is refused by name.
+    let (_, s) =
+        scenario_from_toml("[controller]\nrecommended_theta_min = [0.01, 0.01]\n").unwrap();
+    let err = controller_config(&s, ControllerKind::Recommended).unwrap_err();
+    assert!(
+        err.to_string().contains("controller.recommended_theta_min")
+            && err.to_string().contains("2 entries"),
         "{err}"
     );
     // A θ̂(0) below a floor is refused by name, not silently projected.
-    let mut low = Scenario::paper_text();
-    low.controller.theta_hat0_factors[3] = 1e-3;
-    let err = simulate(&low, ControllerKind::Recommended).unwrap_err();
+    let mut low = scenario("paper-wmr", "paper-text");
+    let mut f = vec![0.1, 0.05, 0.3, 2.0, 2.0, 0.05];
+    f[3] = 1e-3;
+    low.controller.theta_hat0_factors = Some(PerEntry::Each(f));
+    let err = robot("paper-wmr")
+        .simulate(&low, ControllerKind::Recommended)
+        .unwrap_err();
     assert!(err.to_string().contains("theta_hat0"), "{err}");
 }
 
@@ -238,7 +273,7 @@ fn cli_sweep_and_simulate_accept_recommended() {
         String::from_utf8_lossy(&st.stderr)
     );
     assert!(dir.join("sweep/seeds_1_2.csv").exists());
-    // The mobile manipulator has no recommended law: a typed refusal, not a panic.
+    // Every robot has the recommended law (leakage to its θ̂(0)): the mobile manipulator too.
     let st = Command::new(env!("CARGO_BIN_EXE_pfaff"))
         .args([
             "simulate",
@@ -253,10 +288,11 @@ fn cli_sweep_and_simulate_accept_recommended() {
         ])
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&st.stderr);
+    let out = String::from_utf8_lossy(&st.stdout);
     assert!(
-        !st.status.success() && err.contains("recommended") && !err.contains("panicked"),
-        "{err}"
+        st.status.success() && out.contains("mobile-manipulator / recommended"),
+        "{out}{}",
+        String::from_utf8_lossy(&st.stderr)
     );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -8,8 +8,11 @@ use std::process::Command;
 
 use nalgebra::{Vector2, Vector5};
 use pfaff::model::{Actuator, PfaffianSystem};
-use pfaff::scenario::Scenario;
-use pfaff::sim::{ControllerKind, Friction, Plant, WheelDisturbance, WmrPlant, simulate};
+use pfaff::registry::{Friction, WheelDisturbance, WmrPlant};
+use pfaff::runner::Plant;
+use pfaff::scenario::ControllerKind;
+
+use crate::common::{robot, scenario};
 
 fn pfaff(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_pfaff"))
@@ -54,25 +57,27 @@ fn summary(dir: &Path) -> serde_json::Value {
 /// row's time, state and applied input, friction and disturbance included.
 #[test]
 fn wmr_lambda_column_is_the_lateral_force_by_hand() {
-    let s = Scenario {
-        t_end: 12.0,
-        ..Scenario::paper_text()
-    };
-    let run = simulate(&s, ControllerKind::RobustAfl).unwrap();
-    let p = s.robot;
+    let mut s = scenario("paper-wmr", "paper-text");
+    s.t_end = 12.0;
+    let run = robot("paper-wmr")
+        .simulate(&s, ControllerKind::RobustAfl)
+        .unwrap();
+    let p = pfaff::robots::wmr::WmrParams::PAPER;
     let plant = WmrPlant::new(&p, Some(Friction::SPEC), Some(WheelDisturbance::SPEC));
-    let traj = &run.trajectory;
-    assert_eq!(traj.lambda.len(), traj.t.len());
+    let col = |name: &str| run.column(name).unwrap();
+    let (t, lambda) = (col("t"), col("lambda1"));
+    let xs: Vec<Vec<f64>> = ["x0", "y0", "phi", "v", "omega"].map(col).to_vec();
+    let us: Vec<Vec<f64>> = ["uR", "uL"].map(col).to_vec();
     let (m, mc_d) = (p.total_mass(), p.m_c * p.d);
     let wmr = pfaff::robots::wmr::Wmr::new(p).unwrap();
     let motor = p.motor().unwrap();
     let (mut worst, mut worst_generic) = (0.0_f64, 0.0_f64);
-    for k in (0..traj.len()).step_by(37) {
-        let x = Vector5::from(traj.x[k]);
-        let u = Vector2::from(traj.ua[k]);
-        let w_dot = plant.derivative(traj.t[k], &x, &u)[4];
+    for k in (0..t.len()).step_by(37) {
+        let x = Vector5::from_fn(|i, _| xs[i][k]);
+        let u = Vector2::new(us[0][k], us[1][k]);
+        let w_dot = plant.derivative(t[k], &x, &u)[4];
         let want = -(m * x[3] * x[4] + mc_d * w_dot);
-        let got = traj.lambda[k][0];
+        let got = lambda[k];
         worst = worst.max((got - want).abs() / (1.0 + want.abs()));
         // And the generic eq. (1) route on the 3-coordinate model, d = B (friction + τ_d).
         let q = nalgebra::Vector3::new(x[0], x[1], x[2]);
@@ -82,7 +87,7 @@ fn wmr_lambda_column_is_the_lateral_force_by_hand() {
             &q,
             &(wmr.null_space_basis(&q) * v),
             &motor.torque(&u, &v),
-            &(wmr.input_matrix(&q) * plant.wheel_loads(traj.t[k], v[0], v[1])),
+            &(wmr.input_matrix(&q) * plant.wheel_loads(t[k], v[0], v[1])),
         )
         .unwrap()[0];
         worst_generic = worst_generic.max((got - generic).abs() / (1.0 + generic.abs()));
@@ -94,7 +99,7 @@ fn wmr_lambda_column_is_the_lateral_force_by_hand() {
     );
     // The summary's metrics come from the same column: max |λ| and the margin with the
     // axle's static load m g (1 − d / (2 d)) = m g / 2 (caster at twice the CoM offset).
-    let max = traj.lambda.iter().map(|l| l[0].abs()).fold(0.0, f64::max);
+    let max = lambda.iter().map(|l| l.abs()).fold(0.0, f64::max);
     assert_eq!(run.summary.max_abs_lambda, max);
     let limit = 0.8 * m * 9.81 / 2.0;
     let margin = 1.0 - max / limit;
@@ -110,7 +115,7 @@ fn wmr_csv_gains_lambda1_after_the_existing_columns_and_warns_on_slip() {
     let o = pfaff(&["simulate", "--t-end", "2", "--out", dir.to_str().unwrap()]);
     ok(&o);
     let (header, rows) = read_csv(&dir.join("trajectory.csv"));
-    let mut want: Vec<String> = "t,x0,y0,phi,v,omega,yr1,yr2,e1,e2,uR,uL"
+    let mut want: Vec<String> = "t,x0,y0,phi,v,omega,yr_px,yr_py,e_px,e_py,uR,uL"
         .split(',')
         .map(String::from)
         .collect();
@@ -198,7 +203,8 @@ fn a_scenario_file_names_its_robot() {
         out_dir.to_str().unwrap(),
     ]);
     let out = ok(&o);
-    assert!(out.contains("trailers-2 / robust-afl"), "{out}");
+    // A file without `name` names the run after itself.
+    assert!(out.contains("two / robust-afl"), "{out}");
     let (header, _) = read_csv(&out_dir.join("trajectory.csv"));
     assert_eq!(header[3..6], ["theta0", "theta1", "theta2"]);
     assert_eq!(
@@ -379,15 +385,19 @@ fn sweep_runs_every_robot_kind() {
 /// and state names): the export's symbolic expressions evaluated at a state equal eval's numbers.
 #[test]
 fn export_and_eval_agree_on_car_and_trailers() {
-    use pfaff::export::{ExportRequest, ExportRobot, trace_robot};
+    use pfaff::eval::{EvalRequest, EvalValue};
+    use pfaff::export::ExportWhat;
     for (name, x) in [
         ("car", vec![0.3, -0.2, 0.7, 0.25, 0.9, -0.4]),
         ("trailers-2", vec![0.5, -1.0, 0.6, 0.2, -0.3, 1.0, 0.4]),
     ] {
-        let eval = pfaff::vehicle::eval_named(name, &x, 0.3).unwrap();
-        let req = ExportRequest::new(ExportRobot::parse(name).unwrap());
-        let trace = trace_robot(&req, None).unwrap();
-        assert_eq!(trace.state_names, eval.state_names, "{name}");
+        let r = robot(name);
+        let eval = r.eval(&x, &EvalRequest::default()).unwrap();
+        let trace = r.trace(ExportWhat::All, None).unwrap();
+        let Some(EvalValue::Names(state_names)) = eval.get("state_names") else {
+            panic!("{name}: no state_names");
+        };
+        assert_eq!(&trace.state_names, state_names, "{name}");
         let values = trace.export.eval(&x).unwrap();
         let by_name = |key: &str| -> Vec<f64> {
             let i = trace
@@ -398,16 +408,12 @@ fn export_and_eval_agree_on_car_and_trailers() {
                 .unwrap_or_else(|| panic!("{name}: no {key}"));
             values[i].clone()
         };
-        let flat = |m: &Vec<Vec<f64>>| m.iter().flatten().copied().collect::<Vec<_>>();
-        for (key, want) in [
-            ("h", eval.h.clone()),
-            ("Lf_h", eval.Lf_h.clone()),
-            ("Lf2_h", eval.Lf2_h.clone()),
-            ("f_x", eval.f_x.clone()),
-            ("D", flat(&eval.D)),
-            ("M2", flat(&eval.M2)),
-            ("g_x", flat(&eval.g_x)),
-        ] {
+        for key in ["h", "Lf_h", "Lf2_h", "f_x", "D", "M2", "g_x", "C2", "B2"] {
+            let want: Vec<f64> = match eval.get(key) {
+                Some(EvalValue::Vector(v)) => v.clone(),
+                Some(EvalValue::Matrix(m)) => m.iter().flatten().copied().collect(),
+                other => panic!("{name} {key}: {other:?}"),
+            };
             let got = by_name(key);
             assert_eq!(got.len(), want.len(), "{name} {key}");
             for (g, w) in got.iter().zip(&want) {

@@ -2,7 +2,7 @@
 
 use nalgebra::SVector;
 
-use crate::sim::Plant;
+use crate::runner::Plant;
 
 /// The integration scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
@@ -49,12 +49,53 @@ impl Integrator {
         dt: f64,
         substeps: usize,
     ) -> SVector<f64, NX> {
+        let x_dot = plant.derivative(t, x, u);
+        self.advance_from(plant, t, x, &x_dot, u, dt, substeps)
+    }
+
+    /// [`Self::advance`] when the caller already has `ẋ(t, x, u)` (the runner computes it for
+    /// the constraint forces of the row): the first stage of the first step reuses it instead
+    /// of evaluating the plant again. The same arithmetic as [`Self::advance`].
+    #[inline(always)]
+    #[expect(clippy::too_many_arguments, reason = "the integrator's inputs")]
+    pub fn advance_from<P: Plant<NX, NU>, const NX: usize, const NU: usize>(
+        self,
+        plant: &P,
+        t: f64,
+        x: &SVector<f64, NX>,
+        x_dot: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        dt: f64,
+        substeps: usize,
+    ) -> SVector<f64, NX> {
         let h = dt / substeps as f64;
-        let mut x = *x;
-        for i in 0..substeps {
+        let mut x = self.step_from(plant, t, x, x_dot, u, h);
+        for i in 1..substeps {
             x = self.step(plant, t + i as f64 * h, &x, u, h);
         }
         x
+    }
+
+    /// [`Self::step`] with `k₁ = ẋ(t, x, u)` given.
+    #[inline(always)]
+    fn step_from<P: Plant<NX, NU>, const NX: usize, const NU: usize>(
+        self,
+        plant: &P,
+        t: f64,
+        x: &SVector<f64, NX>,
+        k1: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        h: f64,
+    ) -> SVector<f64, NX> {
+        match self {
+            Self::Euler => x + k1 * h,
+            Self::Rk4 => {
+                let k2 = plant.derivative(t + 0.5 * h, &(x + k1 * (0.5 * h)), u);
+                let k3 = plant.derivative(t + 0.5 * h, &(x + k2 * (0.5 * h)), u);
+                let k4 = plant.derivative(t + h, &(x + k3 * h), u);
+                x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+            }
+        }
     }
 }
 

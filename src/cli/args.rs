@@ -1,0 +1,141 @@
+//! Arguments shared by several commands: the robot, its table settings, the scenario and its
+//! overrides.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use pfaff_control::Lissajous;
+
+use crate::Error;
+use crate::registry::{Registry, RobotInstance, table_of};
+use crate::runner::Integrator;
+use crate::scenario::{ControllerKind, ErrorKind, Overrides, Scenario};
+
+/// `--integrator` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Explicit Euler.
+    Euler,
+    /// Runge–Kutta 4.
+    Rk4,
+}
+
+impl From<IntegratorArg> for Integrator {
+    fn from(i: IntegratorArg) -> Self {
+        match i {
+            IntegratorArg::Euler => Integrator::Euler,
+            IntegratorArg::Rk4 => Integrator::Rk4,
+        }
+    }
+}
+
+/// The reference of eq. (51) (`pfaff eval` of the paper's WMR).
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ReferenceName {
+    /// The text's (x_g, y_g, R, ω_r) = (10, 25, 7.5, 0.05).
+    Text,
+    /// The figure-consistent (2.5, 5.5, 2.5, 0.05).
+    Figure,
+}
+
+impl ReferenceName {
+    /// The reference's parameters.
+    pub fn lissajous(self) -> Lissajous {
+        match self {
+            Self::Text => Lissajous::TEXT,
+            Self::Figure => Lissajous::FIGURE,
+        }
+    }
+}
+
+/// The robot and its table settings on the command line.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// The robot (`pfaff robots` lists them) [default: the scenario's robot, else paper-wmr].
+    #[arg(long)]
+    pub robot: Option<String>,
+    /// The robot's URDF file (robots with a `urdf` option: paper-wmr's geometry and inertia,
+    /// the mobile manipulator itself).
+    #[arg(long)]
+    pub urdf: Option<PathBuf>,
+    /// Look-ahead distance L of the tracked point, m (the robot's option `look_ahead`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub look_ahead: Option<f64>,
+}
+
+impl RobotArgs {
+    /// The robot built from its table (no scenario).
+    pub fn build(&self, registry: &Registry) -> Result<Box<dyn RobotInstance>, Error> {
+        let name = self
+            .robot
+            .as_deref()
+            .unwrap_or(crate::registry::DEFAULT_ROBOT);
+        let robot = registry.build(name, &table_of(self.urdf.as_ref(), self.look_ahead))?;
+        crate::cli::print_warnings(&*robot);
+        Ok(robot)
+    }
+}
+
+/// Options shared by `simulate` and `sweep`: the scenario and its overrides.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// A built-in scenario (`pfaff robots` lists each robot's) or a TOML file (its `robot` key
+    /// names the robot) [default: the robot's default scenario].
+    #[arg(long)]
+    pub scenario: Option<String>,
+    /// The controller.
+    #[arg(long, value_enum, default_value = "robust-afl")]
+    pub controller: ControllerKind,
+    /// The adaptation error [default: the scenario's `controller.error`].
+    #[arg(long, value_enum)]
+    pub error: Option<ErrorKind>,
+    /// Turn off the projection of θ̂ (spec S-7.1).
+    #[arg(long)]
+    pub no_projection: bool,
+    /// Turn off measurement noise.
+    #[arg(long)]
+    pub no_noise: bool,
+    /// Noise seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Controller period (s); the integration step is dt / substeps.
+    #[arg(long, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+    /// The integrator.
+    #[arg(long, value_enum)]
+    pub integrator: Option<IntegratorArg>,
+    /// End time (s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// The overrides these flags give.
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            error: self.error,
+            no_projection: self.no_projection,
+            no_noise: self.no_noise,
+            seed: self.seed,
+            dt: self.dt,
+            integrator: self.integrator.map(Into::into),
+            t_end: self.t_end,
+        }
+    }
+
+    /// The robot and the scenario with the overrides applied (and validated).
+    pub fn load(
+        &self,
+        registry: &Registry,
+        robot: &RobotArgs,
+    ) -> Result<(Box<dyn RobotInstance>, Scenario), Error> {
+        let (instance, scenario) = registry.load(
+            self.scenario.as_deref(),
+            robot.robot.as_deref(),
+            &table_of(robot.urdf.as_ref(), robot.look_ahead),
+            &self.overrides(),
+        )?;
+        crate::cli::print_warnings(&*instance);
+        Ok((instance, scenario))
+    }
+}
