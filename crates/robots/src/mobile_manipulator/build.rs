@@ -9,7 +9,7 @@ use urdf_rs::JointType;
 
 use super::MobileManipulatorError;
 use crate::multibody::{Multibody, MultibodyError, MultibodyModel, MultibodyOptions, RootJoint};
-use crate::urdf::{UrdfError, UrdfOptions, UrdfWmr, parse_wmr_urdf};
+use crate::urdf::{UrdfDocument, UrdfOptions, UrdfWarning, UrdfWmr};
 
 /// How to read a mobile manipulator from a URDF.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -47,6 +47,8 @@ pub struct MobileManipulator<const N: usize, const K: usize, const NF: usize> {
     pub(super) last_arm_child: String,
     /// Largest change of a wheel's inertia made by averaging it about its spin axis, kg m².
     pub(super) wheel_asymmetry: f64,
+    /// Every warning of the load: the document's, the base's and the tree's.
+    pub(super) warnings: Vec<UrdfWarning>,
 }
 
 fn movable(kind: &JointType) -> bool {
@@ -57,32 +59,33 @@ fn movable(kind: &JointType) -> bool {
 }
 
 impl<const N: usize, const K: usize, const NF: usize> MobileManipulator<N, K, NF> {
-    /// Reads the URDF file at `path` (see [`Self::from_urdf_str`]).
+    /// Reads the URDF file at `path` (see [`Self::from_document`]).
     pub fn from_urdf_file(
         path: &Path,
         opts: &MobileManipulatorOptions,
     ) -> Result<Self, MobileManipulatorError> {
-        let xml = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        Self::from_urdf_str(&xml, opts)
+        Self::from_document(&UrdfDocument::load(path)?, opts)
     }
 
-    /// Reads URDF text: the base's wheels, `r` and `b` as the WMR loader finds them, the arm
-    /// joints (see [`MobileManipulatorOptions::arm_joints`]), and the tree on a planar root at
-    /// the wheel-axle midpoint on the ground.
+    /// Reads URDF text, named `URDF text` in messages (see [`Self::from_document`]).
     pub fn from_urdf_str(
         xml: &str,
         opts: &MobileManipulatorOptions,
     ) -> Result<Self, MobileManipulatorError> {
+        let doc = UrdfDocument::parse(xml, crate::urdf::URDF_TEXT)?;
+        Self::from_document(&doc, opts)
+    }
+
+    /// Builds from a document read once: the base's wheels, `r` and `b` as the WMR loader finds
+    /// them, the arm joints (see [`MobileManipulatorOptions::arm_joints`]), and the tree on a
+    /// planar root at the wheel-axle midpoint on the ground.
+    pub fn from_document(
+        doc: &UrdfDocument,
+        opts: &MobileManipulatorOptions,
+    ) -> Result<Self, MobileManipulatorError> {
         const { assert!(N == K + 1 && NF == N + 2, "N = K + 1 = n + 3, NF = N + 2") };
-        let Selection {
-            base,
-            robot,
-            arm,
-            locked,
-        } = select(xml, opts)?;
+        let Selection { base, arm, locked } = select(doc, opts)?;
+        let robot = &doc.robot;
         let [right, left] = base.wheel_joints.clone();
         if arm.len() + 3 != N {
             return Err(MobileManipulatorError::ArmSize {
@@ -98,14 +101,19 @@ impl<const N: usize, const K: usize, const NF: usize> MobileManipulator<N, K, NF
             Translation3::new(-p0[0], -p0[1], r - p0[2]),
             nalgebra::UnitQuaternion::identity(),
         );
-        let tree = MultibodyModel::from_urdf_str(
-            xml,
+        let (mut tree, tree_warnings) = crate::multibody::build_tree(
+            doc,
             &MultibodyOptions {
                 base_link: Some(base.diagnostics.base_link.clone()),
                 root: RootJoint::Planar { offset },
                 locked_joints: locked.iter().map(|n| (n.clone(), 0.0)).collect(),
             },
         )?;
+        // The base's warnings hold the document's; the tree adds its own.
+        let mut all = base.warnings.clone();
+        all.extend(tree_warnings);
+        let warnings = crate::urdf::condense_warnings(all);
+        tree.set_warnings(warnings.iter().map(ToString::to_string).collect());
         tree.with_dof::<NF>()?;
         let index = |n: &str| {
             tree.coordinate_index(n)
@@ -119,7 +127,6 @@ impl<const N: usize, const K: usize, const NF: usize> MobileManipulator<N, K, NF
             .iter()
             .map(|n| index(n))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut tree = tree;
         let wheel_asymmetry = [&right, &left]
             .map(|w| tree.make_axisymmetric(w))
             .into_iter()
@@ -146,7 +153,13 @@ impl<const N: usize, const K: usize, const NF: usize> MobileManipulator<N, K, NF
             locked,
             last_arm_child,
             wheel_asymmetry,
+            warnings,
         })
+    }
+
+    /// Every warning of the load (the document's, the base's, the tree's), one line each.
+    pub fn warnings(&self) -> &[UrdfWarning] {
+        &self.warnings
     }
 
     /// Wheel radius `r`, m.
@@ -309,28 +322,37 @@ impl<const N: usize, const K: usize, const NF: usize> MobileManipulator<N, K, NF
     }
 }
 
-/// The base, the parsed file, the arm joints and the joints to lock.
+/// The base, the arm joints and the joints to lock.
 struct Selection {
     base: UrdfWmr,
-    robot: urdf_rs::Robot,
     arm: Vec<String>,
     locked: Vec<String>,
 }
 
 /// The arm joints a [`MobileManipulator`] built from `xml` with `opts` has, in file order
 /// (the model orders them depth-first): use it to pick the type's sizes (`N = 3 + n`).
+/// Reads the text; with a document at hand use [`arm_joint_names_of`].
 pub fn arm_joint_names(
     xml: &str,
     opts: &MobileManipulatorOptions,
 ) -> Result<Vec<String>, MobileManipulatorError> {
-    Ok(select(xml, opts)?.arm)
+    arm_joint_names_of(&UrdfDocument::parse(xml, crate::urdf::URDF_TEXT)?, opts)
 }
 
-fn select(xml: &str, opts: &MobileManipulatorOptions) -> Result<Selection, MobileManipulatorError> {
-    let base = parse_wmr_urdf(xml, &opts.base)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
-        message: e.to_string(),
-    })?;
+/// [`arm_joint_names`] of a document read once.
+pub fn arm_joint_names_of(
+    doc: &UrdfDocument,
+    opts: &MobileManipulatorOptions,
+) -> Result<Vec<String>, MobileManipulatorError> {
+    Ok(select(doc, opts)?.arm)
+}
+
+fn select(
+    doc: &UrdfDocument,
+    opts: &MobileManipulatorOptions,
+) -> Result<Selection, MobileManipulatorError> {
+    let base = doc.wmr(&opts.base)?;
+    let robot = &doc.robot;
     if let Some(j) = robot.joints.iter().find(|j| {
         matches!(
             j.joint_type,
@@ -408,10 +430,5 @@ fn select(xml: &str, opts: &MobileManipulatorOptions) -> Result<Selection, Mobil
         .filter(|n| candidate(n) && !arm.contains(n))
         .cloned()
         .collect();
-    Ok(Selection {
-        base,
-        robot,
-        arm,
-        locked,
-    })
+    Ok(Selection { base, arm, locked })
 }

@@ -48,7 +48,7 @@ mod full_tree;
 mod output;
 mod system;
 
-pub use build::{MobileManipulator, MobileManipulatorOptions, arm_joint_names};
+pub use build::{MobileManipulator, MobileManipulatorOptions, arm_joint_names, arm_joint_names_of};
 pub use dynamics::{FastDynamics, InputGainRegressor};
 pub use error::MobileManipulatorError;
 pub use full_tree::FullTree;

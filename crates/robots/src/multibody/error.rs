@@ -25,7 +25,8 @@ pub enum MultibodyError {
         /// Its URDF type.
         kind: &'static str,
     },
-    /// A movable joint has no `<axis>` element (urdf-rs would silently use `1 0 0`).
+    /// A movable joint has no `<axis>` element. No longer returned by the readers: the URDF
+    /// default `1 0 0` is used with a warning, as urdfdom uses it.
     #[error("movable joint '{joint}' has no <axis> element")]
     MissingAxis {
         /// The joint.
@@ -98,6 +99,23 @@ pub enum MultibodyError {
         count: usize,
         /// [`super::MAX_BODIES`].
         max: usize,
+    },
+    /// `M(q)` at the state evaluated is not positive definite: an inertia tensor that is not
+    /// positive definite, used as given (as Pinocchio uses it), makes the tree's kinetic energy
+    /// negative for some velocity. Names the links of the bodies at fault.
+    #[error(
+        "{source_name}:{line}: M(q) is not positive definite at this state (smallest eigenvalue \
+         {min_eigenvalue:.3e}): the inertia of link(s) {links:?} is not positive definite"
+    )]
+    MassMatrixNotPositiveDefinite {
+        /// The file's path, or `URDF text`.
+        source_name: String,
+        /// The line of the first link named.
+        line: usize,
+        /// `M`'s smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// The links of the bodies whose inertia is not positive semi-definite.
+        links: Vec<String>,
     },
     /// `with_dof::<NV>()` called with `NV` different from the model's number of coordinates.
     #[error("the model has {nv} coordinates, {requested} were requested")]

@@ -8,11 +8,10 @@ use urdf_rs::JointType;
 
 use super::model::{Body, JointCoord, JointKind, Link, MultibodyModel};
 use super::{MAX_BODIES, MultibodyError, MultibodyOptions, RootJoint};
-use crate::urdf::inertial::{LinkMass, link_masses};
+use crate::urdf::inertial::LinkMass;
 use crate::urdf::spatial::{MassProps, Pose, rotation_matrix};
 use crate::urdf::tree::{Tree, joint_kind, joint_pose};
-use crate::urdf::xml_scan;
-use crate::urdf::{UrdfError, check_magnitude};
+use crate::urdf::{UrdfDocument, UrdfWarning, check_magnitude};
 
 /// A body before its mass is known.
 fn body(
@@ -35,12 +34,24 @@ fn body(
     }
 }
 
-/// The unit axis of a movable joint, checked as the WMR loader checks wheel axes.
-fn unit_axis(joint: &urdf_rs::Joint, has_axis: bool) -> Result<Vector3<f64>, MultibodyError> {
-    if !has_axis {
-        return Err(MultibodyError::MissingAxis {
-            joint: joint.name.clone(),
-        });
+/// The unit axis of a movable joint, checked as the WMR loader checks wheel axes. Without an
+/// `<axis>` element the URDF default `1 0 0` is used, as urdfdom uses it, with a warning.
+fn unit_axis(
+    doc: &UrdfDocument,
+    j: usize,
+    warnings: &mut Vec<UrdfWarning>,
+) -> Result<Vector3<f64>, MultibodyError> {
+    let joint = &doc.robot.joints[j];
+    if !doc.facts.joints_with_axis.contains(&joint.name) {
+        warnings.push(doc.warning(
+            doc.joint_line(j),
+            "movable joint without <axis>",
+            format!(
+                "joint '{}' has no <axis>; the URDF default 1 0 0 is used",
+                joint.name
+            ),
+        ));
+        return Ok(Vector3::x());
     }
     let a = Vector3::from(joint.axis.xyz.0);
     if !a.iter().all(|x| x.is_finite()) {
@@ -56,19 +67,14 @@ fn unit_axis(joint: &urdf_rs::Joint, has_axis: bool) -> Result<Vector3<f64>, Mul
         })
 }
 
-/// See [`MultibodyModel::from_urdf_str`]; `source_name` (the path, or `URDF text`) names the
-/// input in the xacro error.
+/// See [`UrdfDocument::multibody`]: the model, and the warnings of building it (not the
+/// document's).
 pub(crate) fn build(
-    xml: &str,
+    doc: &UrdfDocument,
     opts: &MultibodyOptions,
-    source_name: &str,
-) -> Result<MultibodyModel, MultibodyError> {
-    xml_scan::reject_xacro(xml, source_name)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
-        message: e.to_string(),
-    })?;
-    let facts = xml_scan::scan(xml)?;
-    let tree = Tree::build(&robot, opts.base_link.as_deref())?;
+) -> Result<(MultibodyModel, Vec<UrdfWarning>), MultibodyError> {
+    let robot = &doc.robot;
+    let tree = Tree::build(robot, opts.base_link.as_deref())?;
     let joints = &robot.joints;
     for j in joints {
         if matches!(
@@ -96,7 +102,7 @@ pub(crate) fn build(
         return Err(MultibodyError::Disconnected { links: outside });
     }
     let mut warnings = Vec::new();
-    let masses = link_masses(&robot, &facts, &mut warnings)?;
+    let masses = &doc.masses;
 
     // Locked joints: must exist and be movable.
     let mut locked: HashMap<usize, f64> = HashMap::new();
@@ -205,7 +211,7 @@ pub(crate) fn build(
             link_body[c] = link_body[p];
             link_pose[c] = in_parent_body;
         } else {
-            let axis = unit_axis(joint, facts.joints_with_axis.contains(&joint.name))?;
+            let axis = unit_axis(doc, j, &mut warnings)?;
             let kind = match joint.joint_type {
                 JointType::Prismatic => JointKind::Prismatic(axis),
                 _ => JointKind::Revolute(axis),
@@ -276,13 +282,30 @@ pub(crate) fn build(
             pose: link_pose[l],
         })
         .collect();
-    Ok(MultibodyModel {
-        bodies,
-        links,
-        coordinates,
-        root: opts.root.clone(),
+    Ok((
+        MultibodyModel {
+            bodies,
+            links,
+            coordinates,
+            root: opts.root.clone(),
+            warnings: Vec::new(),
+        },
         warnings,
-    })
+    ))
+}
+
+/// [`UrdfDocument::multibody`]: the model with every warning (the document's and the tree's).
+pub(crate) fn from_document(
+    doc: &UrdfDocument,
+    opts: &MultibodyOptions,
+) -> Result<MultibodyModel, MultibodyError> {
+    let (mut model, own) = build(doc, opts)?;
+    model.warnings = doc
+        .with_warnings(own)
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    Ok(model)
 }
 
 impl JointCoord {
@@ -296,5 +319,136 @@ impl JointCoord {
             },
             other => other,
         }
+    }
+}
+
+impl MultibodyModel {
+    /// Replaces the warnings (the mobile manipulator's builder gathers its own list).
+    pub(crate) fn set_warnings(&mut self, warnings: Vec<String>) {
+        self.warnings = warnings;
+    }
+
+    /// Checks `M(q)` evaluated at some state (`m`: the `nv × nv` matrix of
+    /// [`super::Multibody::mass_matrix`]) against the inertias the file gave: an error
+    /// ([`MultibodyError::MassMatrixNotPositiveDefinite`], naming the links) if a tensor that is
+    /// not positive definite, used as given, makes `M` indefinite (an eigenvalue below
+    /// `−10⁻¹² max |M_ij|`); a warning if `M` is singular (within that tolerance), naming the
+    /// coordinates that move no mass or inertia (a massless link on a movable joint: Pinocchio
+    /// loads such trees too). `doc` is the document the model was built from (for lines).
+    pub fn check_mass_matrix(
+        &self,
+        doc: &UrdfDocument,
+        m: &nalgebra::DMatrix<f64>,
+    ) -> Result<Vec<UrdfWarning>, MultibodyError> {
+        let n = self.nv();
+        if m.nrows() != n || m.ncols() != n || n == 0 {
+            return Ok(Vec::new());
+        }
+        let scale = m.amax().max(f64::MIN_POSITIVE);
+        let tol = 1e-12 * scale;
+        let sym = (m + m.transpose()) * 0.5;
+        let min = sym
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let joint_line = |name: &str| {
+            doc.robot
+                .joints
+                .iter()
+                .position(|j| j.name == name)
+                .map_or(0, |j| doc.joint_line(j))
+        };
+        if min < -tol || min.is_nan() {
+            // The bodies whose (composed) tensor about their centre of mass is not positive
+            // semi-definite: M = Σ Jᵢᵀ Iᵢ Jᵢ is indefinite only through them.
+            let mut links = Vec::new();
+            let mut line = 0;
+            for (b, body) in self.bodies.iter().enumerate() {
+                let lowest = body
+                    .inertia
+                    .symmetric_eigenvalues()
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                if lowest < 0.0 || body.mass < 0.0 {
+                    for (l, link) in self.links.iter().enumerate() {
+                        if link.body == b {
+                            if line == 0 {
+                                line = doc.link_line(l);
+                            }
+                            links.push(link.name.clone());
+                        }
+                    }
+                }
+            }
+            return Err(MultibodyError::MassMatrixNotPositiveDefinite {
+                source_name: doc.source_name().to_owned(),
+                line,
+                min_eigenvalue: min,
+                links,
+            });
+        }
+        if min > tol {
+            return Ok(Vec::new());
+        }
+        let idle: Vec<&str> = (0..n)
+            .filter(|&i| m[(i, i)].abs() <= tol)
+            .map(|i| self.coordinates[i].as_str())
+            .collect();
+        let (line, what) = match idle.first() {
+            Some(first) => (
+                joint_line(first),
+                format!(
+                    "; coordinate(s) {} move no mass or inertia",
+                    idle.iter()
+                        .map(|c| format!("'{c}'"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ),
+            None => (0, String::new()),
+        };
+        Ok(vec![doc.warning(
+            line,
+            "M(q) singular",
+            format!("M(q) is singular at this state (smallest eigenvalue {min:.3e}){what}"),
+        )])
+    }
+
+    /// The same tree with `nv − self.nv()` extra coordinates that move nothing (massless
+    /// prismatic bodies on the root, named `padding_k`, after the model's own), so that a
+    /// const-generic size [`Self::with_dof`]`::<NV>` larger than the model's can run it: the
+    /// first `self.nv()` rows and columns of every result are the model's, the rest zero.
+    /// [`MultibodyError::TooManyBodies`] beyond [`MAX_BODIES`]; `nv < self.nv()` is
+    /// [`MultibodyError::DofMismatch`].
+    pub fn with_padding(&self, nv: usize) -> Result<Self, MultibodyError> {
+        let own = self.nv();
+        if nv < own {
+            return Err(MultibodyError::DofMismatch {
+                nv: own,
+                requested: nv,
+            });
+        }
+        let count = self.bodies.len() + (nv - own);
+        if count > MAX_BODIES {
+            return Err(MultibodyError::TooManyBodies {
+                count,
+                max: MAX_BODIES,
+            });
+        }
+        let mut padded = self.clone();
+        for k in own..nv {
+            let name = format!("padding_{}", k - own);
+            padded.bodies.push(body(
+                Some(0),
+                Isometry3::identity(),
+                JointKind::Prismatic(Vector3::x()),
+                JointCoord::Free(k),
+                &name,
+            ));
+            padded.coordinates.push(name);
+        }
+        Ok(padded)
     }
 }

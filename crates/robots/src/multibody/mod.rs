@@ -52,7 +52,7 @@
 //!
 //! `<visual>`, `<collision>`, `<material>`, `<gazebo>`, `<transmission>`, `<ros2_control>`,
 //! joint `<limit>` (no clamping of `q`), `<dynamics>` (damping, friction), `<calibration>`,
-//! `<safety_controller>`. xacro source is refused with [`UrdfError::Xacro`] (expand it first), as
+//! `<safety_controller>`. xacro source is refused with [`crate::urdf::UrdfError::Xacro`] (expand it first), as
 //! in the [WMR loader](crate::urdf).
 
 mod com;
@@ -60,6 +60,7 @@ mod crba;
 mod energy;
 mod error;
 mod from_urdf;
+pub(crate) use from_urdf::{build as build_tree, from_document};
 mod kinematics;
 mod model;
 mod rnea;
@@ -70,7 +71,7 @@ use std::path::Path;
 pub use error::MultibodyError;
 pub use model::MultibodyModel;
 
-use crate::urdf::UrdfError;
+use crate::urdf::UrdfDocument;
 
 /// The largest number of bodies (movable joints plus the root body; a planar root counts 3)
 /// the allocation-free per-call buffers hold.
@@ -122,20 +123,29 @@ impl<'a, const NV: usize> Multibody<'a, NV> {
 }
 
 impl MultibodyModel {
-    /// Reads URDF text as a rigid-body tree (see the [module docs](self)).
-    ///
-    /// Never panics: any text, including xacro source (refused with [`UrdfError::Xacro`]),
-    /// gives `Ok` or a typed error (`crates/robots/tests/fuzz_urdf.rs`).
-    pub fn from_urdf_str(xml: &str, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
-        from_urdf::build(xml, opts, crate::urdf::URDF_TEXT)
+    /// Builds the tree from a document read once ([`UrdfDocument::multibody`]); the result's
+    /// [`Self::warnings`] are the document's and the tree's.
+    pub fn from_document(
+        doc: &UrdfDocument,
+        opts: &MultibodyOptions,
+    ) -> Result<Self, MultibodyError> {
+        from_urdf::from_document(doc, opts)
     }
 
-    /// Reads the URDF file at `path` as a rigid-body tree (see the [module docs](self)).
+    /// Reads URDF text as a rigid-body tree (see the [module docs](self)), named `URDF text`
+    /// in messages: [`UrdfDocument::parse`] then [`Self::from_document`].
+    ///
+    /// Never panics: any text, including xacro source (refused with
+    /// [`crate::urdf::UrdfError::Xacro`]), gives `Ok` or a typed error (`crates/robots/tests/it/fuzz_urdf.rs`).
+    pub fn from_urdf_str(xml: &str, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
+        let doc = UrdfDocument::parse(xml, crate::urdf::URDF_TEXT)?;
+        Self::from_document(&doc, opts)
+    }
+
+    /// Reads the URDF file at `path` as a rigid-body tree (see the [module docs](self)):
+    /// [`UrdfDocument::load`] then [`Self::from_document`].
     pub fn from_urdf_file(path: &Path, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
-        let xml = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        from_urdf::build(&xml, opts, &path.display().to_string())
+        let doc = UrdfDocument::load(path)?;
+        Self::from_document(&doc, opts)
     }
 }

@@ -11,7 +11,7 @@ use super::tree::Tree;
 pub(crate) struct Body {
     /// The links, in tree order from the body's reference link.
     pub(crate) links: Vec<usize>,
-    /// Links with an `<inertial>` of mass 0 (treated as massless frames).
+    /// Links with an `<inertial>` of mass 0 (massless frames, or rotational inertia only).
     pub(crate) zero_mass: Vec<usize>,
     /// Total mass, centre of mass and inertia about it, in the frame passed to [`aggregate`].
     pub(crate) props: MassProps,
@@ -35,6 +35,9 @@ pub(crate) fn aggregate(
             LinkMass::Absent => {}
             LinkMass::ZeroMass => zero_mass.push(l),
             LinkMass::Body(props) => {
+                if props.mass == 0.0 {
+                    zero_mass.push(l);
+                }
                 // Links of a body are fixed to its reference link, hence in the base's tree.
                 let in_base = tree.pose(l).unwrap_or_else(Pose::identity);
                 parts.push(props.expressed_in(&(frame_from_base * in_base)));

@@ -24,10 +24,59 @@ pub enum UrdfError {
         /// The parser's message.
         message: String,
     },
-    /// The text is xacro source, not URDF: its `<robot>` declares the xacro namespace, or it
-    /// holds a `<xacro:…>` element or a `${…}`/`$(…)` substitution in an attribute. The
-    /// loaders do not expand xacro (macros, includes, properties and arguments would be
-    /// silently dropped or kept as literal text), so the file must be expanded first.
+    /// The text is not well-formed XML (an unclosed or mismatched tag, a duplicate attribute,
+    /// a stray `<`...).
+    #[error("{source_name}:{line}: not well-formed XML: {message}")]
+    Xml {
+        /// The file's path, or `URDF text`.
+        source_name: String,
+        /// The 1-based line where the XML parser stopped.
+        line: usize,
+        /// The XML parser's message.
+        message: String,
+    },
+    /// An attribute pfaff uses holds a value it cannot read (a number with commas, a word
+    /// where a number belongs, three entries expected and four given, an unknown joint type).
+    #[error("{source_name}:{line}: {element} attribute {attribute}=\"{value}\": {reason}")]
+    Attribute {
+        /// The file's path, or `URDF text`.
+        source_name: String,
+        /// The 1-based line of the attribute.
+        line: usize,
+        /// The element and its owner, e.g. `<origin> of joint 'frame_joint'`.
+        element: String,
+        /// The attribute's name.
+        attribute: String,
+        /// The value as written.
+        value: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// An element pfaff uses lacks what URDF requires of it (a link or joint without a name,
+    /// a joint without `<parent>`, an `<inertial>` without `<mass>`, no `<robot>` at all).
+    #[error("{source_name}:{line}: {element}: {reason}")]
+    Element {
+        /// The file's path, or `URDF text`.
+        source_name: String,
+        /// The 1-based line of the element.
+        line: usize,
+        /// The element, e.g. `<inertial> of link 'arm'`.
+        element: String,
+        /// What is missing.
+        reason: String,
+    },
+    /// Reading with `strict`: a warning (see [`super::UrdfWarning`]), which strict reading turns
+    /// into an error.
+    #[error("{warning} (strict: every warning is an error)")]
+    Strict {
+        /// The warning's line, `FILE:LINE: message`.
+        warning: String,
+    },
+    /// The text is xacro source, not URDF: it holds a `<xacro:…>` element, or a `${…}`/`$(…)`
+    /// substitution in an attribute pfaff uses. The loaders do not expand xacro (macros,
+    /// includes, properties and arguments would be silently dropped or kept as literal text),
+    /// so the file must be expanded first. The namespace declaration `xmlns:xacro` alone is not
+    /// xacro: xacro's own output keeps it.
     #[error(
         "{source_name} is a xacro file (line {line}: {construct}); expand it first: \
          `xacro in.urdf.xacro > out.urdf`"
@@ -138,6 +187,22 @@ pub enum UrdfError {
         link: String,
         /// The tensor's smallest eigenvalue.
         min_eigenvalue: f64,
+    },
+    /// An inertia the WMR model needs positive (`I_C` > 0, `I_w`, `I_m` ≥ 0, spec S-4) is not:
+    /// tensors that are not positive definite, used as given, make the WMR's `M(q)` indefinite.
+    #[error(
+        "{quantity} = {value:.3e} kg m² must be {requirement}: the inertia of link(s) {links:?}, \
+         used as given, is not positive definite"
+    )]
+    WmrInertiaNotPositive {
+        /// `i_c`, `i_w` or `i_m`.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// `> 0` or `>= 0`.
+        requirement: &'static str,
+        /// The links aggregated into it.
+        links: Vec<String>,
     },
     /// The links rigidly attached to the base have no mass in total (`m_C` would be 0).
     #[error("the chassis (links fixed to '{base}') has no mass")]

@@ -4,14 +4,15 @@
 use nalgebra::Vector3;
 use urdf_rs::JointType;
 
+use super::UrdfError;
 use super::body::aggregate;
-use super::inertial::{LinkMass, link_masses};
+use super::document::UrdfDocument;
+use super::inertial::LinkMass;
 use super::options::UrdfOptions;
 use super::spatial::Pose;
 use super::tree::{Tree, joint_kind};
 use super::wheels::{self, Wheel, same};
 use super::wmr::{Ignored, IgnoredKind, UrdfDiagnostics, UrdfWmr};
-use super::{UrdfError, xml_scan};
 
 /// Relative tolerance within which the two wheels' `r` and `m_w` must agree.
 const SAME_INPUT: f64 = 1e-9;
@@ -24,13 +25,8 @@ fn line_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.dot(b).abs().min(1.0).acos()
 }
 
-/// See [`super::parse_wmr_urdf`]; `source_name` (the path, or `URDF text`) names the input in
-/// the xacro error.
-pub(crate) fn build(
-    xml: &str,
-    opts: &UrdfOptions,
-    source_name: &str,
-) -> Result<UrdfWmr, UrdfError> {
+/// See [`UrdfDocument::wmr`].
+pub(crate) fn build(doc: &UrdfDocument, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
     let tol = opts.axis_tolerance_rad;
     if !(tol.is_finite() && (0.0..std::f64::consts::FRAC_PI_2).contains(&tol)) {
         return Err(UrdfError::InvalidOption {
@@ -39,14 +35,9 @@ pub(crate) fn build(
             requirement: "finite, >= 0 and < pi/2",
         });
     }
-    xml_scan::reject_xacro(xml, source_name)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Parse {
-        message: e.to_string(),
-    })?;
-    let facts = xml_scan::scan(xml)?;
-    let tree = Tree::build(&robot, opts.base_link.as_deref())?;
+    let (robot, facts, masses) = (&doc.robot, &doc.facts, &doc.masses[..]);
+    let tree = Tree::build(robot, opts.base_link.as_deref())?;
     let mut warnings = Vec::new();
-    let masses = link_masses(&robot, &facts, &mut warnings)?;
     let name = |l: usize| robot.links[l].name.clone();
     let joint_name = |j: usize| robot.joints[j].name.clone();
 
@@ -55,15 +46,15 @@ pub(crate) fn build(
         &tree,
         tree.fixed_component(tree.base),
         &Pose::identity(),
-        &masses,
+        masses,
     );
     let mut in_chassis = vec![false; robot.links.len()];
     chassis.links.iter().for_each(|&l| in_chassis[l] = true);
 
     // Wheels, sorted right (smaller y) then left.
     let (pair, named) = wheels::select(&tree, &in_chassis, opts)?;
-    let w0 = wheels::analyse(&tree, pair[0], &facts, &masses, tol, &mut warnings)?;
-    let w1 = wheels::analyse(&tree, pair[1], &facts, &masses, tol, &mut warnings)?;
+    let w0 = wheels::analyse(doc, &tree, pair[0], facts, masses, tol, &mut warnings)?;
+    let w1 = wheels::analyse(doc, &tree, pair[1], facts, masses, tol, &mut warnings)?;
     let [right, left]: [Wheel; 2] = if w0.origin.y <= w1.origin.y {
         [w0, w1]
     } else {
@@ -124,8 +115,10 @@ pub(crate) fn build(
             return Err(mismatch(quantity, a, b));
         }
         if !same(a, b, SAME_INPUT) {
-            warnings.push(format!(
-                "wheels differ slightly in {quantity}: {a:e} vs {b:e}; mean used"
+            warnings.push(doc.warning(
+                doc.joint_line(right.joint),
+                "wheels differ slightly",
+                format!("wheels differ slightly in {quantity}: {a:e} vs {b:e}; mean used"),
             ));
         }
         Ok(0.5 * (a + b))
@@ -140,13 +133,53 @@ pub(crate) fn build(
             base: name(tree.base),
         });
     }
+    let i_c = chassis.props.inertia[(2, 2)];
+    let wheel_links: Vec<String> = right
+        .body
+        .links
+        .iter()
+        .chain(&left.body.links)
+        .map(|&l| name(l))
+        .collect();
+    for (quantity, value, requirement, links) in [
+        (
+            "i_c",
+            i_c,
+            "> 0",
+            chassis.links.iter().map(|&l| name(l)).collect(),
+        ),
+        ("i_w", i_w, ">= 0", wheel_links.clone()),
+        ("i_m", i_m, ">= 0", wheel_links),
+    ] {
+        let bad = if requirement == "> 0" {
+            !(value > 0.0)
+        } else {
+            !(value >= 0.0)
+        };
+        if bad {
+            return Err(UrdfError::WmrInertiaNotPositive {
+                quantity,
+                value,
+                requirement,
+                links,
+            });
+        }
+    }
     let p0 = (right.origin + left.origin) * 0.5;
     let offset = chassis.props.com - p0;
     let wheel_com_offset = [right.com_offset, left.com_offset];
-    for (wheel, off) in [(&rl, wheel_com_offset[0]), (&ll, wheel_com_offset[1])] {
+    for (wheel, link, off) in [
+        (&rl, right.link, wheel_com_offset[0]),
+        (&ll, left.link, wheel_com_offset[1]),
+    ] {
         if off > 1e-9 {
-            warnings.push(format!(
-                "wheel '{wheel}': centre of mass {off:e} m from the joint origin (model assumes 0)"
+            warnings.push(doc.warning(
+                doc.link_line(link),
+                "wheel centre of mass off its joint",
+                format!(
+                    "wheel '{wheel}': centre of mass {off:e} m from the joint origin (model \
+                     assumes 0)"
+                ),
             ));
         }
     }
@@ -209,7 +242,11 @@ pub(crate) fn build(
 
     let forward_sign = [&right, &left].map(|w| if w.axis.y >= 0.0 { 1.0 } else { -1.0 });
     let zero_mass_links = (0..robot.links.len())
-        .filter(|&l| masses[l] == LinkMass::ZeroMass)
+        .filter(|&l| match masses[l] {
+            LinkMass::ZeroMass => true,
+            LinkMass::Body(p) => p.mass == 0.0,
+            LinkMass::Absent => false,
+        })
         .map(name)
         .collect();
     let diagnostics = UrdfDiagnostics {
@@ -227,7 +264,7 @@ pub(crate) fn build(
         wheel_com_offset,
         ignored,
         ignored_mass,
-        warnings,
+        warnings: warnings.iter().map(ToString::to_string).collect(),
     };
     Ok(UrdfWmr {
         r: right.radius,
@@ -235,10 +272,11 @@ pub(crate) fn build(
         d: offset.x,
         m_c,
         m_w: rm,
-        i_c: chassis.props.inertia[(2, 2)],
+        i_c,
         i_w,
         i_m,
         wheel_joints: [rj, lj],
         diagnostics,
+        warnings: doc.with_warnings(warnings),
     })
 }

@@ -55,19 +55,24 @@
 //!   forward axis; the offset is reported in [`UrdfDiagnostics::com_lateral_offset`].
 
 mod body;
+mod document;
 pub(crate) mod error;
 pub(crate) mod inertial;
 mod loader;
 mod options;
+pub(crate) mod reader;
 pub(crate) mod spatial;
 pub(crate) mod tree;
+mod warning;
 mod wheels;
 mod wmr;
-pub(crate) mod xml_scan;
 
 use std::path::Path;
 
+pub use document::{UrdfDocument, refuse_warnings};
 pub use error::UrdfError;
+pub(crate) use warning::condense as condense_warnings;
+pub use warning::{REPEAT_LIMIT, UrdfWarning};
 
 /// The largest magnitude the loaders accept for a length (m), mass (kg), inertia (kg m²), axis
 /// component or mimic factor: 10⁹. Beyond it, finite inputs overflow in the composed mass
@@ -101,24 +106,24 @@ pub(crate) fn check_magnitude(
     Ok(())
 }
 
-/// How [`UrdfError::Xacro`] names text given directly rather than as a file.
+/// How errors and warnings name text given directly rather than as a file.
 pub(crate) const URDF_TEXT: &str = "URDF text";
 pub use options::UrdfOptions;
 pub use wmr::{Ignored, IgnoredKind, UrdfDiagnostics, UrdfSummary, UrdfWmr};
 
-/// Reads the URDF file at `path` as the spec S-4 WMR (see the [module docs](self)).
+/// Reads the URDF file at `path` as the spec S-4 WMR (see the [module docs](self)):
+/// [`UrdfDocument::load`] then [`UrdfDocument::wmr`]; the warnings are in
+/// [`UrdfWmr::warnings`].
 pub fn load_wmr_urdf(path: &Path, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
-    let xml = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })?;
-    loader::build(&xml, opts, &path.display().to_string())
+    UrdfDocument::load(path)?.wmr(opts)
 }
 
-/// Reads URDF text as the spec S-4 WMR (see the [module docs](self)).
+/// Reads URDF text as the spec S-4 WMR (see the [module docs](self)), named `URDF text` in
+/// messages: [`UrdfDocument::parse`] then [`UrdfDocument::wmr`].
 ///
 /// Never panics: any text, including xacro source (refused with [`UrdfError::Xacro`]) and
-/// non-finite or huge numbers, gives `Ok` or a typed error (`crates/robots/tests/fuzz_urdf.rs`).
+/// non-finite or huge numbers, gives `Ok` or a typed error
+/// (`crates/robots/tests/it/fuzz_urdf.rs`).
 pub fn parse_wmr_urdf(xml: &str, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
-    loader::build(xml, opts, URDF_TEXT)
+    UrdfDocument::parse(xml, URDF_TEXT)?.wmr(opts)
 }

@@ -54,6 +54,7 @@ pub(crate) struct MassProps {
 
 impl MassProps {
     /// No mass.
+    #[cfg(test)]
     pub(crate) fn zero() -> Self {
         Self {
             mass: 0.0,
@@ -72,24 +73,23 @@ impl MassProps {
     }
 
     /// The rigid union of bodies given in one frame: total mass, mass-weighted centre, and the
-    /// sum of each tensor moved to the common centre by the parallel-axis theorem.
-    /// Massless parts are skipped; with no mass at all the result is [`MassProps::zero`].
+    /// sum of each tensor moved to the common centre by the parallel-axis theorem. A part of
+    /// mass 0 adds its rotational inertia only (as in a spatial inertia of mass 0); with no mass
+    /// at all the centre is the origin and the tensor the sum of the parts' tensors.
     pub(crate) fn combine<'a>(parts: impl IntoIterator<Item = &'a Self> + Clone) -> Self {
         let mass: f64 = parts.clone().into_iter().map(|p| p.mass).sum();
-        if mass <= 0.0 {
-            return Self::zero();
-        }
-        let com = parts
-            .clone()
-            .into_iter()
-            .fold(Vector3::zeros(), |acc, p| acc + p.com * p.mass)
-            / mass;
-        let inertia = parts
-            .into_iter()
-            .filter(|p| p.mass > 0.0)
-            .fold(Matrix3::zeros(), |acc, p| {
-                acc + parallel_axis(&p.inertia, p.mass, &(p.com - com))
-            });
+        let com = if mass > 0.0 {
+            parts
+                .clone()
+                .into_iter()
+                .fold(Vector3::zeros(), |acc, p| acc + p.com * p.mass)
+                / mass
+        } else {
+            Vector3::zeros()
+        };
+        let inertia = parts.into_iter().fold(Matrix3::zeros(), |acc, p| {
+            acc + parallel_axis(&p.inertia, p.mass, &(p.com - com))
+        });
         Self { mass, com, inertia }
     }
 }
@@ -175,5 +175,15 @@ mod tests {
         let z = MassProps::zero();
         assert_eq!(MassProps::combine(&[a, b, z]), c);
         assert_eq!(MassProps::combine(&[z]), z);
+        // A part of mass 0 with a tensor adds that tensor wherever it sits (no Steiner term).
+        let spin = MassProps {
+            mass: 0.0,
+            com: Vector3::new(7.0, 0.0, 0.0),
+            inertia: Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)),
+        };
+        let with = MassProps::combine(&[a, b, spin]);
+        assert_eq!((with.mass, with.com), (c.mass, c.com));
+        assert!(close(&with.inertia, &(c.inertia + spin.inertia)));
+        assert!(close(&MassProps::combine(&[spin]).inertia, &spin.inertia));
     }
 }

@@ -6,11 +6,13 @@ use urdf_rs::{Geometry, JointType};
 
 use super::UrdfError;
 use super::body::{Body, aggregate};
+use super::document::UrdfDocument;
 use super::inertial::LinkMass;
 use super::options::UrdfOptions;
+use super::reader::XmlFacts;
 use super::spatial::rpy_matrix;
 use super::tree::{Tree, joint_kind};
-use super::xml_scan::XmlFacts;
+use super::warning::UrdfWarning;
 
 /// The radii of a link's `<collision>` cylinders, with each cylinder's axis (its local `z`)
 /// in the link frame.
@@ -133,12 +135,13 @@ pub(crate) struct Wheel {
 /// wheel's properties from the validated link masses `masses`. `tolerance` (rad) bounds the
 /// cylinder-vs-axis misalignment that passes without a warning.
 pub(crate) fn analyse(
+    doc: &UrdfDocument,
     tree: &Tree<'_>,
     j: usize,
     facts: &XmlFacts,
     masses: &[LinkMass],
     tolerance: f64,
-    warnings: &mut Vec<String>,
+    warnings: &mut Vec<UrdfWarning>,
 ) -> Result<Wheel, UrdfError> {
     let joint = &tree.robot.joints[j];
     let link_index = tree.joint_child(j);
@@ -179,9 +182,14 @@ pub(crate) fn analyse(
         });
     }
     if axis_child.dot(&cylinder_axis).abs() < tolerance.cos() {
-        warnings.push(format!(
-            "wheel link '{}': collision cylinder axis is not along the spin axis of joint '{}'",
-            link.name, joint.name
+        warnings.push(doc.warning(
+            doc.link_line(link_index),
+            "wheel cylinder off the spin axis",
+            format!(
+                "wheel link '{}': collision cylinder axis is not along the spin axis of joint \
+                 '{}'",
+                link.name, joint.name
+            ),
         ));
     }
     // Poses in the base's tree exist: the wheel hangs from the chassis.

@@ -4,6 +4,7 @@
 use pfaff_model::ModelError;
 use serde::Serialize;
 
+use super::UrdfWarning;
 use crate::wmr::{WheelSpin, WmrParams};
 
 /// Whether an ignored element is a link or a joint.
@@ -39,7 +40,8 @@ pub struct UrdfDiagnostics {
     pub chassis_links: Vec<String>,
     /// Links aggregated into each wheel, right then left (normally just the wheel link).
     pub wheel_links: [Vec<String>; 2],
-    /// Links with an `<inertial>` of mass 0, taken as massless frames (tensor ignored).
+    /// Links with an `<inertial>` of mass 0: massless frames, or rotational inertia only (a
+    /// nonzero tensor is used as given, with a warning).
     pub zero_mass_links: Vec<String>,
     /// Chassis centre of mass `P_C` in the base frame, m.
     pub chassis_com: [f64; 3],
@@ -62,7 +64,8 @@ pub struct UrdfDiagnostics {
     pub ignored: Vec<Ignored>,
     /// Total mass of the ignored links, kg (not part of `m`).
     pub ignored_mass: f64,
-    /// Other remarks: unphysical inertia tensors, small wheel asymmetries averaged, ...
+    /// The WMR model's own remarks (small wheel asymmetries averaged, a wheel's centre of mass
+    /// off its axis, ...), one line each as in [`UrdfWmr::warnings`], which has them too.
     pub warnings: Vec<String>,
 }
 
@@ -90,10 +93,14 @@ pub struct UrdfWmr {
     pub wheel_joints: [String; 2],
     /// What the model cannot represent.
     pub diagnostics: UrdfDiagnostics,
+    /// Every warning of this load: the reading's ([`super::UrdfDocument::warnings`]) and the
+    /// WMR model's, one line each (`FILE:LINE: message`).
+    pub warnings: Vec<UrdfWarning>,
 }
 
 /// The JSON shape of a loaded URDF: exactly `r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,
-/// wheel_joints` (right then left), with everything else under `diagnostics`.
+/// wheel_joints` (right then left), with everything else under `diagnostics`, and the
+/// `warnings`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
 pub struct UrdfSummary {
@@ -121,6 +128,8 @@ pub struct UrdfSummary {
     pub wheel_joints: [String; 2],
     /// See [`UrdfDiagnostics`].
     pub diagnostics: UrdfDiagnostics,
+    /// Every warning, one line each (`FILE:LINE: message`), as `pfaff urdf` prints them.
+    pub warnings: Vec<UrdfWarning>,
 }
 
 impl UrdfWmr {
@@ -174,6 +183,7 @@ impl UrdfWmr {
             i: self.total_inertia(),
             wheel_joints: self.wheel_joints.clone(),
             diagnostics: self.diagnostics.clone(),
+            warnings: self.warnings.clone(),
         }
     }
 }

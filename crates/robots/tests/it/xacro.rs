@@ -45,8 +45,9 @@ fn assert_xacro_error(e: &UrdfError, source: &str, line: usize, construct: &str)
 #[test]
 fn wmr_loader_refuses_a_xacro_file_naming_path_and_line() {
     let e = load_wmr_urdf(&data("diff_drive.urdf.xacro"), &UrdfOptions::default()).unwrap_err();
-    // Line 8 holds `<robot name="diff_drive" xmlns:xacro=...>`.
-    assert_xacro_error(&e, "diff_drive.urdf.xacro", 8, "xmlns:xacro");
+    // Line 8 declares the namespace (not xacro by itself: xacro's output keeps it); line 9 holds
+    // the first `<xacro:arg>`.
+    assert_xacro_error(&e, "diff_drive.urdf.xacro", 9, "<xacro:arg> element");
 }
 
 #[test]
@@ -56,7 +57,7 @@ fn multibody_loader_refuses_a_xacro_file_naming_path_and_line() {
     let MultibodyError::Urdf(e) = e else {
         panic!("expected a wrapped UrdfError, got {e:?}");
     };
-    assert_xacro_error(&e, "diff_drive.urdf.xacro", 8, "xmlns:xacro");
+    assert_xacro_error(&e, "diff_drive.urdf.xacro", 9, "<xacro:arg> element");
 }
 
 #[test]

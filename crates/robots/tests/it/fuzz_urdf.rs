@@ -10,7 +10,7 @@
 //! case count and time). The named `#[test]`s at the end are the minimal inputs of the faults
 //! this fuzzing found, one per fault class.
 
-#[path = "support/mutate.rs"]
+#[path = "../support/mutate.rs"]
 mod mutate;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -30,14 +30,14 @@ const CASES: u32 = 10_000;
 
 /// The real files, as a user would hand them over.
 const FILES: [&str; 8] = [
-    include_str!("../../../data/robots/paper_wmr.urdf"),
-    include_str!("../../../data/urdf/turtlebot3_burger.urdf"),
-    include_str!("../../../data/urdf/turtlebot3_waffle_pi.urdf"),
-    include_str!("../../../data/urdf/turtlebot3_manipulation.urdf"),
-    include_str!("../../../data/urdf/turtlebot3_burger.urdf.xacro"),
-    include_str!("../../../data/urdf/turtlebot3_waffle_pi.urdf.xacro"),
-    include_str!("data/diff_drive.urdf"),
-    include_str!("data/diff_drive.urdf.xacro"),
+    include_str!("../../../../data/robots/paper_wmr.urdf"),
+    include_str!("../../../../data/urdf/turtlebot3_burger.urdf"),
+    include_str!("../../../../data/urdf/turtlebot3_waffle_pi.urdf"),
+    include_str!("../../../../data/urdf/turtlebot3_manipulation.urdf"),
+    include_str!("../../../../data/urdf/turtlebot3_burger.urdf.xacro"),
+    include_str!("../../../../data/urdf/turtlebot3_waffle_pi.urdf.xacro"),
+    include_str!("../data/diff_drive.urdf"),
+    include_str!("../data/diff_drive.urdf.xacro"),
 ];
 
 /// [`CASES`], or `PFAFF_FUZZ_CASES` from the environment for a longer hunt.

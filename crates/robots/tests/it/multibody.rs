@@ -393,8 +393,15 @@ fn bad_files_are_typed_errors_naming_the_element() {
             "{e:?}"
         );
     }
-    assert!(
-        matches!(err(&two("revolute", ""), &d), MultibodyError::MissingAxis { joint } if joint == "j")
+    // A movable joint without <axis>: the URDF default 1 0 0, as urdfdom reads it, warned.
+    let no_axis = MultibodyModel::from_urdf_str(&two("revolute", ""), &d).unwrap();
+    assert_eq!(
+        no_axis.warnings(),
+        [
+            "URDF text:2: joint 'j' is revolute without <limit> (URDF requires one; pfaff does \
+             not use limits)",
+            "URDF text:2: joint 'j' has no <axis>; the URDF default 1 0 0 is used"
+        ]
     );
     let lp = r#"<robot name="r"><link name="r0"/><link name="a"/><link name="b"/>
         <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
@@ -417,9 +424,18 @@ fn bad_files_are_typed_errors_naming_the_element() {
     assert!(
         matches!(err(&neg, &d), MultibodyError::Urdf(UrdfError::NonPositiveMass { link, .. }) if link == "l2")
     );
+    // A tensor that is not positive definite is used as given, with one warning naming it.
     let npd = pendulum_urdf("").replace(r#"iyy="0.03""#, r#"iyy="-0.03""#);
+    let model = MultibodyModel::from_urdf_str(&npd, &d).unwrap();
+    let about_l2: Vec<&String> = model
+        .warnings()
+        .iter()
+        .filter(|w| w.contains("link 'l2'"))
+        .collect();
+    assert_eq!(about_l2.len(), 1, "{:?}", model.warnings());
     assert!(
-        matches!(err(&npd, &d), MultibodyError::Urdf(UrdfError::InertiaNotPositiveDefinite { link, .. }) if link == "l2")
+        about_l2[0].contains("link 'l2': inertia tensor is not positive definite"),
+        "{about_l2:?}"
     );
     let lock = MultibodyOptions {
         locked_joints: vec![("nope".into(), 0.0)],
@@ -438,7 +454,7 @@ fn bad_files_are_typed_errors_naming_the_element() {
     );
     assert!(matches!(
         err("<robot name='r'><link", &d),
-        MultibodyError::Urdf(UrdfError::Parse { .. })
+        MultibodyError::Urdf(UrdfError::Xml { line: 1, .. })
     ));
 }
 

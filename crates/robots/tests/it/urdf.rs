@@ -121,6 +121,7 @@ fn summary_json_has_exactly_the_agreed_keys() {
         "i",
         "wheel_joints",
         "diagnostics",
+        "warnings",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);
@@ -411,14 +412,20 @@ fn named_wheel_joints() {
 // Malformed inputs → the right typed error.
 
 #[test]
-fn malformed_xml_is_a_parse_error() {
+fn malformed_xml_is_an_error_naming_its_line() {
     let err = parse_wmr_urdf(
-        "<robot name='t'><link name='a'></robot>",
+        "<robot name='t'>\n<link name='a'>\n</robot>",
         &UrdfOptions::default(),
     );
-    assert!(matches!(err, Err(UrdfError::Parse { .. })), "{err:?}");
+    assert!(
+        matches!(err, Err(UrdfError::Xml { line: 3, .. })),
+        "{err:?}"
+    );
     let err = parse_wmr_urdf("not xml at all", &UrdfOptions::default());
-    assert!(matches!(err, Err(UrdfError::Parse { .. })), "{err:?}");
+    assert!(
+        matches!(&err, Err(UrdfError::Element { reason, .. }) if reason.contains("no <robot>")),
+        "{err:?}"
+    );
 }
 
 #[test]
@@ -459,19 +466,25 @@ fn negative_mass() {
 }
 
 #[test]
-fn inertia_not_positive_definite() {
-    // [[1, 2], [2, 1]] in the x–y block has eigenvalues 3 and −1.
+fn inertia_not_positive_definite_is_used_as_given_with_one_warning() {
+    // [[1, 2], [2, 1]] in the x–y block has eigenvalues 3 and −1; izz = 1 is what I_C takes.
     let bad = fixed_link(
         "battery",
         r#"<inertial><mass value="1"/>
         <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#,
     );
-    let err = parse(&[BASE, &right(), &left(), &bad]);
+    let good = bad.replace("ixy=\"2\"", "ixy=\"0\"");
+    let wmr = parse(&[BASE, &right(), &left(), &bad]).unwrap();
+    let reference = parse(&[BASE, &right(), &left(), &good]).unwrap();
+    // The off-diagonal xy entry does not enter the yaw inertia: same parameters.
+    assert_eq!(wmr.i_c, reference.i_c);
+    assert_eq!(wmr.warnings.len(), 1, "{:?}", wmr.warnings);
+    let w = wmr.warnings[0].to_string();
     assert!(
-        matches!(&err, Err(UrdfError::InertiaNotPositiveDefinite { link, min_eigenvalue })
-            if link == "battery" && (*min_eigenvalue + 1.0).abs() < 1e-9),
-        "{err:?}"
+        w.contains("link 'battery': inertia tensor is not positive definite (smallest eigenvalue -1.000e0 kg m²)"),
+        "{w}"
     );
+    assert!(reference.warnings.is_empty(), "{:?}", reference.warnings);
 }
 
 #[test]
