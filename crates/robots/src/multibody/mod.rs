@@ -20,8 +20,9 @@
 //!
 //! * **Fixed joints** are merged: the child link becomes part of the parent's body (masses,
 //!   centres of mass and tensors composed in the body frame). Each movable joint starts a body.
-//! * **Links without `<inertial>`** (and links of mass 0) are massless frames; they still
-//!   have a frame ([`Multibody::frame_origins`]).
+//! * **Links without `<inertial>`** (and links of mass 0 with a zero tensor) are massless
+//!   frames; they still have a frame ([`Multibody::frame_origins`]). A link of mass 0 with a
+//!   tensor keeps its rotational inertia (as in Pinocchio), with a warning.
 //! * **Mimic joints** follow their leader, `q_f = multiplier · q_leader + offset` (URDF
 //!   defaults 1 and 0): the follower is a body with no coordinate of its own, its rate is
 //!   `multiplier · q̇_leader`, and the dynamics are projected, `M = Jᵀ M_bodies J`,
@@ -41,12 +42,14 @@
 //!
 //! # What is validated
 //!
-//! The URDF module's checks ([`crate::urdf::UrdfError`]: parse errors, duplicate names,
-//! missing links, kinematic loops, a link with two parents, negative masses, tensors not
-//! positive definite for positive masses), plus: `floating`, `planar` and `spherical` joints
-//! are rejected ([`MultibodyError::UnsupportedJoint`]); every movable joint must write its
-//! `<axis>` (urdf-rs would silently use `1 0 0`; the WMR loader rejects a wheel without one,
-//! and so does this loader for any movable joint); at most [`MAX_BODIES`] bodies.
+//! The one reader's checks ([`crate::urdf::UrdfDocument`], `docs/urdf.md`: errors naming file,
+//! line, element and attribute), the URDF module's (duplicate names, missing links, kinematic
+//! loops, a link with two parents, negative masses), plus: `floating`, `planar` and `spherical`
+//! joints are rejected ([`MultibodyError::UnsupportedJoint`]); at most [`MAX_BODIES`] bodies.
+//! Inertia tensors are used as given, as Pinocchio uses them (one that is not positive definite
+//! is a warning); [`MultibodyModel::check_mass_matrix`] refuses an `M(q)` they make indefinite.
+//! A movable joint without `<axis>` takes the URDF default `1 0 0`, as urdfdom does, with a
+//! warning.
 //!
 //! # What is ignored
 //!

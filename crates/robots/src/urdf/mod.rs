@@ -21,22 +21,34 @@
 //!   (unit spin axis `a`) and `I_m = ẑᵀ I ẑ` (base vertical), both about the wheel's centre of
 //!   mass. Then `m = m_C + 2 m_w`, `I = I_C + m_C d² + 2 m_w b² + 2 I_m`.
 //!
+//! # Reading: one document, parsed once
+//!
+//! [`UrdfDocument`] reads the file once (see `docs/urdf.md`): what urdfdom reads is accepted,
+//! what is sloppy is a [`UrdfWarning`] (`FILE:LINE: message`; the same kind more than
+//! [`REPEAT_LIMIT`] times is one warning with the count), and only what pfaff would read wrongly
+//! is refused, naming file, line, element and attribute ([`UrdfError::Xml`],
+//! [`UrdfError::Attribute`], [`UrdfError::Element`], [`UrdfError::Xacro`]). Every builder takes
+//! the document: [`UrdfDocument::wmr`] (this module), [`UrdfDocument::multibody`],
+//! `MobileManipulator::from_document`. [`refuse_warnings`] is strict reading.
+//!
 //! # What is validated (urdf-rs does not)
 //!
 //! Unique link and joint names; every joint's parent and child exist; the links form a tree;
 //! masses finite and not negative (mass 0 = massless frame, listed in the diagnostics);
-//! positive-definite inertia tensors for links with mass > 0; finite origins; wheel joints
-//! continuous with an `<axis>` actually written (urdf-rs silently defaults it to `1 0 0`),
-//! coaxial, with equal radii and masses.
+//! finite origins; wheel joints continuous with an `<axis>` actually written (urdf-rs silently
+//! defaults it to `1 0 0`), coaxial, with equal radii and masses. Inertia tensors are used as
+//! given, as Pinocchio uses them: one that is not positive definite or breaks the triangle
+//! inequality is a warning; `I_C` must come out positive and `I_w`, `I_m` not negative
+//! ([`UrdfError::WmrInertiaNotPositive`]).
 //!
 //! # What is refused
 //!
-//! xacro source: a `<robot>` (or any element) declaring the xacro namespace, any `<xacro:…>`
-//! element, or a `${…}`/`$(…)` substitution in an attribute is [`UrdfError::Xacro`], whose
-//! message says to expand the file first (`xacro in.urdf.xacro > out.urdf`). The loader does
-//! not expand macros, includes, properties or arguments; reading such a file literally would
-//! drop what its macros hold. Real xacro output carries none of these (xacro removes its
-//! namespace declaration), and `$(…)` inside comments is not looked at.
+//! xacro source: any `<xacro:…>` element, or a `${…}`/`$(…)` substitution in an attribute the
+//! loaders use, is [`UrdfError::Xacro`], whose message says to expand the file first
+//! (`xacro in.urdf.xacro > out.urdf`). The loader does not expand macros, includes, properties
+//! or arguments; reading such a file literally would drop what its macros hold. The
+//! `xmlns:xacro` declaration alone is not xacro (xacro's own output keeps it), and a
+//! substitution where pfaff reads nothing (visuals, `<gazebo>`, comments) is a warning.
 //!
 //! # What is ignored
 //!

@@ -1,12 +1,12 @@
-//! Property-based fuzzing of the two URDF loaders (`pfaff_robots::urdf::parse_wmr_urdf` and
-//! `MultibodyModel::from_urdf_str`): on any input they return `Ok` or a typed error, never
+//! Property-based fuzzing of the URDF reader (`UrdfDocument::parse`) and the two loaders on it
+//! (`pfaff_robots::urdf::parse_wmr_urdf` and `MultibodyModel::from_urdf_str`): on any input they return `Ok` or a typed error, never
 //! panic, and what they accept is physically meaningful (finite, positive masses...).
 //!
 //! Inputs, [`CASES`] each per target and run: arbitrary strings, arbitrary bytes (lossy UTF-8),
 //! small URDFs assembled from random pieces (interesting numbers, dangling names, every joint
 //! type), and the real files of `data/urdf/` and `data/robots/` mutated (`support/mutate.rs`);
 //! the mobile-manipulator builder on the mutated TurtleBot3 manipulator.
-//! Run: `cargo test -p pfaff-robots --test fuzz_urdf -- --nocapture` (each target prints its
+//! Run: `cargo test -p pfaff-robots --test it fuzz_urdf -- --nocapture` (each target prints its
 //! case count and time). The named `#[test]`s at the end are the minimal inputs of the faults
 //! this fuzzing found, one per fault class.
 
@@ -21,15 +21,18 @@ use pfaff_robots::mobile_manipulator::{
     MobileManipulator, MobileManipulatorOptions, arm_joint_names,
 };
 use pfaff_robots::multibody::{MAX_BODIES, MultibodyModel, MultibodyOptions};
-use pfaff_robots::urdf::{UrdfError, UrdfOptions, UrdfWmr, parse_wmr_urdf};
+use pfaff_robots::urdf::{UrdfDocument, UrdfError, UrdfOptions, UrdfWmr, parse_wmr_urdf};
 use pfaff_robots::wmr::WheelSpin;
 use proptest::prelude::*;
 
 /// Cases per target per run (issue 11: at least 10⁴).
 const CASES: u32 = 10_000;
 
-/// The real files, as a user would hand them over.
-const FILES: [&str; 8] = [
+/// The real files, as a user would hand them over: pfaff's own, then corpus files that take the
+/// reader's tolerant paths (unknown and misplaced elements, stray text, a 4-entry mesh scale,
+/// the xacro namespace alone, inertias not positive definite, a blank line before the XML
+/// declaration, commas in a number, `$(optenv …)` in an origin).
+const FILES: [&str; 15] = [
     include_str!("../../../../data/robots/paper_wmr.urdf"),
     include_str!("../../../../data/urdf/turtlebot3_burger.urdf"),
     include_str!("../../../../data/urdf/turtlebot3_waffle_pi.urdf"),
@@ -38,6 +41,37 @@ const FILES: [&str; 8] = [
     include_str!("../../../../data/urdf/turtlebot3_waffle_pi.urdf.xacro"),
     include_str!("../data/diff_drive.urdf"),
     include_str!("../data/diff_drive.urdf.xacro"),
+    include_str!("../../../../tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf"),
+    include_str!(
+        "../../../../tests/data/urdf-corpus/pybullet_data/racecar/racecar_differential.urdf"
+    ),
+    include_str!("../../../../tests/data/urdf-corpus/pybullet_data/r2d2.urdf"),
+    include_str!("../../../../tests/data/urdf-corpus/pybullet_data/differential/diff_ring.urdf"),
+    include_str!("../../../../tests/data/urdf-corpus/pybullet_data/bicycle/bike.urdf"),
+    include_str!("../../../../tests/data/urdf-corpus/pybullet_data/husky/husky.urdf"),
+    include_str!(
+        "../../../../tests/data/urdf-corpus/example-robot-data/tiago_description/robots/tiago_no_hand.urdf"
+    ),
+];
+
+/// What the unmutated [`FILES`] give: `None` loads as a tree, `Some(what)` is refused with an
+/// error whose message contains `what`.
+const EXPECTED: [Option<&str>; 15] = [
+    None,
+    None,
+    None,
+    None,
+    Some("is a xacro file"),
+    Some("is a xacro file"),
+    None,
+    Some("is a xacro file"),
+    None,
+    None,
+    None,
+    None,
+    Some("\"0.07,\" is not a number"),
+    Some("$(optenv HUSKY_IMU_RPY"),
+    None,
 ];
 
 /// [`CASES`], or `PFAFF_FUZZ_CASES` from the environment for a longer hunt.
@@ -312,19 +346,76 @@ fn mutated_manipulator_as_mobile_manipulator() {
 }
 
 #[test]
-fn the_unmutated_files_load_or_are_refused_as_xacro() {
-    for (k, xml) in FILES.iter().enumerate() {
-        let wmr = parse_wmr_urdf(xml, &UrdfOptions::default());
-        if xml.contains("xmlns:xacro") {
-            assert!(
-                matches!(wmr, Err(UrdfError::Xacro { .. })),
-                "file {k}: {wmr:?}"
-            );
-        } else {
-            check_wmr(&wmr.unwrap_or_else(|e| panic!("file {k}: {e}")));
-            let mb = MultibodyModel::from_urdf_str(xml, &MultibodyOptions::default());
-            check_multibody(&mb.unwrap_or_else(|e| panic!("file {k}: {e}")));
+fn the_unmutated_files_load_or_are_refused_as_expected() {
+    for (k, (xml, expected)) in FILES.iter().zip(EXPECTED).enumerate() {
+        let mb = MultibodyModel::from_urdf_str(xml, &MultibodyOptions::default());
+        let doc = UrdfDocument::parse(xml, "URDF text");
+        match expected {
+            Some(what) => {
+                let e = mb.expect_err("refused").to_string();
+                assert!(e.contains(what), "file {k}: {e}");
+                assert!(doc.is_err(), "file {k}");
+            }
+            None => {
+                check_multibody(&mb.unwrap_or_else(|e| panic!("file {k}: {e}")));
+                assert!(doc.is_ok(), "file {k}");
+            }
         }
+    }
+    // pfaff's own files are two-wheel robots (the manipulator carries an arm); the expanded
+    // TurtleBot3 files keep xacro's `$(find …)` in a comment, their only warning.
+    for (k, xml) in FILES
+        .iter()
+        .enumerate()
+        .take(7)
+        .filter(|(k, _)| ![4, 5].contains(k))
+    {
+        let wmr = parse_wmr_urdf(xml, &UrdfOptions::default());
+        let wmr = wmr.unwrap_or_else(|e| panic!("file {k}: {e}"));
+        check_wmr(&wmr);
+        for w in &wmr.warnings {
+            assert!(
+                w.message.starts_with(
+                    "unexpanded xacro substitution $(find turtlebot3_description) in a comment"
+                ),
+                "file {k}: {w}"
+            );
+        }
+    }
+}
+
+/// The reader alone on the corpus-derived mutations: `Ok` (its warnings one line each, naming
+/// the text) or a typed error with a message.
+#[test]
+fn mutated_files_through_the_reader_alone() {
+    let (cases, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let start = Instant::now();
+    let input = (0..FILES.len(), mutate::mutations());
+    let result = proptest::test_runner::TestRunner::new(config()).run(&input, |(k, ms)| {
+        cases.fetch_add(1, Ordering::Relaxed);
+        match UrdfDocument::parse(&mutate::apply(FILES[k], &ms), "f.urdf") {
+            Ok(doc) => {
+                for w in doc.warnings() {
+                    let line = w.to_string();
+                    assert!(
+                        line.starts_with("f.urdf:") && !line.contains('\n'),
+                        "{line}"
+                    );
+                }
+                accepted.fetch_add(1, Ordering::Relaxed);
+            }
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+        Ok(())
+    });
+    eprintln!(
+        "fuzz_urdf reader (mutated): {} inputs ({} read), {:.2} s",
+        cases.load(Ordering::Relaxed),
+        accepted.load(Ordering::Relaxed),
+        start.elapsed().as_secs_f64()
+    );
+    if let Err(e) = result {
+        panic!("reader: {e}");
     }
 }
 
