@@ -84,10 +84,13 @@ def dynamics(
     urdf: _Path,
     q: Union[None, Dict[str, float], Sequence[float]] = None,
     v: Union[None, Dict[str, float], Sequence[float]] = None,
+    strict: bool = False,
 ) -> Dict[str, Any]:
     """``pfaff dynamics FILE --json``: ``joints``, ``M``, ``g`` (G(q)), ``coriolis`` (C q̇),
     ``frames`` ({link: [x, y, z]}), ``total_mass``, ``com`` of the fixed-root tree, with
-    ``M q̈ + C q̇ + G = τ``; ``q``, ``v`` as {joint: value} (others 0) or in ``joints`` order."""
+    ``M q̈ + C q̇ + G = τ``; ``q``, ``v`` as {joint: value} (others 0) or in ``joints`` order;
+    ``warnings``: the reader's ``FILE:LINE: message`` lines, each also emitted as a
+    ``UserWarning``; ``strict=True`` raises ``ValueError`` on the first warning instead."""
 
 def sweep(
     scenario: str = "paper-figure",
@@ -117,6 +120,7 @@ def merge_sweeps(parts: List[Dict[str, Any]]) -> Dict[str, Any]:
 def write_sweep(result: Dict[str, Any], out: _Path) -> Tuple[Path, Path]:
     """Writes ``out/seeds_<a>_<b>.csv`` and ``out/aggregate_<a>_<b>.json`` as ``pfaff sweep``."""
 
-def urdf(path: _Path) -> Dict[str, Any]:
+def urdf(path: _Path, strict: bool = False) -> Dict[str, Any]:
     """The keys of ``pfaff urdf FILE --json``: ``r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,
-    wheel_joints, diagnostics``."""
+    wheel_joints, diagnostics, warnings`` (``FILE:LINE: message`` lines, each also emitted as a
+    ``UserWarning``); ``strict=True`` raises ``ValueError`` on the first warning instead."""

@@ -519,13 +519,26 @@ fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py
 /// The WMR parameters extracted from a URDF file (spec S-4): the keys of
 /// ``pfaff urdf FILE --json`` (``r, b, d, m_c, m_w, i_c, i_w, i_m``, the totals
 /// ``m = m_c + 2 m_w`` and ``i = i_c + m_c d^2 + 2 m_w b^2 + 2 i_m``, ``wheel_joints``,
-/// ``diagnostics``). Raises ``FileNotFoundError`` for a missing file, ``ValueError`` for one
+/// ``diagnostics``, ``warnings``). Each warning (``FILE:LINE: message``) is also emitted as a
+/// ``UserWarning`` through Python's ``warnings`` module; ``strict=True`` raises ``ValueError``
+/// on the first instead. Raises ``FileNotFoundError`` for a missing file, ``ValueError`` for one
 /// that is not a usable WMR.
 #[pyfunction]
-fn urdf<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+#[pyo3(signature = (path, strict=false))]
+fn urdf<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Bound<'py, PyAny>> {
     must_exist("urdf", &path)?;
-    let wmr = pfaff::robots::urdf::load_wmr_urdf(&path, &Default::default())
+    let doc = pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| py_err(e.into()))?;
+    let wmr = doc
+        .wmr(&Default::default())
         .map_err(|e| py_err(e.into()))?;
+    if strict {
+        pfaff::robots::urdf::refuse_warnings(&wmr.warnings).map_err(|e| py_err(e.into()))?;
+    }
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for w in &wmr.warnings {
+        let text = std::ffi::CString::new(w.to_string()).map_err(|e| value_err(e.to_string()))?;
+        PyErr::warn(py, category.as_any(), &text, 1)?;
+    }
     let v = serde_json::to_value(wmr.summary()).map_err(|e| value_err(e.to_string()))?;
     json_to_py(py, &v)
 }
@@ -663,22 +676,31 @@ fn coordinates(
 /// ``M(q) q̈ + C(q, q̇) q̇ + G(q) = τ`` (composite-rigid-body algorithm, recursive Newton–Euler,
 /// ``g = 9.81`` along ``−z``) at ``q``, ``v`` — each ``None`` (zeros), a dict ``{joint: value}``
 /// or a sequence in ``joints`` order. Returns ``joints`` (list), ``M`` (2-D), ``g``,
-/// ``coriolis`` (``C q̇``), ``frames`` ({link: [x, y, z]}), ``total_mass``, ``com``.
+/// ``coriolis`` (``C q̇``), ``frames`` ({link: [x, y, z]}), ``total_mass``, ``com``, ``warnings``
+/// (``FILE:LINE: message`` lines, each also emitted as a ``UserWarning`` through Python's
+/// ``warnings`` module); ``strict=True`` raises ``ValueError`` on the first warning instead.
 #[pyfunction]
-#[pyo3(signature = (urdf, q=None, v=None))]
+#[pyo3(signature = (urdf, q=None, v=None, strict=false))]
 fn dynamics<'py>(
     py: Python<'py>,
     urdf: PathBuf,
     q: Option<&Bound<'py, PyAny>>,
     v: Option<&Bound<'py, PyAny>>,
+    strict: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     must_exist("urdf", &urdf)?;
-    let model =
-        pfaff::robots::multibody::MultibodyModel::from_urdf_file(&urdf, &Default::default())
-            .map_err(|e| py_err(e.into()))?;
+    let doc = pfaff::robots::urdf::UrdfDocument::load(&urdf).map_err(|e| py_err(e.into()))?;
+    let model = pfaff::robots::multibody::MultibodyModel::from_document(&doc, &Default::default())
+        .map_err(|e| py_err(e.into()))?;
     let qv = coordinates(&model, "q", q)?;
     let vv = coordinates(&model, "v", v)?;
-    let r = pfaff::cli::dynamics_cmd::dynamics_report(&model, &qv, &vv).map_err(py_err)?;
+    let r = pfaff::cli::dynamics_cmd::checked_report(&doc, &model, &qv, &vv, strict)
+        .map_err(py_err)?;
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for w in &r.warnings {
+        let text = std::ffi::CString::new(w.as_str()).map_err(|e| value_err(e.to_string()))?;
+        PyErr::warn(py, category.as_any(), &text, 1)?;
+    }
     let d = PyDict::new(py);
     d.set_item("joints", r.joints.clone())?;
     d.set_item(
@@ -694,6 +716,7 @@ fn dynamics<'py>(
     d.set_item("frames", frames)?;
     d.set_item("total_mass", r.total_mass)?;
     d.set_item("com", PyArray1::from_slice(py, &r.com))?;
+    d.set_item("warnings", r.warnings.clone())?;
     Ok(d)
 }
 

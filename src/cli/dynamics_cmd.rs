@@ -1,18 +1,21 @@
-//! `pfaff dynamics FILE.urdf [--q NAME=VAL,…] [--v NAME=VAL,…] [--json]`: the fixed-root
-//! tree's joint-space dynamics `M(q) q̈ + C(q, q̇) q̇ + G(q) = τ` at one state.
+//! `pfaff dynamics FILE.urdf [--q NAME=VAL,…] [--v NAME=VAL,…] [--json] [--strict]`: the
+//! fixed-root tree's joint-space dynamics `M(q) q̈ + C(q, q̇) q̇ + G(q) = τ` at one state, with
+//! the reader's warnings (`docs/urdf.md`).
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use nalgebra::SVector;
-use pfaff_robots::multibody::{MultibodyModel, MultibodyOptions};
+use nalgebra::{DMatrix, SVector};
+use pfaff_robots::multibody::{MAX_BODIES, MultibodyModel, MultibodyOptions};
+use pfaff_robots::urdf::{UrdfDocument, refuse_warnings};
 use serde::Serialize;
 
 use crate::Error;
 
-/// The largest number of coordinates the command dispatches to a const-generic model.
-pub const MAX_CLI_DOF: usize = 24;
+/// The largest number of coordinates the command handles (the tree's bodies, a movable joint
+/// each plus the root, are at most [`MAX_BODIES`]).
+pub const MAX_CLI_DOF: usize = MAX_BODIES - 1;
 
 /// Arguments of `pfaff dynamics`.
 #[derive(Debug, Args)]
@@ -25,9 +28,12 @@ pub struct DynamicsArgs {
     /// Joint velocities, `NAME=VAL,...`; joints not named are 0.
     #[arg(long, default_value = "")]
     pub v: String,
-    /// Print JSON (keys joints, M, g, coriolis, frames, total_mass, com).
+    /// Print JSON (keys joints, M, g, coriolis, frames, total_mass, com, warnings).
     #[arg(long)]
     pub json: bool,
+    /// Every warning is an error (the first is reported).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// The JSON report of `pfaff dynamics` (and of the Python `pfaff.dynamics`).
@@ -48,6 +54,9 @@ pub struct DynamicsReport {
     pub total_mass: f64,
     /// Whole-robot centre of mass in the root frame, m.
     pub com: [f64; 3],
+    /// Every warning (the reading's, the tree's, and `M(q)` singular at this state), one line
+    /// each, `FILE:LINE: message`.
+    pub warnings: Vec<String>,
 }
 
 /// Parses `NAME=VAL,...` into a vector in the model's coordinate order; unknown names are an
@@ -88,42 +97,55 @@ pub fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec
     }
 }
 
-/// The report for `NV` coordinates.
+/// The report for a model padded to `NV` coordinates ([`MultibodyModel::with_padding`]):
+/// the first `nv` entries are the model's, the padding's rows and columns are dropped.
 fn report<const NV: usize>(
     model: &MultibodyModel,
     q: &[f64],
     v: &[f64],
 ) -> Result<DynamicsReport, Error> {
-    let mb = model.with_dof::<NV>()?;
-    let q = SVector::<f64, NV>::from_column_slice(q);
-    let v = SVector::<f64, NV>::from_column_slice(v);
-    let com = mb.center_of_mass(&q);
+    let nv = model.nv();
+    let padded = model.with_padding(NV)?;
+    let mb = padded.with_dof::<NV>()?;
+    let mut qs = SVector::<f64, NV>::zeros();
+    let mut vs = SVector::<f64, NV>::zeros();
+    qs.as_mut_slice()[..nv].copy_from_slice(q);
+    vs.as_mut_slice()[..nv].copy_from_slice(v);
+    let com = mb.center_of_mass(&qs);
+    let m = mb.mass_matrix(&qs);
+    let first = |x: SVector<f64, NV>| x.as_slice()[..nv].to_vec();
     Ok(DynamicsReport {
         joints: model.coordinate_names().to_vec(),
-        m: crate::json::rows(&mb.mass_matrix(&q)),
-        g: crate::json::vector(&mb.gravity(&q)),
-        coriolis: crate::json::vector(&mb.coriolis(&q, &v)),
-        frames: mb.frame_origins(&q).into_iter().collect(),
+        m: (0..nv)
+            .map(|i| (0..nv).map(|j| m[(i, j)]).collect())
+            .collect(),
+        g: first(mb.gravity(&qs)),
+        coriolis: first(mb.coriolis(&qs, &vs)),
+        frames: mb.frame_origins(&qs).into_iter().collect(),
         total_mass: model.total_mass(),
         com: [com.x, com.y, com.z],
+        warnings: model.warnings().to_vec(),
     })
 }
 
-/// Dispatches the runtime `nv` to the const-generic `report::<NV>`.
+/// Dispatches the runtime `nv` to a const-generic `report::<NV>`: exact up to 8, else the next
+/// multiple of 8 (padded), to keep the number of compiled sizes small.
 macro_rules! dispatch {
-    ($nv:expr, $model:expr, $q:expr, $v:expr; $($n:literal)*) => {
-        match $nv {
+    ($nv:expr, $model:expr, $q:expr, $v:expr; $($n:literal)*) => {{
+        let nv = $nv;
+        let size = if nv <= 8 { nv } else { nv.div_ceil(8) * 8 };
+        match size {
             $($n => report::<$n>($model, $q, $v),)*
-            nv => Err(Error::InvalidArgument {
+            _ => Err(Error::InvalidArgument {
                 what: "URDF".into(),
                 reason: format!("{nv} coordinates; pfaff dynamics handles 1 to {MAX_CLI_DOF}"),
             }),
         }
-    };
+    }};
 }
 
 /// The fixed-root dynamics of `model` at `q`, `v` (in its coordinate order, `nv` entries
-/// each, finite).
+/// each, finite), with the model's warnings.
 pub fn dynamics_report(
     model: &MultibodyModel,
     q: &[f64],
@@ -148,16 +170,44 @@ pub fn dynamics_report(
             });
         }
     }
-    dispatch!(model.nv(), model, q, v;
-        1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24)
+    dispatch!(model.nv(), model, q, v; 1 2 3 4 5 6 7 8 16 24 32 40 48 56 64)
+}
+
+/// [`dynamics_report`] with `M(q)` checked against the file's inertias
+/// ([`MultibodyModel::check_mass_matrix`]: an error where a tensor that is not positive
+/// definite makes `M` indefinite, a warning where `M` is singular) and, with `strict`, every
+/// warning an error. `doc` is the document `model` was built from.
+pub fn checked_report(
+    doc: &UrdfDocument,
+    model: &MultibodyModel,
+    q: &[f64],
+    v: &[f64],
+    strict: bool,
+) -> Result<DynamicsReport, Error> {
+    if strict {
+        refuse_warnings(model.warnings())?;
+    }
+    let mut r = dynamics_report(model, q, v)?;
+    let n = r.joints.len();
+    let m = DMatrix::from_fn(n, n, |i, j| r.m[i][j]);
+    let state = model.check_mass_matrix(doc, &m)?;
+    if strict {
+        refuse_warnings(&state)?;
+    }
+    r.warnings.extend(state.iter().map(ToString::to_string));
+    Ok(r)
 }
 
 /// Runs `pfaff dynamics`.
 pub fn run(args: &DynamicsArgs) -> Result<(), Error> {
-    let model = MultibodyModel::from_urdf_file(&args.file, &MultibodyOptions::default())?;
+    let doc = UrdfDocument::load(&args.file)?;
+    let model = MultibodyModel::from_document(&doc, &MultibodyOptions::default())?;
     let q = assignments(&model, "q", &args.q)?;
     let v = assignments(&model, "v", &args.v)?;
-    let r = dynamics_report(&model, &q, &v)?;
+    let r = checked_report(&doc, &model, &q, &v, args.strict)?;
+    for w in &r.warnings {
+        eprintln!("pfaff: warning: {w}");
+    }
     if args.json {
         let text = serde_json::to_string_pretty(&r).map_err(|e| Error::InvalidArgument {
             what: "report".into(),

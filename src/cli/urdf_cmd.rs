@@ -1,9 +1,10 @@
-//! `pfaff urdf FILE [--json]`: the WMR parameters extracted from a URDF file (spec S-4).
+//! `pfaff urdf FILE [--json] [--strict]`: the WMR parameters extracted from a URDF file
+//! (spec S-4), with the reader's warnings (`docs/urdf.md`).
 
 use std::path::PathBuf;
 
 use clap::Args;
-use pfaff_robots::urdf::{UrdfOptions, load_wmr_urdf};
+use pfaff_robots::urdf::{UrdfDocument, UrdfOptions, UrdfWarning, refuse_warnings};
 
 use crate::Error;
 
@@ -12,9 +13,13 @@ use crate::Error;
 pub struct UrdfArgs {
     /// The URDF file.
     pub file: PathBuf,
-    /// Print JSON (keys r, b, d, m_c, m_w, i_c, i_w, i_m, m, i, wheel_joints, diagnostics).
+    /// Print JSON (keys r, b, d, m_c, m_w, i_c, i_w, i_m, m, i, wheel_joints, diagnostics,
+    /// warnings).
     #[arg(long)]
     pub json: bool,
+    /// Every warning is an error (the first is reported).
+    #[arg(long)]
+    pub strict: bool,
     /// The right drive-wheel joint (when not found automatically).
     #[arg(long)]
     pub right_wheel_joint: Option<String>,
@@ -34,7 +39,12 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         base_link: args.base_link.clone(),
         ..UrdfOptions::default()
     };
-    let wmr = load_wmr_urdf(&args.file, &opts)?;
+    let doc = UrdfDocument::load(&args.file)?;
+    let wmr = doc.wmr(&opts)?;
+    if args.strict {
+        refuse_warnings(&wmr.warnings)?;
+    }
+    print_warnings(&wmr.warnings);
     let summary = wmr.summary();
     if args.json {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::InvalidArgument {
@@ -65,4 +75,11 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         );
     }
     Ok(())
+}
+
+/// Prints each warning on stderr, one line each: `pfaff: warning: FILE:LINE: message`.
+pub fn print_warnings(warnings: &[UrdfWarning]) {
+    for w in warnings {
+        eprintln!("pfaff: warning: {w}");
+    }
 }

@@ -73,9 +73,11 @@ fn dynamics_json_matches_pinocchio() {
             "frames",
             "g",
             "joints",
-            "total_mass"
+            "total_mass",
+            "warnings"
         ]
     );
+    assert_eq!(out["warnings"], serde_json::json!([]));
     assert_eq!(out["joints"], r["joints"]);
     for key in ["M", "g", "coriolis", "frames", "total_mass", "com"] {
         let d = max_diff(&out[key], &s[key]);
@@ -114,9 +116,8 @@ fn xacro_file_is_refused_with_expand_it_first() {
     assert!(!o.status.success(), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(
-        err.contains(
-            "diff_drive.urdf.xacro is a xacro file (line 8: xmlns:xacro declared on <robot>)"
-        ) && err.contains("expand it first"),
+        err.contains("diff_drive.urdf.xacro is a xacro file (line 9: <xacro:arg> element)")
+            && err.contains("expand it first"),
         "{err}"
     );
 }

@@ -22,5 +22,6 @@ mod recommended_controller;
 mod robots_cli;
 mod sim_experiment;
 mod urdf_cli;
+mod urdf_warnings_cli;
 mod wmr_reference_control;
 mod wmr_reference_model;

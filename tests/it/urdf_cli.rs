@@ -148,8 +148,9 @@ fn xacro_file_is_refused_with_expand_it_first() {
         assert!(!o.status.success(), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert!(
-            err.contains("turtlebot3_burger.urdf.xacro is a xacro file (line 2")
-                && err.contains("expand it first: `xacro in.urdf.xacro > out.urdf`"),
+            err.contains(
+                "turtlebot3_burger.urdf.xacro is a xacro file (line 6: <xacro:arg> element)"
+            ) && err.contains("expand it first: `xacro in.urdf.xacro > out.urdf`"),
             "{args:?}: {err}"
         );
     }
