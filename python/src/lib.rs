@@ -528,9 +528,7 @@ fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py
 fn urdf<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Bound<'py, PyAny>> {
     must_exist("urdf", &path)?;
     let doc = pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| py_err(e.into()))?;
-    let wmr = doc
-        .wmr(&Default::default())
-        .map_err(|e| py_err(e.into()))?;
+    let wmr = doc.wmr(&Default::default()).map_err(|e| py_err(e.into()))?;
     if strict {
         pfaff::robots::urdf::refuse_warnings(&wmr.warnings).map_err(|e| py_err(e.into()))?;
     }
@@ -694,8 +692,8 @@ fn dynamics<'py>(
         .map_err(|e| py_err(e.into()))?;
     let qv = coordinates(&model, "q", q)?;
     let vv = coordinates(&model, "v", v)?;
-    let r = pfaff::cli::dynamics_cmd::checked_report(&doc, &model, &qv, &vv, strict)
-        .map_err(py_err)?;
+    let r =
+        pfaff::cli::dynamics_cmd::checked_report(&doc, &model, &qv, &vv, strict).map_err(py_err)?;
     let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
     for w in &r.warnings {
         let text = std::ffi::CString::new(w.as_str()).map_err(|e| value_err(e.to_string()))?;

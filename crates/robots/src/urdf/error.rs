@@ -44,11 +44,11 @@ pub enum UrdfError {
         /// The 1-based line of the attribute.
         line: usize,
         /// The element and its owner, e.g. `<origin> of joint 'frame_joint'`.
-        element: String,
+        element: Box<str>,
         /// The attribute's name.
         attribute: String,
         /// The value as written.
-        value: String,
+        value: Box<str>,
         /// What is wrong with it.
         reason: String,
     },

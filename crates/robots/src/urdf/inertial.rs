@@ -119,7 +119,8 @@ pub(crate) fn inertia_problem(tensor: &Matrix3<f64>) -> Option<String> {
     eigen.sort_by(f64::total_cmp);
     let (a, b, c) = (eigen[0], eigen[1], eigen[2]);
     let mut parts = Vec::new();
-    if !(a > 0.0) {
+    // Eigenvalues are finite here (the tensor is checked finite first).
+    if a <= 0.0 {
         parts.push(format!(
             "inertia tensor is not positive definite (smallest eigenvalue {a:.3e} kg m²)"
         ));

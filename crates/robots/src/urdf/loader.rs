@@ -151,10 +151,11 @@ pub(crate) fn build(doc: &UrdfDocument, opts: &UrdfOptions) -> Result<UrdfWmr, U
         ("i_w", i_w, ">= 0", wheel_links.clone()),
         ("i_m", i_m, ">= 0", wheel_links),
     ] {
+        // NaN is refused too.
         let bad = if requirement == "> 0" {
-            !(value > 0.0)
+            value.is_nan() || value <= 0.0
         } else {
-            !(value >= 0.0)
+            value.is_nan() || value < 0.0
         };
         if bad {
             return Err(UrdfError::WmrInertiaNotPositive {

@@ -363,9 +363,9 @@ impl Walk<'_> {
         UrdfError::Attribute {
             source_name: self.source.to_owned(),
             line: a.line,
-            element: place(&e.name, owner),
+            element: place(&e.name, owner).into(),
             attribute: a.key.clone(),
-            value: a.value.clone(),
+            value: a.value.as_str().into(),
             reason,
         }
     }
@@ -409,19 +409,19 @@ impl Walk<'_> {
                         place(&e.name, owner)
                     ),
                 );
-            } else if !used.contains(&a.key.as_str()) {
-                if let Some(s) = substitution(&a.value) {
-                    self.warn(
-                        a.line,
-                        "unexpanded xacro substitution where pfaff reads nothing",
-                        format!(
-                            "unexpanded xacro substitution {s} in attribute {} of {}; pfaff \
-                             does not use it",
-                            a.key,
-                            place(&e.name, owner)
-                        ),
-                    );
-                }
+            } else if !used.contains(&a.key.as_str())
+                && let Some(s) = substitution(&a.value)
+            {
+                self.warn(
+                    a.line,
+                    "unexpanded xacro substitution where pfaff reads nothing",
+                    format!(
+                        "unexpanded xacro substitution {s} in attribute {} of {}; pfaff does \
+                         not use it",
+                        a.key,
+                        place(&e.name, owner)
+                    ),
+                );
             }
         }
     }

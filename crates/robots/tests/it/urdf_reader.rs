@@ -172,7 +172,7 @@ fn inertias_as_real_files_have_them_are_used_as_given_and_strict_refuses_them() 
         "{w}"
     );
     let model = doc.multibody(&MultibodyOptions::default()).unwrap();
-    assert_eq!(model.warnings(), [w.clone()]);
+    assert_eq!(model.warnings(), std::slice::from_ref(&w));
     assert!(matches!(
         refuse_warnings(doc.warnings()),
         Err(UrdfError::Strict { warning }) if warning == w

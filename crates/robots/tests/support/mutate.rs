@@ -1,5 +1,6 @@
-//! Random mutations of real input files for the fuzz targets (`crates/robots/tests/fuzz_urdf.rs`,
-//! and `tests/fuzz_inputs.rs` of the facade, which includes this file by path).
+//! Random mutations of real input files for the fuzz targets
+//! (`crates/robots/tests/it/fuzz_urdf.rs`, and `tests/it/fuzz_inputs.rs` of the facade, which
+//! includes this file by path).
 //!
 //! A mutation works on the bytes of the text (the result is read back as lossy UTF-8) and
 //! mimics the ways a hand-edited file goes wrong: a span deleted or duplicated, a number
