@@ -293,3 +293,55 @@ fn builders_from_one_document_equal_the_text_entry_points() {
         MultibodyModel::from_urdf_str(&text, &MultibodyOptions::default()).unwrap()
     );
 }
+
+/// The measurement of `docs/urdf.md` ("Parsed once, measured"), not a check: the one reader
+/// against what each load did before (urdf-rs's parse plus two quick-xml passes, the xacro check
+/// and the facts scan), on real files. Run:
+/// `cargo test -p pfaff-robots --release --test it parse_time -- --ignored --nocapture`.
+#[test]
+#[ignore = "a timing, run by hand"]
+fn parse_time_of_the_one_reader_against_urdf_rs_and_two_scans() {
+    use std::time::Instant;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let before = |text: &str| -> usize {
+        let mut n = 0;
+        for _ in 0..2 {
+            let mut r = quick_xml::Reader::from_str(text);
+            loop {
+                match r.read_event() {
+                    Ok(quick_xml::events::Event::Eof) | Err(_) => break,
+                    Ok(quick_xml::events::Event::Start(t) | quick_xml::events::Event::Empty(t)) => {
+                        n += t.attributes().count()
+                    }
+                    _ => {}
+                }
+            }
+        }
+        n + urdf_rs::read_from_string(text).map_or(0, |r| r.links.len())
+    };
+    for rel in [
+        "data/urdf/turtlebot3_manipulation.urdf",
+        "tests/data/urdf-corpus/example-robot-data/pr2_description/urdf/pr2.urdf",
+        "tests/data/urdf-corpus/example-robot-data/tiago_description/robots/tiago.urdf",
+    ] {
+        let text = std::fs::read_to_string(root.join(rel)).unwrap();
+        let reps = 100;
+        let t = Instant::now();
+        let mut k = 0;
+        for _ in 0..reps {
+            k += before(&text);
+        }
+        let old = t.elapsed().as_secs_f64() / f64::from(reps);
+        let t = Instant::now();
+        for _ in 0..reps {
+            k += UrdfDocument::parse(&text, "x").map_or(0, |d| d.link_names().len());
+        }
+        let new = t.elapsed().as_secs_f64() / f64::from(reps);
+        eprintln!(
+            "{rel} ({} KB): urdf-rs + 2 scans {:.2} ms, one reader {:.2} ms ({k})",
+            text.len() / 1024,
+            old * 1e3,
+            new * 1e3
+        );
+    }
+}
