@@ -20,8 +20,9 @@
 //!
 //! * **Fixed joints** are merged: the child link becomes part of the parent's body (masses,
 //!   centres of mass and tensors composed in the body frame). Each movable joint starts a body.
-//! * **Links without `<inertial>`** (and links of mass 0) are massless frames; they still
-//!   have a frame ([`Multibody::frame_origins`]).
+//! * **Links without `<inertial>`** (and links of mass 0 with a zero tensor) are massless
+//!   frames; they still have a frame ([`Multibody::frame_origins`]). A link of mass 0 with a
+//!   tensor keeps its rotational inertia (as in Pinocchio), with a warning.
 //! * **Mimic joints** follow their leader, `q_f = multiplier · q_leader + offset` (URDF
 //!   defaults 1 and 0): the follower is a body with no coordinate of its own, its rate is
 //!   `multiplier · q̇_leader`, and the dynamics are projected, `M = Jᵀ M_bodies J`,
@@ -41,18 +42,20 @@
 //!
 //! # What is validated
 //!
-//! The URDF module's checks ([`crate::urdf::UrdfError`]: parse errors, duplicate names,
-//! missing links, kinematic loops, a link with two parents, negative masses, tensors not
-//! positive definite for positive masses), plus: `floating`, `planar` and `spherical` joints
-//! are rejected ([`MultibodyError::UnsupportedJoint`]); every movable joint must write its
-//! `<axis>` (urdf-rs would silently use `1 0 0`; the WMR loader rejects a wheel without one,
-//! and so does this loader for any movable joint); at most [`MAX_BODIES`] bodies.
+//! The one reader's checks ([`crate::urdf::UrdfDocument`], `docs/urdf.md`: errors naming file,
+//! line, element and attribute), the URDF module's (duplicate names, missing links, kinematic
+//! loops, a link with two parents, negative masses), plus: `floating`, `planar` and `spherical`
+//! joints are rejected ([`MultibodyError::UnsupportedJoint`]); at most [`MAX_BODIES`] bodies.
+//! Inertia tensors are used as given, as Pinocchio uses them (one that is not positive definite
+//! is a warning); [`MultibodyModel::check_mass_matrix`] refuses an `M(q)` they make indefinite.
+//! A movable joint without `<axis>` takes the URDF default `1 0 0`, as urdfdom does, with a
+//! warning.
 //!
 //! # What is ignored
 //!
 //! `<visual>`, `<collision>`, `<material>`, `<gazebo>`, `<transmission>`, `<ros2_control>`,
 //! joint `<limit>` (no clamping of `q`), `<dynamics>` (damping, friction), `<calibration>`,
-//! `<safety_controller>`. xacro source is refused with [`UrdfError::Xacro`] (expand it first), as
+//! `<safety_controller>`. xacro source is refused with [`crate::urdf::UrdfError::Xacro`] (expand it first), as
 //! in the [WMR loader](crate::urdf).
 
 mod com;
@@ -60,6 +63,7 @@ mod crba;
 mod energy;
 mod error;
 mod from_urdf;
+pub(crate) use from_urdf::{build as build_tree, from_document};
 mod kinematics;
 mod model;
 mod rnea;
@@ -70,7 +74,7 @@ use std::path::Path;
 pub use error::MultibodyError;
 pub use model::MultibodyModel;
 
-use crate::urdf::UrdfError;
+use crate::urdf::UrdfDocument;
 
 /// The largest number of bodies (movable joints plus the root body; a planar root counts 3)
 /// the allocation-free per-call buffers hold.
@@ -122,20 +126,29 @@ impl<'a, const NV: usize> Multibody<'a, NV> {
 }
 
 impl MultibodyModel {
-    /// Reads URDF text as a rigid-body tree (see the [module docs](self)).
-    ///
-    /// Never panics: any text, including xacro source (refused with [`UrdfError::Xacro`]),
-    /// gives `Ok` or a typed error (`crates/robots/tests/fuzz_urdf.rs`).
-    pub fn from_urdf_str(xml: &str, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
-        from_urdf::build(xml, opts, crate::urdf::URDF_TEXT)
+    /// Builds the tree from a document read once ([`UrdfDocument::multibody`]); the result's
+    /// [`Self::warnings`] are the document's and the tree's.
+    pub fn from_document(
+        doc: &UrdfDocument,
+        opts: &MultibodyOptions,
+    ) -> Result<Self, MultibodyError> {
+        from_urdf::from_document(doc, opts)
     }
 
-    /// Reads the URDF file at `path` as a rigid-body tree (see the [module docs](self)).
+    /// Reads URDF text as a rigid-body tree (see the [module docs](self)), named `URDF text`
+    /// in messages: [`UrdfDocument::parse`] then [`Self::from_document`].
+    ///
+    /// Never panics: any text, including xacro source (refused with
+    /// [`crate::urdf::UrdfError::Xacro`]), gives `Ok` or a typed error (`crates/robots/tests/it/fuzz_urdf.rs`).
+    pub fn from_urdf_str(xml: &str, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
+        let doc = UrdfDocument::parse(xml, crate::urdf::URDF_TEXT)?;
+        Self::from_document(&doc, opts)
+    }
+
+    /// Reads the URDF file at `path` as a rigid-body tree (see the [module docs](self)):
+    /// [`UrdfDocument::load`] then [`Self::from_document`].
     pub fn from_urdf_file(path: &Path, opts: &MultibodyOptions) -> Result<Self, MultibodyError> {
-        let xml = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        from_urdf::build(&xml, opts, &path.display().to_string())
+        let doc = UrdfDocument::load(path)?;
+        Self::from_document(&doc, opts)
     }
 }
