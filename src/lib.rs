@@ -37,30 +37,6 @@ pub mod sweep;
 
 pub use error::Error;
 
-/// The parameters of a WMR whose geometry and inertia come from a URDF file (spec S-4), with
-/// motor constants `k1`, `k2` and the wheel-spin switch given separately.
-pub fn urdf_params(
-    path: &std::path::Path,
-    k1: f64,
-    k2: f64,
-    wheel_spin: pfaff_robots::wmr::WheelSpin,
-) -> Result<pfaff_robots::wmr::WmrParams, Error> {
-    let urdf =
-        pfaff_robots::urdf::load_wmr_urdf(path, &pfaff_robots::urdf::UrdfOptions::default())?;
-    Ok(urdf.to_params(k1, k2, wheel_spin)?)
-}
-
-/// The paper's WMR with geometry and inertia from a URDF file and the motor constants of eq. (52).
-pub fn urdf_robot(path: &std::path::Path) -> Result<pfaff_robots::wmr::Wmr, Error> {
-    let p = pfaff_robots::wmr::WmrParams::PAPER;
-    Ok(pfaff_robots::wmr::Wmr::new(urdf_params(
-        path,
-        p.k1,
-        p.k2,
-        p.wheel_spin,
-    )?)?)
-}
-
 /// The README's Rust example, compiled and run as a doctest.
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

@@ -13,8 +13,9 @@ use nalgebra::SVector;
 use pfaff_model::{DirectTorque, ModelError, linalg, split_state};
 use pfaff_robots::mobile_manipulator::{
     BaseAndJoints, FullTree, InputGainRegressor, MobileManipulator, MobileManipulatorOptions,
-    arm_joint_names,
+    arm_joint_names_of,
 };
+use pfaff_robots::urdf::UrdfDocument;
 use serde::{Deserialize, Serialize};
 
 use super::{
@@ -385,6 +386,14 @@ impl<const N: usize, const K: usize, const NF: usize, const NX: usize> Robot<N, 
         ]
     }
 
+    fn warnings(&self) -> Vec<String> {
+        self.robot
+            .warnings()
+            .iter()
+            .map(ToString::to_string)
+            .collect()
+    }
+
     /// The robot's own closed loop: its model with per-channel input effectiveness (P = K,
     /// nominal 1) and closed-form regressor (`controller.regressor = "closed-form"`; `"ad"`
     /// differentiates the same model), the plant with friction and weaker drives, the end
@@ -480,36 +489,37 @@ impl RobotEntry for MobileManipulatorEntry {
         check_table_keys(name, table, &["urdf", "arm_joints", "look_ahead", "plant"])?;
         let urdf: Option<PathBuf> = table_value(table, "urdf", None)?;
         let arm_joints: Option<Vec<String>> = table_value(table, "arm_joints", None)?;
-        let xml = match &urdf {
-            None => TURTLEBOT3_MANIPULATION_URDF.to_owned(),
-            Some(p) => std::fs::read_to_string(p).map_err(|e| Error::Io {
-                path: p.display().to_string(),
-                message: e.to_string(),
-            })?,
+        // The file is read and parsed once; every builder takes the document.
+        let doc = match &urdf {
+            None => UrdfDocument::parse(
+                TURTLEBOT3_MANIPULATION_URDF,
+                "turtlebot3_manipulation.urdf (embedded)",
+            )?,
+            Some(p) => UrdfDocument::load(p)?,
         };
         let opts = MobileManipulatorOptions {
             arm_joints,
             ..Default::default()
         };
-        let n = arm_joint_names(&xml, &opts)?.len();
+        let n = arm_joint_names_of(&doc, &opts)?.len();
         fn one<const N: usize, const K: usize, const NF: usize, const NX: usize>(
-            xml: &str,
+            doc: &UrdfDocument,
             opts: &MobileManipulatorOptions,
             table: &RobotTable,
         ) -> Result<Box<dyn RobotInstance>, Error> {
-            let robot = MobileManipulator::<N, K, NF>::from_urdf_str(xml, opts)?;
+            let robot = MobileManipulator::<N, K, NF>::from_document(doc, opts)?;
             Ok(instance::<MmRobot<N, K, NF>, N, 1, K, NX>(MmRobot::new(
                 robot, table,
             )?))
         }
         match n {
-            0 => one::<3, 2, 5, 5>(&xml, &opts, table),
-            1 => one::<4, 3, 6, 7>(&xml, &opts, table),
-            2 => one::<5, 4, 7, 9>(&xml, &opts, table),
-            3 => one::<6, 5, 8, 11>(&xml, &opts, table),
-            4 => one::<7, 6, 9, 13>(&xml, &opts, table),
-            5 => one::<8, 7, 10, 15>(&xml, &opts, table),
-            6 => one::<9, 8, 11, 17>(&xml, &opts, table),
+            0 => one::<3, 2, 5, 5>(&doc, &opts, table),
+            1 => one::<4, 3, 6, 7>(&doc, &opts, table),
+            2 => one::<5, 4, 7, 9>(&doc, &opts, table),
+            3 => one::<6, 5, 8, 11>(&doc, &opts, table),
+            4 => one::<7, 6, 9, 13>(&doc, &opts, table),
+            5 => one::<8, 7, 10, 15>(&doc, &opts, table),
+            6 => one::<9, 8, 11, 17>(&doc, &opts, table),
             n => Err(Error::InvalidArgument {
                 what: "arm joints".into(),
                 reason: format!(

@@ -315,6 +315,7 @@ impl PaperWmr {
                 reason,
             })
         };
+        let mut warnings = Vec::new();
         let mut params: WmrParams = toml::Value::Table(params_table.clone())
             .try_into()
             .map_err(|e: toml::de::Error| invalid("params", e.message().trim().into()))?;
@@ -332,7 +333,11 @@ impl PaperWmr {
                     ),
                 ));
             }
-            params = crate::urdf_params(path, params.k1, params.k2, params.wheel_spin)?;
+            // Read and parsed once; its warnings are the robot's.
+            let doc = pfaff_robots::urdf::UrdfDocument::load(path)?;
+            let urdf = doc.wmr(&pfaff_robots::urdf::UrdfOptions::default())?;
+            warnings = urdf.warnings.iter().map(ToString::to_string).collect();
+            params = urdf.to_params(params.k1, params.k2, params.wheel_spin)?;
         }
         params
             .validate()
@@ -378,7 +383,7 @@ impl PaperWmr {
             output: LookAhead { l },
             friction,
             disturbance,
-            warnings: Vec::new(),
+            warnings,
         })
     }
 
