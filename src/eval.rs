@@ -356,13 +356,13 @@ impl EvalRequest {
             ),
         };
         if self.theta_hat.is_some() {
-            return Err(refuse("--theta-hat"));
+            return Err(refuse("theta_hat"));
         }
         if self.t.is_some() {
-            return Err(refuse("--t"));
+            return Err(refuse("t"));
         }
         if self.reference.is_some() {
-            return Err(refuse("--reference"));
+            return Err(refuse("reference"));
         }
         Ok(())
     }
@@ -394,7 +394,7 @@ where
 {
     if state.len() != NX {
         return Err(crate::Error::InvalidArgument {
-            what: "--state".into(),
+            what: "state".into(),
             reason: format!(
                 "has {} entries, {robot} has {NX} ({})",
                 state.len(),

@@ -105,7 +105,7 @@ pub fn refuse_wmr_options(
 ) -> Result<(), Error> {
     if what == ExportWhat::Control {
         return Err(invalid(
-            "--what",
+            "what",
             format!(
                 "control: the control step is exported for paper-wmr only (its θ-parametrized \
                  model and regressor of eqs. 15, 19), not for {robot}"
@@ -114,7 +114,7 @@ pub fn refuse_wmr_options(
     }
     if theta_hat.is_some() {
         return Err(invalid(
-            "--theta-hat",
+            "theta_hat",
             format!("{robot} has no θ-parametrized model to export at θ̂ (eq. 15)"),
         ));
     }
@@ -127,18 +127,18 @@ pub fn check_theta_hat(what: ExportWhat, theta_hat: Option<&[f64]>, p: usize) ->
     let Some(th) = theta_hat else { return Ok(()) };
     if what == ExportWhat::Control {
         return Err(invalid(
-            "--theta-hat",
-            "with --what control θ̂ is an input of the exported step, not a constant",
+            "theta_hat",
+            "with what = control θ̂ is an input of the exported step, not a constant",
         ));
     }
     if th.len() != p {
         return Err(invalid(
-            "--theta-hat",
+            "theta_hat",
             format!("{} values given, θ̂ has {p}", th.len()),
         ));
     }
     if let Some(v) = th.iter().find(|v| !v.is_finite()) {
-        return Err(invalid("--theta-hat", format!("{v} is not finite")));
+        return Err(invalid("theta_hat", format!("{v} is not finite")));
     }
     Ok(())
 }

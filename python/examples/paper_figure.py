@@ -19,7 +19,7 @@ def main(argv=None):
     runs = {c: pfaff.simulate("paper-figure", c, t_end=args.t_end) for c in ["afl", "robust-afl"]}
     for c, r in runs.items():
         s = r["summary"]
-        print(f"{c:>10}: rms_e = ({s['rms_e1']:.4f}, {s['rms_e2']:.4f}) m (t >= 20 s), "
+        print(f"{c:>10}: rms_e = ({s['rms_e'][0]:.4f}, {s['rms_e'][1]:.4f}) m (t >= 20 s), "
               f"|theta_hat| = {s['theta_hat_norm_final']:.4f}, "
               f"saturated {100 * s['saturation_fraction']:.1f} %")  # fmt: skip
     try:
@@ -32,10 +32,10 @@ def main(argv=None):
         return
     fig, ax = plt.subplots(figsize=(6, 6))
     ref = runs["robust-afl"]
-    ax.plot(ref["yr1"], ref["yr2"], "k--", lw=1, zorder=3, label="reference $y_r$")
+    ax.plot(ref["yr_px"], ref["yr_py"], "k--", lw=1, zorder=3, label="reference $y_r$")
     for c, style in [("afl", "tab:red"), ("robust-afl", "tab:blue")]:
         r = runs[c]
-        ax.plot(r["yr1"] + r["e1"], r["yr2"] + r["e2"], color=style, lw=1, label=c)
+        ax.plot(r["yr_px"] + r["e_px"], r["yr_py"] + r["e_py"], color=style, lw=1, label=c)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")

@@ -76,10 +76,10 @@ def main(argv=None):
         client.close()
         if cluster is not None:
             cluster.close()
-    rms = merged["aggregate"]["rms_e1"]
+    rms = merged["aggregate"]["rms_e_px"]
     print(
         f"{args.seed_count} seeds in {len(starts)} chunks of <= {args.chunk} "
-        f"in {wall:.2f} s; rms_e1 mean {rms['mean']:.6f} std {rms['std']:.6f}"
+        f"in {wall:.2f} s; rms_e_px mean {rms['mean']:.6f} std {rms['std']:.6f}"
     )
     print(f"wrote {csv_path} and {agg_path}")
 

@@ -35,6 +35,13 @@ def eval_wmr(
     Vectors are 1-D arrays, matrices 2-D (rows), ``det_D`` / ``det_D_hat`` floats.
     """
 
+def robots() -> List[Dict[str, Any]]:
+    """The registered robots (``pfaff robots --json``): per robot ``name``, ``description``,
+    ``N``, ``M``, ``K``, ``P``, ``state_names``, ``input_names``, ``output_names``,
+    ``options`` (``{name, default, description}``: the keys of its scenario table),
+    ``default_scenario``, ``scenarios``; a family (``trailers-N``) also ``instances`` (the
+    names it takes) and ``sizes_of`` (the member the sizes are of)."""
+
 def simulate(
     scenario: Optional[str] = None,
     controller: str = "robust-afl",
@@ -45,28 +52,27 @@ def simulate(
     dt: Optional[float] = None,
     projection: bool = True,
     urdf: Optional[_Path] = None,
-    robot: str = "paper-wmr",
+    robot: Optional[str] = None,
     integrator: Optional[str] = None,
+    look_ahead: Optional[float] = None,
 ) -> Dict[str, Any]:
-    """One closed-loop run (``pfaff simulate``).
+    """One closed-loop run of a registered robot (``pfaff simulate``).
 
-    Keys: ``t, x0, y0, phi, v, omega, yr1, yr2, e1, e2, uR, uL, theta_hat1 .. theta_hat6, lambda1``
-    (float64 arrays, the ``trajectory.csv`` columns), ``summary`` (the ``summary.json`` keys:
-    ``rms_e1, rms_e2, max_e1, max_e2, rms_e_last40, theta_hat_final`` (array),
-    ``theta_hat_norm_final, saturation_fraction, diverged, max_abs_lambda, min_slip_margin``) and ``failure`` (str or None).
-    ``scenario`` is "paper-text", "paper-figure" or a TOML file; ``controller`` "afl"
-    (sigma = 0) or "robust-afl" (sigma-modification, eq. 13); ``error`` None (the scenario's),
-    "paper" (eq. 22) or "sat-aware" (spec S-7.2); ``noise=False`` / ``projection=False`` as
-    ``--no-noise`` / ``--no-projection``; None keeps the scenario's value. ``scenario=None``
-    is "paper-figure".
+    ``robot``: a name :func:`robots` lists (None: the scenario's, else "paper-wmr");
+    ``scenario``: a built-in scenario of the robot (None: its default, e.g. "paper-text") or a
+    TOML file; ``controller`` "afl" (sigma = 0), "robust-afl" (sigma-modification, eq. 13) or
+    "recommended" (leakage towards theta_hat(0)); ``error`` None (the scenario's), "paper"
+    (eq. 22) or "sat-aware" (spec S-7.2); ``noise=False`` / ``projection=False`` as
+    ``--no-noise`` / ``--no-projection``; ``urdf``, ``look_ahead``: the robot's options; None
+    keeps the scenario's value.
 
-    ``robot="mobile-manipulator"`` runs ``pfaff simulate --robot mobile-manipulator``
-    (``scenario`` None = the built-in "mobile-manipulator", or a TOML file; ``urdf`` None = the
-    embedded TurtleBot3 Waffle Pi + OpenMANIPULATOR-X): one array per ``trajectory.csv`` column
-    (``t``, the state, ``yr_<output>``, ``e_<output>``, ``tau_*``, ``theta_hat1..K``,
-    ``ee_x, ee_y, ee_z``, ``lambda1 .. lambda3``), ``summary`` (``outputs``, ``rms_e``, ``max_e`` over t >= 20 s,
-    ``saturation_fraction``, ``diverged``, ``theta_hat_final``, ``max_abs_lambda``) and ``failure``.
-    ``integrator`` is refused there (RK4).
+    Keys: one float64 array per ``trajectory.csv`` column (``t``, the state names,
+    ``yr_<output>``, ``e_<output>``, the inputs, ``theta_hat1..P``, the robot's extra columns
+    such as ``ee_x, ee_y, ee_z``, ``lambda1..``), ``summary`` (the ``summary.json`` keys:
+    ``robot``, ``outputs``, ``rms_e``, ``max_e`` (arrays, t >= 20 s), ``rms_e_last40``,
+    ``saturation_fraction``, ``diverged``, ``theta_hat_final`` (array),
+    ``theta_hat_norm_final``, ``max_abs_lambda``, ``wheel_loads`` (array or None),
+    ``min_slip_margin``, ``mu``) and ``failure`` (str or None).
     """
 
 def eval_robot(
@@ -74,11 +80,16 @@ def eval_robot(
     state: Sequence[float],
     urdf: Optional[_Path] = None,
     look_ahead: Optional[float] = None,
+    theta_hat: Optional[Sequence[float]] = None,
+    t: Optional[float] = None,
+    reference: Optional[str] = None,
 ) -> Dict[str, Any]:
-    """``pfaff eval --robot R``: "paper-wmr" gives the keys of :func:`eval_wmr`;
-    "mobile-manipulator" (``state = [x0, y0, phi, q1..qn, v, omega, dq1..dqn]``) gives
-    ``state_names``, ``input_names``, ``h`` (look-ahead point, arm angles, eq. 9), ``Lf_h``,
-    ``Lf2_h`` (eq. 11), ``D`` (eq. 12), ``M2`` (eq. 7)."""
+    """``pfaff eval --robot R`` for any registered robot (``state`` in its ``state_names``
+    order): "paper-wmr" gives the keys of :func:`eval_wmr` (``theta_hat``, ``t``,
+    ``reference`` as there); every other robot ``robot``, ``state_names``, ``input_names``,
+    ``output_names``, ``look_ahead``, ``h`` (eq. 9), ``Lf_h``, ``Lf2_h`` (eq. 11), ``D``
+    (eq. 12), ``det_D``, ``M2``, ``C2``, ``B2`` (eq. 7), ``G2``, ``f_x``, ``g_x`` (eq. 8); a
+    singular state is a ``ValueError``."""
 
 def dynamics(
     urdf: _Path,
@@ -93,7 +104,7 @@ def dynamics(
     ``UserWarning``; ``strict=True`` raises ``ValueError`` on the first warning instead."""
 
 def sweep(
-    scenario: str = "paper-figure",
+    scenario: Optional[str] = None,
     controller: str = "robust-afl",
     seed_start: int = 0,
     seed_count: int = 100,
@@ -102,13 +113,17 @@ def sweep(
     dt: Optional[float] = None,
     projection: bool = True,
     urdf: Optional[_Path] = None,
-    robot: str = "paper-wmr",
+    robot: Optional[str] = None,
     integrator: Optional[str] = None,
+    look_ahead: Optional[float] = None,
 ) -> Dict[str, Any]:
-    """Monte Carlo over seeds ``seed_start .. seed_start + seed_count - 1`` (``pfaff sweep``).
+    """Monte Carlo over seeds ``seed_start .. seed_start + seed_count - 1`` of a registered
+    robot (``pfaff sweep``; arguments as :func:`simulate`).
 
     Keys: ``seed`` (uint64 array), one float64 array per metric column of
-    ``seeds_<a>_<b>.csv``, and ``aggregate``: ``{metric: {mean, std, min, max, count, sum,
+    ``seeds_<a>_<b>.csv`` (``rms_e_<output>``, ``max_e_<output>``, ``rms_e_last40``,
+    ``theta_hat_final<i>``, ``theta_hat_norm_final``, ``saturation_fraction``, ``diverged``,
+    ``max_abs_lambda``, ``min_slip_margin``), and ``aggregate``: ``{metric: {mean, std, min, max, count, sum,
     sum_sq, m2}}`` with ``mean = sum / count``, ``std = sqrt(m2 / (count - 1))``,
     ``m2 = sum (v - mean)^2`` over the finite values.
     """

@@ -75,10 +75,10 @@ def test_urdf_of_the_paper_robot_gives_the_same(reference, root):
 @pytest.mark.parametrize(
     "kwargs, needle",
     [
-        (dict(state=[1.0, 2.0, 0.3, 0.5]), "state must have 5 entries"),
-        (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1, 0.0]), "state must have 5 entries"),
+        (dict(state=[1.0, 2.0, 0.3, 0.5]), "state: expected 5 numbers, got 4"),
+        (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1, 0.0]), "state: expected 5 numbers, got 6"),
         (dict(state=[1.0, float("nan"), 0.3, 0.5, 0.1]), "state[1] = NaN is not finite"),
-        (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1], theta_hat=[1.0] * 5), "theta_hat must have 6"),
+        (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1], theta_hat=[1.0] * 5), "theta_hat: expected 6"),
         (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1], theta_hat=[1.0] * 5 + [float("inf")]),
          "not finite"),
         (dict(state=[1.0, 2.0, 0.3, 0.5, 0.1], t=float("nan")), "t"),

@@ -1,6 +1,6 @@
-"""The mobile manipulator and URDF trees from Python: ``eval_robot``, ``dynamics`` and
-``simulate(robot="mobile-manipulator")`` against the CLI's outputs for the same arguments and
-against the committed Pinocchio reference values."""
+"""Every registered robot from Python (``robots``, ``eval_robot``, ``simulate``, ``sweep``),
+the mobile manipulator and URDF trees (``dynamics``), against the CLI's outputs for the same
+arguments and against the committed Pinocchio reference values."""
 
 import json
 
@@ -18,10 +18,11 @@ def test_eval_robot_mobile_manipulator_is_the_cli(run_cli):
     cli = json.loads(
         run_cli("eval", "--robot", "mobile-manipulator", "--state", ",".join(map(repr, STATE)))
     )
-    assert set(r) == set(cli) == {"state_names", "input_names", "h", "Lf_h", "Lf2_h", "D", "M2"}
+    assert set(r) == set(cli)
+    assert {"state_names", "input_names", "h", "Lf_h", "Lf2_h", "D", "M2"} <= set(r)
     assert r["state_names"] == cli["state_names"]
     assert r["input_names"] == cli["input_names"]
-    for k in ["h", "Lf_h", "Lf2_h", "D", "M2"]:
+    for k in ["h", "Lf_h", "Lf2_h", "D", "M2", "C2", "B2", "G2", "f_x", "g_x"]:
         assert np.array_equal(r[k], np.array(cli[k])), k
     assert r["D"].shape == (6, 6)
     longer = pfaff.eval_robot("mobile-manipulator", STATE, look_ahead=0.25)
@@ -79,17 +80,53 @@ def test_simulate_mobile_manipulator_is_the_cli(tmp_path, run_cli):
     assert r["failure"] is None
 
 
+def test_robots_lists_the_registry_as_the_cli_does(run_cli):
+    listed = pfaff.robots()
+    cli = json.loads(run_cli("robots", "--json"))
+    assert listed == cli
+    names = [r["name"] for r in listed]
+    assert names == ["paper-wmr", "car", "trailers-N", "mobile-manipulator"]
+    for r in listed:
+        for key in ["N", "M", "K", "state_names", "input_names", "output_names", "options",
+                    "default_scenario"]:  # fmt: skip
+            assert key in r, (r["name"], key)
+        assert len(r["state_names"]) == r["N"] + r["K"]
+    family = listed[2]
+    assert family["instances"][0] == "trailers-1" and family["sizes_of"] == "trailers-3"
+
+
+def member(r):
+    return r["sizes_of"] if "sizes_of" in r else r["name"]
+
+
+def test_every_robot_simulates_sweeps_and_evaluates():
+    for r in pfaff.robots():
+        name = member(r)
+        run = pfaff.simulate(robot=name, t_end=2.0)
+        assert run["failure"] is None, name
+        assert list(run["summary"]["outputs"]) == r["output_names"]
+        for s in r["state_names"]:
+            assert run[s].shape == run["t"].shape, (name, s)
+        sw = pfaff.sweep(robot=name, t_end=1.0, seed_count=2)
+        assert list(sw["seed"]) == [0, 1]
+        assert sw["aggregate"]["diverged"]["count"] == 2
+        e = pfaff.eval_robot(name, [0.1 * (i + 1) for i in range(r["N"] + r["K"])])
+        assert "D" in e and np.isfinite(e["D"]).all(), name
+
+
 @pytest.mark.parametrize(
     "call, exc, needle",
     [
-        (lambda: pfaff.eval_robot("car", [0.0] * 6), ValueError, "mobile-manipulator"),
+        (lambda: pfaff.eval_robot("tank", [0.0] * 6), ValueError, "mobile-manipulator"),
+        (lambda: pfaff.eval_robot("car", [0.0] * 6, theta_hat=[1.0, 1.0]), ValueError, "theta_hat"),
         (lambda: pfaff.eval_robot("mobile-manipulator", [0.0] * 5), ValueError, "13"),
         (lambda: pfaff.eval_robot("mobile-manipulator", [float("nan")] * 13), ValueError, "finite"),
-        (lambda: pfaff.eval_robot("paper-wmr", [0.0] * 5, look_ahead=0.2), ValueError, "look_ahead"),
+        (lambda: pfaff.eval_robot("paper-wmr", [0.0] * 5, look_ahead=-0.2), ValueError, "look_ahead"),
+        (lambda: pfaff.eval_robot("car", [0.0] * 6, urdf="x.urdf"), FileNotFoundError, "no such file"),
         (lambda: pfaff.eval_robot("mobile-manipulator", STATE, urdf="nope.urdf"), FileNotFoundError, "no such file"),
         (lambda: pfaff.dynamics("nope.urdf"), FileNotFoundError, "no such file"),
-        (lambda: pfaff.simulate(robot="mobile-manipulator", integrator="euler"), ValueError, "integrator"),
-        (lambda: pfaff.sweep(robot="mobile-manipulator"), ValueError, "paper-wmr"),
+        (lambda: pfaff.simulate(robot="mobile-manipulator", integrator="rk5"), ValueError, "integrator"),
+        (lambda: pfaff.sweep(robot="trailers-11"), ValueError, "trailers-10"),
     ],
 )  # fmt: skip
 def test_bad_input(call, exc, needle):

@@ -9,7 +9,7 @@ import pfaff
 from conftest import read_csv, same_float
 
 COLUMNS = (
-    ["t", "x0", "y0", "phi", "v", "omega", "yr1", "yr2", "e1", "e2", "uR", "uL"]
+    ["t", "x0", "y0", "phi", "v", "omega", "yr_px", "yr_py", "e_px", "e_py", "uR", "uL"]
     + [f"theta_hat{i}" for i in range(1, 7)]
     + ["lambda1"]
 )
@@ -41,8 +41,12 @@ def test_every_column_equals_the_cli_csv(tmp_path, run_cli, scenario, controller
     assert list(r["summary"]) == list(summary)
     for k, v in summary.items():
         got = r["summary"][k]
-        if k == "theta_hat_final":
-            assert np.array_equal(got, np.asarray(v))
+        if isinstance(v, list) and v and isinstance(v[0], str):
+            assert got == v, k
+        elif isinstance(v, list):
+            assert np.array_equal(got, np.asarray(v, dtype=float), equal_nan=True), k
+        elif isinstance(v, (str, bool)):
+            assert got == v, k
         else:
             assert same_float(got, v), k
     assert r["failure"] is None
@@ -64,7 +68,7 @@ def test_toml_scenario(tmp_path, run_cli):
     r = pfaff.simulate(str(path))
     csv = read_csv(tmp_path / "out" / "trajectory.csv")
     assert r["t"][-1] == 25.0
-    assert np.array_equal(r["e1"], csv["e1"])
+    assert np.array_equal(r["e_px"], csv["e_px"])
 
 
 def test_unknown_key_in_toml_is_value_error_naming_it(tmp_path):
@@ -89,7 +93,8 @@ def test_missing_toml_is_file_not_found(tmp_path):
 @pytest.mark.parametrize(
     "kwargs, exc, needle",
     [
-        (dict(robot="car"), ValueError, "paper-wmr"),
+        (dict(robot="tank"), ValueError, "paper-wmr"),
+        (dict(robot="trailers-N"), ValueError, "trailers-10"),
         (dict(controller="pid"), ValueError, "robust-afl"),
         (dict(scenario="paper-moon"), ValueError, "built-in scenarios"),
         (dict(error="huge"), ValueError, "sat-aware"),

@@ -45,7 +45,7 @@ def test_sweep_equals_the_cli(tmp_path, run_cli):
     for k, col in csv.items():
         assert np.array_equal(r[k], np.asarray(col), equal_nan=True), k
     assert_aggregates_close(r["aggregate"], agg, 0.0)
-    assert list(r["aggregate"]["rms_e1"]) == STATS
+    assert list(r["aggregate"]["rms_e_px"]) == STATS
 
 
 def test_merged_chunks_equal_one_sweep_and_write_the_cli_files(tmp_path, run_cli):

@@ -482,7 +482,7 @@ impl RobotEntry for MobileManipulatorEntry {
     fn build(&self, name: &str, table: &RobotTable) -> Result<Box<dyn RobotInstance>, Error> {
         if !self.accepts(name) {
             return Err(Error::InvalidArgument {
-                what: "--robot".into(),
+                what: "robot".into(),
                 reason: format!("{name:?} is not mobile-manipulator"),
             });
         }

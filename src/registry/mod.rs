@@ -145,6 +145,11 @@ pub trait RobotEntry: Send + Sync {
     fn name(&self) -> String;
     /// Whether `--robot name` is this robot (`trailers-3` for the family).
     fn accepts(&self, name: &str) -> bool;
+    /// Whether `name` is meant for this entry although it does not accept it (`trailers-11`),
+    /// so that its [`Self::build`] says what is wrong with it.
+    fn claims(&self, name: &str) -> bool {
+        self.accepts(name)
+    }
     /// The names of a family's members, `None` for a single robot.
     fn instances(&self) -> Option<Vec<String>> {
         None
@@ -434,7 +439,7 @@ where
 
 fn unknown_robot(name: &str, known: &[String]) -> Error {
     Error::InvalidArgument {
-        what: "--robot".into(),
+        what: "robot".into(),
         reason: format!(
             "unknown robot {name:?}: the robots are {}",
             known.join(", ")
@@ -523,6 +528,7 @@ impl Registry {
         self.entries
             .iter()
             .find(|e| e.accepts(name))
+            .or_else(|| self.entries.iter().find(|e| e.claims(name)))
             .map(|e| e.as_ref())
             .ok_or_else(|| {
                 if let Some(fam) = self
@@ -532,7 +538,7 @@ impl Registry {
                 {
                     let members = fam.instances().unwrap_or_default();
                     Error::InvalidArgument {
-                        what: "--robot".into(),
+                        what: "robot".into(),
                         reason: format!(
                             "{name} is a family of robots: give one of {}",
                             members.join(", ")
@@ -598,7 +604,7 @@ impl Registry {
         overrides: &Overrides,
     ) -> Result<(Box<dyn RobotInstance>, Scenario), Error> {
         let contradiction = |flag: &str, owner: &str, what: &str| Error::InvalidArgument {
-            what: "--robot".into(),
+            what: "robot".into(),
             reason: format!("{flag} contradicts the scenario {what:?}, which is for {owner}"),
         };
         let (instance, mut s) = match scenario {
@@ -660,7 +666,7 @@ impl Registry {
         let name = match (robot, file_robot.as_deref()) {
             (Some(f), Some(s)) if f != s => {
                 return Err(Error::InvalidArgument {
-                    what: "--robot".into(),
+                    what: "robot".into(),
                     reason: format!(
                         "{f} contradicts the scenario {source_name:?}, which is for {s}"
                     ),

@@ -582,10 +582,10 @@ impl Robot<3, 1, 2, 5> for PaperWmr {
 
     /// The keys of the spec's reference file (`tests/data/wmr_reference.json`).
     fn eval(&self, state: &[f64], request: &EvalRequest) -> Result<Evaluation, Error> {
-        let x = vector::<5>("--state", state)?;
+        let x = vector::<5>("state", state)?;
         let theta_hat = match &request.theta_hat {
             Some(t) => Some(SVector::<f64, 6>::from_column_slice(&check_len(
-                "--theta-hat",
+                "theta_hat",
                 t,
                 6,
             )?)),
@@ -691,13 +691,13 @@ pub(crate) fn check_len(what: &str, v: &[f64], n: usize) -> Result<Vec<f64>, Err
     if v.len() != n {
         return Err(Error::InvalidArgument {
             what: what.into(),
-            reason: format!("expected {n} comma-separated numbers, got {}", v.len()),
+            reason: format!("expected {n} numbers, got {}", v.len()),
         });
     }
     if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
         return Err(Error::InvalidArgument {
             what: what.into(),
-            reason: format!("entry {} is {x}, not a finite number", i + 1),
+            reason: format!("{what}[{i}] = {x} is not finite"),
         });
     }
     Ok(v.to_vec())

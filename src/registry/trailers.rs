@@ -126,6 +126,9 @@ impl RobotEntry for TrailersEntry {
     fn accepts(&self, name: &str) -> bool {
         trailer_count(name).is_some()
     }
+    fn claims(&self, name: &str) -> bool {
+        name.starts_with("trailers-") && name != "trailers-N"
+    }
     fn instances(&self) -> Option<Vec<String>> {
         Some(
             (1..=MAX_TRAILERS)
@@ -168,7 +171,7 @@ impl RobotEntry for TrailersEntry {
             Some(10) => one!(10),
             _ => {
                 return Err(Error::InvalidArgument {
-                    what: "--robot".into(),
+                    what: "robot".into(),
                     reason: format!(
                         "{name:?}: the tractor takes 1 to {MAX_TRAILERS} trailers (trailers-1 … trailers-{MAX_TRAILERS})"
                     ),

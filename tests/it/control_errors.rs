@@ -172,7 +172,7 @@ fn assert_fails_naming(args: &[&str], needles: &[&str]) {
 fn bad_command_lines_fail_with_a_message() {
     assert_fails_naming(
         &["eval", "--state", "1,2,3"],
-        &["--state", "expected 5", "got 3"],
+        &["state", "expected 5", "got 3"],
     );
     assert_fails_naming(
         &["eval", "--state", "1,2,x,0,0"],
@@ -188,7 +188,7 @@ fn bad_command_lines_fail_with_a_message() {
     );
     assert_fails_naming(
         &["eval", "--state", "1,2,3,0,0", "--theta-hat", "1,2"],
-        &["--theta-hat", "expected 6", "got 2"],
+        &["theta_hat", "expected 6", "got 2"],
     );
     assert_fails_naming(
         &["eval", "--state", "1,2,3,0,0", "--theta-hat", "0,1,1,1,1,1"],

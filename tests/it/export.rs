@@ -286,28 +286,28 @@ fn committed_generated_rust_is_current_and_evaluates_like_pfaff() {
 #[test]
 fn bad_requests_are_typed_errors_naming_the_flag() {
     let msg = |e: pfaff::Error| e.to_string();
-    assert!(msg(ExportRequest::new("tank").instance().err().unwrap()).contains("--robot"));
+    assert!(msg(ExportRequest::new("tank").instance().err().unwrap()).contains("robot"));
     for bad in ["trailers-0", "trailers-11", "trailers-x"] {
         let m = msg(ExportRequest::new(bad).instance().err().unwrap());
-        assert!(m.contains("--robot") && m.contains(bad), "{m}");
+        assert!(m.contains("robot") && m.contains(bad), "{m}");
     }
     let m = msg(ExportRequest::new("trailers-N").instance().err().unwrap());
     assert!(m.contains("family") && m.contains("trailers-10"), "{m}");
     let mut req = ExportRequest::new("paper-wmr");
     req.theta_hat = Some(vec![1.0, 2.0]);
     let m = msg(trace_robot(&req).unwrap_err());
-    assert!(m.contains("--theta-hat") && m.contains("6"), "{m}");
+    assert!(m.contains("theta_hat") && m.contains("6"), "{m}");
     let mut req = ExportRequest::new("car");
     req.theta_hat = Some(vec![1.0; 6]);
-    assert!(msg(trace_robot(&req).unwrap_err()).contains("--theta-hat"));
+    assert!(msg(trace_robot(&req).unwrap_err()).contains("theta_hat"));
     let mut req = ExportRequest::new("car");
     req.what = ExportWhat::Control;
     let m = msg(text(&req, ExportFormat::Sympy).unwrap_err());
-    assert!(m.contains("--what") && m.contains("paper-wmr"), "{m}");
+    assert!(m.contains("what") && m.contains("paper-wmr"), "{m}");
     let mut req = ExportRequest::new("paper-wmr");
     req.what = ExportWhat::Control;
     req.theta_hat = Some(vec![1.0; 6]);
-    assert!(msg(trace_robot(&req).unwrap_err()).contains("--theta-hat"));
+    assert!(msg(trace_robot(&req).unwrap_err()).contains("theta_hat"));
     let mut req = ExportRequest::new("trailers-2");
     req.urdf = Some("robot.urdf".into());
     let m = msg(trace_robot(&req).unwrap_err());

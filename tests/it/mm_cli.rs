@@ -160,7 +160,7 @@ fn bad_input_is_an_error_naming_it() {
     let o = pfaff(&["eval", "--robot", "mobile-manipulator", "--state", "1,2,3"]);
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("--state") && e.contains("13"), "{e}");
+    assert!(e.contains("state") && e.contains("13"), "{e}");
     let o = pfaff(&[
         "eval",
         "--robot",
@@ -270,17 +270,17 @@ fn closed_loop_on_the_real_manipulator_meets_the_targets() {
 #[test]
 fn wmr_only_flags_are_refused_for_the_mobile_manipulator() {
     let state = "0,0,0,0,0,0,0,0,0,0,0,0,0";
-    for extra in [
-        ["--t", "1.0"],
-        ["--reference", "figure"],
-        ["--theta-hat", "1,1,1,1,1,1"],
+    for (extra, name) in [
+        (["--t", "1.0"], "invalid t:"),
+        (["--reference", "figure"], "reference"),
+        (["--theta-hat", "1,1,1,1,1,1"], "theta_hat"),
     ] {
         let mut args = vec!["eval", "--robot", "mobile-manipulator", "--state", state];
         args.extend(extra);
         let o = pfaff(&args);
         assert!(!o.status.success(), "{extra:?} accepted");
         assert!(
-            String::from_utf8_lossy(&o.stderr).contains(extra[0]),
+            String::from_utf8_lossy(&o.stderr).contains(name),
             "{extra:?}"
         );
     }

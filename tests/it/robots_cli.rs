@@ -224,7 +224,7 @@ fn a_scenario_file_names_its_robot() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("--robot") && err.contains("trailers-2"),
+        err.contains("robot") && err.contains("car") && err.contains("trailers-2"),
         "{err}"
     );
     // A WMR file may say robot = "paper-wmr"; an unknown name is an error naming the key.
