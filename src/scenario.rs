@@ -272,7 +272,7 @@ pub struct ControllerSpec {
     pub sigma: f64,
     /// `σ` of `recommended`'s leakage towards `θ̂(0)`.
     pub prior_sigma: f64,
-    /// `|u_a,i| ≤ u_max,i` per channel.
+    /// `|u_a,i| ≤ u_max,i` per channel (`inf`: no saturation).
     pub u_max: PerEntry,
     /// `θ̂(0)` per parameter (or give `theta_hat0_factors`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -470,6 +470,50 @@ fn merge(base: &mut toml::Table, over: &toml::Table) {
 }
 
 impl Scenario {
+    /// A scenario for a robot of one's own, from its initial state `x(0) = [q; v]` (`N + K`
+    /// entries) and every other setting at a default that fits a small wheeled robot: 60 s at
+    /// `dt = 0.01` s by RK4, the figure-eight `(x_g, y_g, R, ω_r) = (0, 0, 1, 0.1)` (eq. 51), gains
+    /// `β₁ = 4, β₂ = 4, α = 2` (eqs. 20, 22), `Γ = I`, `σ = 0.001`, `θ̂(0)` = the model's nominal
+    /// `θ`, no saturation, no projection, the saturation-aware error (S-7.2), noise off (seed 1,
+    /// standard deviation 0.01 when turned on). Change the fields you need.
+    pub fn new(name: &str, initial_state: Vec<f64>) -> Self {
+        let n = initial_state.len();
+        Scenario {
+            name: name.into(),
+            t_end: 60.0,
+            dt: 0.01,
+            substeps: 1,
+            integrator: Integrator::Rk4,
+            initial_state,
+            reference: ReferenceSpec::figure_eight(0.0, 0.0, 1.0, 0.1),
+            controller: ControllerSpec {
+                beta1: 4.0.into(),
+                beta2: 4.0.into(),
+                alpha: 2.0.into(),
+                gamma: 1.0.into(),
+                sigma: 0.001,
+                prior_sigma: 0.001,
+                u_max: f64::INFINITY.into(),
+                theta_hat0: None,
+                theta_hat0_factors: None,
+                projection: false,
+                theta_min: f64::NEG_INFINITY.into(),
+                theta_max: f64::INFINITY.into(),
+                recommended_theta_min: f64::NEG_INFINITY.into(),
+                error: ErrorKind::SatAware,
+                adaptation: true,
+                regressor: RegressorKind::Ad,
+                max_condition: 1e12,
+            },
+            noise: NoiseSpec {
+                enabled: false,
+                seed: 1,
+                std: PerEntry::Each(vec![0.01; n]),
+            },
+            slip: SlipSpec::default(),
+        }
+    }
+
     /// This scenario with a file's settings laid over it (`file` without its `robot` key; the
     /// caller handles that). `source` is the file's text, for line numbers in messages.
     /// Unknown keys are errors naming them; the result is validated.
@@ -620,7 +664,14 @@ impl Scenario {
         each("controller.gamma", &c.gamma, &pos)?;
         nonneg("controller.sigma", c.sigma)?;
         nonneg("controller.prior_sigma", c.prior_sigma)?;
-        each("controller.u_max", &c.u_max, &pos)?;
+        let limit = |field: &str, v: f64| {
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(field, format!("{v} must be > 0 (inf: no limit)")))
+            }
+        };
+        each("controller.u_max", &c.u_max, &limit)?;
         if let Some(t) = &c.theta_hat0 {
             each("controller.theta_hat0", t, &finite)?;
         }
@@ -731,10 +782,21 @@ impl Scenario {
                 ));
             }
         }
+        let u_max = c.u_max.resolve::<K>("controller.u_max")?;
+        let u_max = if u_max.iter().all(|u| *u == f64::INFINITY) {
+            None
+        } else if u_max.iter().any(|u| *u == f64::INFINITY) {
+            return Err(invalid(
+                "controller.u_max",
+                "inf (no limit) is for every channel or none",
+            ));
+        } else {
+            Some(u_max)
+        };
         let config = ControllerConfig {
             gains,
             law,
-            u_max: Some(c.u_max.resolve::<K>("controller.u_max")?),
+            u_max,
             error: c.error.into(),
             max_condition: c.max_condition,
         };

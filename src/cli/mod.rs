@@ -98,7 +98,17 @@ pub fn run(cli: Cli, registry: &Registry) -> Result<(), crate::Error> {
 /// `pfaff: error: …`, exit code 1 (argument errors included); `--help` and `--version` print
 /// and exit 0.
 pub fn main_with(registry: Registry) -> ExitCode {
-    let cli = match Cli::try_parse() {
+    main_from(registry, std::env::args_os())
+}
+
+/// [`main_with`] on the given arguments (the first is the program's name), for programs that
+/// run commands of their own registry without a process of their own.
+pub fn main_from<I, A>(registry: Registry, args: I) -> ExitCode
+where
+    I: IntoIterator<Item = A>,
+    A: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => return argument_error(e),
     };

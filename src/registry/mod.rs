@@ -25,8 +25,6 @@ mod trailers;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use nalgebra::SVector;
-use pfaff_control::{AdRegressor, UnknownInputGains};
 use pfaff_model::{Actuator, OnConfiguration, OutputMap, PfaffianSystem};
 use serde::Serialize;
 
@@ -43,7 +41,7 @@ pub use trailers::{MAX_TRAILERS, TrailersEntry, TrailersRobot, trailer_count};
 use crate::Error;
 use crate::eval::{EvalRequest, Evaluation};
 use crate::export::{DirectValue, ExportWhat, RobotTrace};
-use crate::runner::{ClosedLoop, Names, NoExtras, ReducedPlant, Run, run_closed_loop};
+use crate::runner::{Names, Run};
 use crate::scenario::{
     ControllerKind, Overrides, RegressorKind, Scenario, ScenarioError, SlipSpec,
 };
@@ -271,10 +269,8 @@ pub trait Robot<const N: usize, const M: usize, const K: usize, const NX: usize>
     }
 }
 
-/// The default closed loop of a [`Robot`]: the paper's adaptive controller with the `K` input
-/// gains unknown (`v̇ = a + diag(θ) G u`, [`UnknownInputGains`], nominal `θ = 1`) and the AD
-/// regressor, on the reduced model (8) of the robot's system and actuator as the true plant
-/// ([`ReducedPlant`], `λ` of eq. 1 per constraint).
+/// The default closed loop of a [`Robot`]: [`crate::runner::simulate_system`] on its system,
+/// actuator and output, with its names and wheel loads, the robot's name in the summary.
 pub fn simulate_reduced<R, const N: usize, const M: usize, const K: usize, const NX: usize>(
     robot: &R,
     scenario: &Scenario,
@@ -286,25 +282,17 @@ where
     if scenario.controller.regressor == RegressorKind::ClosedForm {
         return Err(no_closed_form(&robot.name()));
     }
-    let model = UnknownInputGains::new(robot.system(), robot.actuator());
-    let plant = ReducedPlant::new(robot.system(), robot.actuator());
-    let names = robot.names();
-    let name = robot.name();
-    run_closed_loop::<_, _, _, _, _, N, K, K, NX>(
-        ClosedLoop {
-            robot: &name,
-            model: &model,
-            theta_nominal: SVector::repeat(1.0),
-            output: robot.output(),
-            regressor: AdRegressor::<_, _, N>::new(&model, robot.output()),
-            plant: &plant,
-            extras: &NoExtras,
-            names: &names,
-            wheel_loads: robot.wheel_loads(&scenario.slip)?,
-        },
+    let mut run = crate::runner::simulate_system::<_, _, _, N, M, K, NX>(
+        robot.system(),
+        robot.actuator(),
+        robot.output(),
+        &robot.names(),
+        robot.wheel_loads(&scenario.slip)?,
         scenario,
         kind,
-    )
+    )?;
+    run.summary.robot = robot.name();
+    Ok(run)
 }
 
 /// The error for `controller.regressor = "closed-form"` on a robot without one.

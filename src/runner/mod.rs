@@ -20,6 +20,8 @@ pub use integrate::Integrator;
 pub use noise::MeasurementNoise;
 pub use plant::{AffinePlant, ConstraintForces, Plant, ReducedPlant};
 pub use reference::ScenarioReference;
-pub use run::{ClosedLoop, DIVERGENCE_LIMIT, Extras, Names, NoExtras, Run, run_closed_loop};
+pub use run::{
+    ClosedLoop, DIVERGENCE_LIMIT, Extras, Names, NoExtras, Run, run_closed_loop, simulate_system,
+};
 pub use summary::{LAST_WINDOW, Layout, STEADY_FROM, Summary};
 pub use write::{write_file_atomically, write_run, write_summary, write_trajectory};

@@ -4,13 +4,13 @@
 //! `substeps` per period), `λ` of eq. (1) at every row.
 
 use nalgebra::SVector;
-use pfaff_control::AdaptiveController;
-use pfaff_model::{OutputMap, ParameterizedModel, Regressor};
+use pfaff_control::{AdRegressor, AdaptiveController, UnknownInputGains};
+use pfaff_model::{Actuator, OutputMap, ParameterizedModel, PfaffianSystem, Regressor};
 
 use crate::Error;
 use crate::runner::summary::{Layout, Summary, SummaryInput};
-use crate::runner::{ConstraintForces, Integrator, MeasurementNoise, Plant};
-use crate::scenario::{ControllerKind, Scenario};
+use crate::runner::{ConstraintForces, Integrator, MeasurementNoise, Plant, ReducedPlant};
+use crate::scenario::{ControllerKind, RegressorKind, Scenario};
 
 /// A run stops as diverged when its state is not finite or its position `|x₀| + |x₁|` (the
 /// first two coordinates: the position of every wheeled robot) exceeds this, in m.
@@ -27,6 +27,21 @@ pub struct Names {
     pub input: Vec<String>,
     /// `y = h(q)`, `K` names.
     pub output: Vec<String>,
+}
+
+impl Names {
+    /// Numbered names for a robot of `N` coordinates and `K` inputs: `q1…qN, v1…vK` for the
+    /// state, `u1…uK` for the inputs, `y1…yK` for the outputs.
+    pub fn numbered(n: usize, k: usize) -> Self {
+        let list = |p: &str, m: usize| (1..=m).map(|i| format!("{p}{i}")).collect();
+        let mut state: Vec<String> = list("q", n);
+        state.extend(list("v", k));
+        Self {
+            state,
+            input: list("u", k),
+            output: list("y", k),
+        }
+    }
 }
 
 /// Per-row columns a robot adds to its trajectory (e.g. the end effector's position), from
@@ -293,6 +308,61 @@ where
         summary,
         failure,
     })
+}
+
+/// One closed-loop run of any robot made of a [`PfaffianSystem`], an [`Actuator`] and an
+/// output map, with nothing else written: the paper's adaptive controller with the `K` input
+/// gains unknown (`v̇ = a + diag(θ) G u`, [`UnknownInputGains`], nominal `θ = 1`) and the AD
+/// regressor (eq. 19), on the reduced model (8) with the robot's known forces as the true
+/// plant ([`ReducedPlant`], `λ` of eq. 1 per constraint). What a registered robot gets by
+/// default ([`crate::registry::Robot::simulate`]); `wheel_loads` (N per constraint) turn on the
+/// no-slip margin.
+pub fn simulate_system<
+    Sys,
+    Act,
+    H,
+    const N: usize,
+    const M: usize,
+    const K: usize,
+    const NX: usize,
+>(
+    system: &Sys,
+    actuator: &Act,
+    output: &H,
+    names: &Names,
+    wheel_loads: Option<Vec<f64>>,
+    scenario: &Scenario,
+    kind: ControllerKind,
+) -> Result<Run, Error>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+    H: OutputMap<N, K>,
+{
+    if scenario.controller.regressor == RegressorKind::ClosedForm {
+        return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
+            field: "controller.regressor".into(),
+            reason: "the unknown-input-gains model has no hand-written regressor: use \"ad\""
+                .into(),
+        }));
+    }
+    let model = UnknownInputGains::new(system, actuator);
+    let plant = ReducedPlant::new(system, actuator);
+    run_closed_loop::<_, _, _, _, _, N, K, K, NX>(
+        ClosedLoop {
+            robot: &scenario.name,
+            model: &model,
+            theta_nominal: SVector::repeat(1.0),
+            output,
+            regressor: AdRegressor::<_, _, N>::new(&model, output),
+            plant: &plant,
+            extras: &NoExtras,
+            names,
+            wheel_loads,
+        },
+        scenario,
+        kind,
+    )
 }
 
 fn check_names(names: &Names, nx: usize, k: usize) -> Result<(), Error> {
