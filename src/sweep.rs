@@ -173,7 +173,7 @@ pub fn merge_aggregates(parts: &[Vec<Aggregate>]) -> Result<Vec<Aggregate>, Erro
 pub struct SweepResult {
     /// The seeds, ascending and contiguous.
     pub seeds: Vec<u64>,
-    /// The metric names ([`metric_names`]).
+    /// The metric names ([`metric_names`](crate::runner::Summary::metric_names)).
     pub names: Vec<String>,
     /// Per seed, the metrics in `names` order.
     pub values: Vec<Vec<f64>>,

@@ -168,7 +168,7 @@ pub trait RobotEntry: Send + Sync {
 
 /// The part of the interface a robot author writes, for fixed sizes: `N` coordinates, `M`
 /// constraints, `K` inputs (and outputs), `NX = N + K`. Defaults give a robot the paper's
-/// controller with its `K` input gains unknown ([`UnknownInputGains`], AD regressor), the
+/// controller with its `K` input gains unknown ([`UnknownInputGains`](pfaff_control::UnknownInputGains), AD regressor), the
 /// reduced model (8) as its plant, and the generic evaluation and export; a robot overrides
 /// only what differs.
 pub trait Robot<const N: usize, const M: usize, const K: usize, const NX: usize>:

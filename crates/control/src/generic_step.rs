@@ -64,8 +64,9 @@ pub struct StepOutput<T: Scalar, const K: usize, const P: usize> {
 
 /// One control step of [`crate::AdaptiveController`] with the AD regressor, generic over the
 /// scalar (see the module documentation): the controller's own equations (the one
-/// implementation they share), with `D̂⁻¹` by [`inverse_with_condition`] (no typed error: the
-/// condition test's outcome is returned as `well_conditioned`), `W = J S ∂v̇/∂θ` by
+/// implementation they share), with `D̂⁻¹` (by the adjugate for `K ≤ 2`, by elimination above;
+/// no typed error: the Frobenius condition test's outcome is returned as `well_conditioned`),
+/// `W = J S ∂v̇/∂θ` by
 /// [`crate::acceleration_jacobian`] in the step's scalar (eq. 19), the law's
 /// [`crate::AdaptiveLaw::rate_generic`] and [`crate::AdaptiveLaw::update_generic`], and the `ζ`
 /// filter (spec S-7.2). `model` is evaluated at `θ̂` for the Lie derivatives (eq. 15) and
