@@ -18,7 +18,7 @@
 use std::process::ExitCode;
 
 use nalgebra::{Matrix2x3, Matrix3, Matrix3x2, SMatrix, SVector, Vector2, Vector3};
-use pfaff::export::{ExportFormat, ExportWhat, export_text};
+use pfaff::export::{ExportFormat, ExportWhat};
 use pfaff::model::{DirectTorque, OutputMap, PfaffianSystem, Scalar, christoffel_coriolis};
 use pfaff::registry::{Registry, Robot, RobotTable, check_table_keys, table_value};
 use pfaff::runner::{Integrator, Names, write_run};
@@ -315,7 +315,7 @@ fn demo() -> Result<(), Box<dyn std::error::Error>> {
 
     // (c) The SymPy export, traced from the impls above; its G₂ = Sᵀ G (gravity reduced)
     // against the hand formula [m g sin β cos φ, −m g sin β a sin φ] at the trace's state.
-    let py = export_text(&*robot, ExportWhat::All, None, ExportFormat::Sympy)?;
+    let py = robot.export_text(ExportWhat::All, None, ExportFormat::Sympy)?;
     assert!(py.contains("state = [x, y, phi, u, omega]"), "{py}");
     let trace = robot.trace(ExportWhat::Model, None)?;
     let g2 = trace

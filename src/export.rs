@@ -19,7 +19,6 @@ use pfaff_model::{
 use pfaff_symbolic::{Export, Matrix, Op, Traced, Tracer, emit_latex, emit_rust, emit_sympy};
 
 use crate::Error;
-use crate::registry::RobotInstance;
 
 pub use crate::generated::sample_state;
 
@@ -392,21 +391,14 @@ where
     ])
 }
 
-/// The export text of a robot in `format` (Rust: a function named after the robot and what,
-/// [`rust_fn_name`]).
-pub fn export_text(
-    robot: &dyn RobotInstance,
-    what: ExportWhat,
-    theta_hat: Option<&[f64]>,
-    format: ExportFormat,
-) -> Result<String, Error> {
-    let t = robot.trace(what, theta_hat)?;
+/// A robot's trace as text in `format` (Rust: a function named `fn_name`,
+/// [`rust_fn_name`] for a robot's). [`crate::registry::RobotInstance::export_text`] traces
+/// and renders in one call.
+pub fn render(trace: &RobotTrace, fn_name: &str, format: ExportFormat) -> Result<String, Error> {
     Ok(match format {
-        ExportFormat::Sympy => emit_sympy(&t.export),
-        ExportFormat::Latex => emit_latex(&t.export),
-        ExportFormat::Rust => {
-            emit_rust(&t.export, &rust_fn_name(&robot.info().name, what)).map_err(symbolic_error)?
-        }
+        ExportFormat::Sympy => emit_sympy(&trace.export),
+        ExportFormat::Latex => emit_latex(&trace.export),
+        ExportFormat::Rust => emit_rust(&trace.export, fn_name).map_err(symbolic_error)?,
     })
 }
 

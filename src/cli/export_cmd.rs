@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use crate::Error;
 use crate::cli::args::RobotArgs;
 use crate::cli::parse::parse_list;
-use crate::export::{ExportFormat, ExportWhat, export_text};
+use crate::export::{ExportFormat, ExportWhat};
 use crate::registry::Registry;
 
 /// Output formats of `pfaff export`.
@@ -85,12 +85,7 @@ pub fn run(args: &ExportArgs, registry: &Registry) -> Result<(), Error> {
         .as_deref()
         .map(|t| parse_list("--theta-hat", t))
         .transpose()?;
-    let text = export_text(
-        &*robot,
-        args.what.into(),
-        theta_hat.as_deref(),
-        args.format.into(),
-    )?;
+    let text = robot.export_text(args.what.into(), theta_hat.as_deref(), args.format.into())?;
     match &args.out {
         Some(p) => crate::runner::write_file_atomically(p, |w| {
             std::io::Write::write_all(w, text.as_bytes())

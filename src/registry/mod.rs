@@ -40,7 +40,7 @@ pub use trailers::{MAX_TRAILERS, TrailersEntry, TrailersRobot, trailer_count};
 
 use crate::Error;
 use crate::eval::{EvalRequest, Evaluation};
-use crate::export::{DirectValue, ExportWhat, RobotTrace};
+use crate::export::{DirectValue, ExportFormat, ExportWhat, RobotTrace};
 use crate::runner::{Names, Run};
 use crate::scenario::{
     ControllerKind, Overrides, RegressorKind, Scenario, ScenarioError, SlipSpec,
@@ -134,6 +134,18 @@ pub trait RobotInstance: Send + Sync {
     /// What reading the robot's files warned about (URDF quirks), one line each.
     fn warnings(&self) -> Vec<String> {
         Vec::new()
+    }
+    /// The robot's export in `format` (`pfaff export`): [`Self::trace`], then
+    /// [`crate::export::render`] (a Rust function named by [`crate::export::rust_fn_name`]).
+    fn export_text(
+        &self,
+        what: ExportWhat,
+        theta_hat: Option<&[f64]>,
+        format: ExportFormat,
+    ) -> Result<String, Error> {
+        let trace = self.trace(what, theta_hat)?;
+        let name = crate::export::rust_fn_name(&self.info().name, what);
+        crate::export::render(&trace, &name, format)
     }
 }
 

@@ -4,7 +4,7 @@
 //! numbers; the committed generated Rust (`tests/generated/wmr_lie.rs`) is what the emitter
 //! prints today and evaluates equal to pfaff; typed errors name the flag.
 
-use pfaff::export::{DirectValue, ExportFormat, ExportWhat, RobotTrace, export_text};
+use pfaff::export::{DirectValue, ExportFormat, ExportWhat, RobotTrace};
 use pfaff::registry::{Registry, RobotInstance, table_of};
 
 /// What to export: a robot of the registry by name, with its options.
@@ -42,12 +42,8 @@ fn direct_values(req: &ExportRequest, x: &[f64]) -> Result<Vec<DirectValue>, pfa
 }
 
 fn text(req: &ExportRequest, format: ExportFormat) -> Result<String, pfaff::Error> {
-    export_text(
-        &*req.instance()?,
-        req.what,
-        req.theta_hat.as_deref(),
-        format,
-    )
+    req.instance()?
+        .export_text(req.what, req.theta_hat.as_deref(), format)
 }
 
 #[expect(

@@ -3,7 +3,7 @@
 //! ([`AdaptiveController`] with the AD regressor) computes, to 1e-12, step after step in closed
 //! loop and at random states (saturated and not); errors are the generic controller's.
 //!
-//! Regenerate the committed file with `PFAFF_REGENERATE=1 cargo test --test generated_step`.
+//! Regenerate the committed file with `PFAFF_REGENERATE=1 cargo test --test it generated_step`.
 
 use nalgebra::{Vector2, Vector5};
 use pfaff::control::{
@@ -42,7 +42,7 @@ fn committed_module_is_what_regenerating_gives() {
     assert!(
         committed == fresh,
         "src/generated/wmr_control_step.rs is stale: regenerate with \
-         `PFAFF_REGENERATE=1 cargo test --test generated_step`"
+         `PFAFF_REGENERATE=1 cargo test --test it generated_step`"
     );
     // Straight-line code: no loops, no calls but f64's own functions, no allocation.
     for word in [

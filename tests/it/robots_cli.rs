@@ -425,3 +425,164 @@ fn export_and_eval_agree_on_car_and_trailers() {
         }
     }
 }
+
+/// `pfaff robots --json` lists the registry with the keys the interface names, and every listed
+/// robot (the trailer family at both ends of its range and its default) runs every command:
+/// `simulate` to 25 s writes the columns and summary keys its sizes and names predict, `sweep`
+/// over 3 seeds writes 3 rows, `eval` at a state of its size gives `h` (K) and `D` (K×K), and
+/// `export --format sympy` defines `exprs`; a command that cannot apply is a one-line error
+/// saying why (exit 1).
+#[test]
+fn every_listed_robot_runs_every_command() {
+    let list = json(&pfaff(&["robots", "--json"]));
+    let list = list.as_array().unwrap();
+    let names: Vec<&str> = list.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["paper-wmr", "car", "trailers-N", "mobile-manipulator"]
+    );
+    for r in list {
+        for key in [
+            "name",
+            "N",
+            "M",
+            "K",
+            "state_names",
+            "input_names",
+            "output_names",
+            "options",
+            "default_scenario",
+        ] {
+            assert!(r.get(key).is_some(), "{} lacks {key}", r["name"]);
+        }
+    }
+    let entry = |name: &str| list.iter().find(|r| r["name"] == name).unwrap();
+    // The family's sizes are trailers-3's; trailers-1 and -10 have N = 3 + 1 and 3 + 10.
+    let robots: Vec<(&str, usize, usize, usize)> = ["paper-wmr", "car", "mobile-manipulator"]
+        .into_iter()
+        .map(|n| {
+            let e = entry(n);
+            let u = |k: &str| e[k].as_u64().unwrap() as usize;
+            (n, u("N"), u("M"), u("K"))
+        })
+        .chain([
+            ("trailers-1", 4, 2, 2),
+            ("trailers-3", 6, 4, 2),
+            ("trailers-10", 13, 11, 2),
+        ])
+        .collect();
+    assert_eq!(
+        (
+            entry("trailers-N")["N"].as_u64(),
+            entry("trailers-N")["M"].as_u64()
+        ),
+        (Some(6), Some(4))
+    );
+    for (name, n, m, k) in robots {
+        let dir = scratch(&format!("matrix-{name}"));
+        let d = dir.to_str().unwrap();
+        // simulate
+        let t_end = if name == "trailers-10" { "5" } else { "25" };
+        ok(&pfaff(&[
+            "simulate", "--robot", name, "--t-end", t_end, "--out", d,
+        ]));
+        let (header, rows) = read_csv(&dir.join("trajectory.csv"));
+        let s = summary(&dir);
+        let p = s["theta_hat_final"].as_array().unwrap().len();
+        let outputs: Vec<&str> = s["outputs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|o| o.as_str().unwrap())
+            .collect();
+        assert_eq!(outputs.len(), k, "{name}");
+        assert_eq!(header[0], "t");
+        for o in &outputs {
+            assert!(header.contains(&format!("yr_{o}")), "{name}: {header:?}");
+            assert!(header.contains(&format!("e_{o}")), "{name}: {header:?}");
+        }
+        for i in 1..=p {
+            assert!(header.contains(&format!("theta_hat{i}")), "{name}");
+        }
+        for j in 1..=m {
+            assert!(header.contains(&format!("lambda{j}")), "{name}");
+        }
+        // t, the n + k states, 2k reference/error columns, k inputs, p, m, and extras.
+        assert!(header.len() >= 1 + (n + k) + 2 * k + k + p + m, "{name}");
+        let dt: f64 = rows[1][0] - rows[0][0];
+        assert!((rows.last().unwrap()[0] - t_end.parse::<f64>().unwrap()).abs() < dt);
+        assert_eq!(s["robot"], name);
+        assert_eq!(s["rms_e"].as_array().unwrap().len(), k);
+        assert_eq!(s["diverged"], false, "{name}: {s}");
+        for f in ["path", "errors", "lambda"] {
+            assert!(dir.join(format!("{f}.png")).is_file(), "{name}: {f}.png");
+        }
+        // sweep
+        if name != "trailers-10" {
+            ok(&pfaff(&[
+                "sweep",
+                "--robot",
+                name,
+                "--t-end",
+                "25",
+                "--seed-count",
+                "3",
+                "--out",
+                d,
+            ]));
+            let (header, rows) = read_csv(&dir.join("seeds_0_2.csv"));
+            assert_eq!(rows.len(), 3, "{name}");
+            assert_eq!(
+                header.iter().filter(|h| h.starts_with("rms_e_")).count(),
+                k + 1,
+                "{name}: rms_e per output and rms_e_last40"
+            );
+        }
+        // eval at a state of the robot's size
+        let state: Vec<String> = (0..n + k)
+            .map(|i| format!("{}", 0.1 + 0.05 * i as f64))
+            .collect();
+        let e = json(&pfaff(&[
+            "eval",
+            "--robot",
+            name,
+            "--state",
+            &state.join(","),
+        ]));
+        assert_eq!(nums(&e["h"]).len(), k, "{name}");
+        assert_eq!(nums(&e["D"]).len(), k * k, "{name}");
+        assert!(nums(&e["D"]).iter().all(|x| x.is_finite()));
+        // the wrong size is a one-line error naming the state
+        let bad = pfaff(&["eval", "--robot", name, "--state", &state[..n].join(",")]);
+        assert_eq!(bad.status.code(), Some(1), "{name}");
+        let err = String::from_utf8_lossy(&bad.stderr);
+        assert!(
+            err.starts_with("pfaff: error:") && err.contains("state"),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        // export
+        let py = dir.join("export.py");
+        ok(&pfaff(&[
+            "export",
+            "--robot",
+            name,
+            "--format",
+            "sympy",
+            "--out",
+            py.to_str().unwrap(),
+        ]));
+        let text = std::fs::read_to_string(&py).unwrap();
+        assert!(text.contains("exprs") && text.contains("\"D\""), "{name}");
+        // the paper WMR's control step is not defined for the others: said so
+        if name != "paper-wmr" {
+            let o = pfaff(&[
+                "export", "--robot", name, "--format", "sympy", "--what", "control",
+            ]);
+            assert_eq!(o.status.code(), Some(1));
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(err.contains("paper-wmr only"), "{err}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
