@@ -1,10 +1,13 @@
-//! Criterion benches (issues 3, 4, 6): the full control step by the generic AD route and by
+//! Benches (issues 3, 4, 6): the full control step by the generic AD route and by
 //! the hand-written closed form, same run; one simulation step (noise, control, plant); one
 //! 140-s paper run.
 
+mod harness;
+
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use harness::Criterion;
+
 use nalgebra::{SVector, Vector5, Vector6};
 use pfaff::control::{
     AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
@@ -111,5 +114,7 @@ fn control_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, control_step);
-criterion_main!(benches);
+fn main() {
+    let mut c = Criterion::from_args();
+    control_step(&mut c);
+}

@@ -1,10 +1,13 @@
-//! Criterion benches (issue 2, 6): model evaluation f, g; L_f h + L_f²h + D by the general
+//! Benches (issue 2, 6): model evaluation f, g; L_f h + L_f²h + D by the general
 //! engine, by the pseudo-velocity engine and by the hand-written closed form, in the same run;
 //! the generic reduction of the N-trailer robot for n = 4 … 13.
 
+mod harness;
+
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use harness::Criterion;
+
 use nalgebra::{SVector, Vector2, Vector3, Vector5, Vector6};
 use pfaff::control::{Reduced, lie_derivatives_generic, lie_derivatives_mechanical};
 use pfaff::model::{AtTheta, ControlAffine, DirectTorque, OnConfiguration, join_state};
@@ -105,5 +108,8 @@ fn trailers(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, wmr, trailers);
-criterion_main!(benches);
+fn main() {
+    let mut c = Criterion::from_args();
+    wmr(&mut c);
+    trailers(&mut c);
+}
