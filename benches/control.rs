@@ -99,7 +99,6 @@ fn control_step(c: &mut Criterion) {
             Integrator::Euler.advance(&plant, 2.0, black_box(&x), &u, 0.02, 1)
         })
     });
-    g.sample_size(20);
     let robot = Registry::builtin()
         .build("paper-wmr", &RobotTable::new())
         .unwrap();

@@ -8,20 +8,20 @@
 use std::hint::black_box;
 
 /// The benchmark runner of one bench binary.
-pub struct Criterion {
+pub(crate) struct Criterion {
     filter: Option<String>,
 }
 
 impl Criterion {
     /// From the command line: the first argument that is not a flag is the filter.
-    pub fn from_args() -> Self {
+    pub(crate) fn from_args() -> Self {
         Self {
             filter: std::env::args().skip(1).find(|a| !a.starts_with('-')),
         }
     }
 
     /// A group of benchmarks, named in the output.
-    pub fn benchmark_group(&mut self, name: &str) -> Group<'_> {
+    pub(crate) fn benchmark_group(&mut self, name: &str) -> Group<'_> {
         Group {
             c: self,
             name: name.to_owned(),
@@ -31,20 +31,15 @@ impl Criterion {
 }
 
 /// A named group of benchmarks.
-pub struct Group<'a> {
+pub(crate) struct Group<'a> {
     c: &'a Criterion,
     name: String,
     batches: usize,
 }
 
 impl Group<'_> {
-    /// The number of timed batches per benchmark (default 15).
-    pub fn sample_size(&mut self, n: usize) {
-        self.batches = n.max(3);
-    }
-
     /// Runs one benchmark (unless filtered out) and prints its time per iteration.
-    pub fn bench_function(&mut self, id: &str, f: impl FnOnce(&mut Bencher)) {
+    pub(crate) fn bench_function(&mut self, id: &str, f: impl FnOnce(&mut Bencher)) {
         let full = format!("{}/{id}", self.name);
         if self
             .c
@@ -63,18 +58,18 @@ impl Group<'_> {
     }
 
     /// Ends the group.
-    pub fn finish(self) {}
+    pub(crate) fn finish(self) {}
 }
 
 /// Times the routine of one benchmark.
-pub struct Bencher {
+pub(crate) struct Bencher {
     batches: usize,
     ns: f64,
 }
 
 impl Bencher {
     /// Times `routine` (its result goes through `black_box`).
-    pub fn iter<R>(&mut self, mut routine: impl FnMut() -> R) {
+    pub(crate) fn iter<R>(&mut self, mut routine: impl FnMut() -> R) {
         self.ns = pfaff::bench::ns_per_call(
             || {
                 black_box(routine());
