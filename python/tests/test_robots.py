@@ -102,14 +102,16 @@ def member(r):
 def test_every_robot_simulates_sweeps_and_evaluates():
     for r in pfaff.robots():
         name = member(r)
-        run = pfaff.simulate(robot=name, t_end=2.0)
+        run = pfaff.simulate(robot=name, t_end=25.0)
         assert run["failure"] is None, name
+        assert not run["summary"]["diverged"], name
+        assert abs(run["t"][-1] - 25.0) < 1e-6, name
         assert list(run["summary"]["outputs"]) == r["output_names"]
         for s in r["state_names"]:
             assert run[s].shape == run["t"].shape, (name, s)
-        sw = pfaff.sweep(robot=name, t_end=1.0, seed_count=2)
-        assert list(sw["seed"]) == [0, 1]
-        assert sw["aggregate"]["diverged"]["count"] == 2
+        sw = pfaff.sweep(robot=name, t_end=25.0, seed_count=3)
+        assert list(sw["seed"]) == [0, 1, 2]
+        assert sw["aggregate"]["diverged"]["count"] == 3
         e = pfaff.eval_robot(name, [0.1 * (i + 1) for i in range(r["N"] + r["K"])])
         assert "D" in e and np.isfinite(e["D"]).all(), name
 
