@@ -70,3 +70,14 @@ pub(crate) fn scenario_from_toml(
         &Default::default(),
     )
 }
+
+/// A CSV file as its header and rows of numbers.
+pub(crate) fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}

@@ -20,6 +20,8 @@ use pfaff::registry::Registry;
 use pfaff::runner::Run;
 use pfaff::scenario::ControllerKind;
 
+use crate::common::read_csv;
+
 const TOL: f64 = 1e-12;
 
 fn fixture(name: &str) -> PathBuf {
@@ -41,16 +43,6 @@ fn renamed(name: &str) -> String {
             _ => other.into(),
         },
     }
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 /// `a` equals `b` to `TOL` relative to `scale` (NaN equals NaN).

@@ -12,7 +12,7 @@ use pfaff::registry::{Friction, WheelDisturbance, WmrPlant};
 use pfaff::runner::Plant;
 use pfaff::scenario::ControllerKind;
 
-use crate::common::{robot, scenario};
+use crate::common::{read_csv, robot, scenario};
 
 fn pfaff(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_pfaff"))
@@ -35,16 +35,6 @@ fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("pfaff-robots-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let header = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
 }
 
 fn summary(dir: &Path) -> serde_json::Value {
