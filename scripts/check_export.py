@@ -87,6 +87,19 @@ class _AtState:
         return sympy.Float(self._values[name], 30)
 
 
+def _importing(fake):
+    """Builtins under which the export's own `import sympy` binds `fake`."""
+    import builtins
+    real = builtins.__import__
+
+    def imp(name, *args, **kwargs):
+        return fake if name == "sympy" else real(name, *args, **kwargs)
+
+    b = dict(builtins.__dict__)
+    b["__import__"] = imp
+    return b
+
+
 def evaluate(src, robot, rng):
     ns = {"sympy": sympy}
     exec(src, ns)  # symbolically once: defines state, exprs, conditions
@@ -95,7 +108,7 @@ def evaluate(src, robot, rng):
     values = {key: [] for key in ns["exprs"]}
     code = compile(src, f"<pfaff export {robot}>", "exec")
     for x in states:
-        at = {"sympy": _AtState(dict(zip(names, x)))}
+        at = {"__builtins__": _importing(_AtState(dict(zip(names, x))))}
         exec(code, at)
         for key, m in at["exprs"].items():
             values[key].append([float(v) for v in m])

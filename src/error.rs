@@ -27,6 +27,16 @@ pub enum Error {
     /// A figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// A state where the robot's decoupling matrix is singular, with the robot's singular set.
+    #[error("{robot}: {source}{}", singular_where(robot, singular_set))]
+    Singular {
+        /// The robot.
+        robot: String,
+        /// Where its `D` is singular (may be empty).
+        singular_set: String,
+        /// The control error.
+        source: pfaff_control::ControlError,
+    },
     /// A malformed command-line value.
     #[error("invalid {what}: {reason}")]
     InvalidArgument {
@@ -43,4 +53,12 @@ pub enum Error {
         /// The OS error.
         message: String,
     },
+}
+
+fn singular_where(robot: &str, set: &str) -> String {
+    if set.is_empty() {
+        String::new()
+    } else {
+        format!("; {robot}'s D is singular where {set}")
+    }
 }

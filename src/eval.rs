@@ -44,6 +44,46 @@ pub struct ModelReport {
     pub det_D_hat: f64,
 }
 
+/// The paper's WMR's `θ̂` (eq. 50) as a user gives it to `eval` or `export`: six finite
+/// entries with the signs every physical robot has. `θ₁ = 1/(m r)`, `θ₃ = b/(I r)`,
+/// `θ₄ = 1/(m r²)`, `θ₅ = b²/(I r²)` are positive (a zero `θ̂₁` or `θ̂₃` makes `D̂` singular
+/// everywhere), and `θ₂ = m_c d/m`, `θ₆ = m_c d/I` both have the sign of `d`, so they cannot
+/// have opposite signs.
+pub fn check_wmr_theta_hat(th: &[f64]) -> Result<(), crate::Error> {
+    let bad = |reason: String| crate::Error::InvalidArgument {
+        what: "theta_hat".into(),
+        reason,
+    };
+    if th.len() != 6 {
+        return Err(bad(format!("{} values given, θ̂ has 6 (eq. 50)", th.len())));
+    }
+    if let Some((i, v)) = th.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(bad(format!("θ̂{} = {v} is not finite", i + 1)));
+    }
+    for (i, what) in [
+        (0, "1/(m r)"),
+        (2, "b/(I r)"),
+        (3, "1/(m r²)"),
+        (4, "b²/(I r²)"),
+    ] {
+        if th[i] <= 0.0 {
+            return Err(bad(format!(
+                "θ̂{} = {} estimates {what}, which is > 0 for every robot (m, I, r, b > 0)",
+                i + 1,
+                crate::scenario::num(th[i])
+            )));
+        }
+    }
+    if th[1] * th[5] < 0.0 {
+        return Err(bad(format!(
+            "θ̂₂ = {} and θ̂₆ = {} estimate m_c d/m and m_c d/I, which have the sign of d: they cannot differ in sign",
+            crate::scenario::num(th[1]),
+            crate::scenario::num(th[5])
+        )));
+    }
+    Ok(())
+}
+
 /// Evaluates the model quantities of the WMR at `x` with the true `θ` of `wmr` and at `theta_hat`.
 ///
 /// `M2`, `C2`, `B2`, `f_x`, `g_x`, `Lf2_h`, `D` come from the generic reduction of the
@@ -368,9 +408,10 @@ impl EvalRequest {
     }
 }
 
-/// The largest condition estimate of `D` an evaluation accepts (the controller's limit for the
-/// paper's WMR): beyond it the state is singular and `L_f²h`, `D⁻¹` are meaningless.
-pub const MAX_CONDITION: f64 = 1e12;
+/// The largest condition estimate of `D` an evaluation accepts (the controller's default
+/// limit, one rule for every robot): beyond it the state is singular and `L_f²h`, `D⁻¹` are
+/// meaningless.
+pub use pfaff_control::MAX_CONDITION;
 
 /// `pfaff eval` for any robot made of a [`PfaffianSystem`], an [`Actuator`] and an output
 /// `h(q)`: `robot`, `state_names`, `input_names`, `output_names`, `look_ahead` (when given),

@@ -29,8 +29,8 @@ pub const PRIOR_SIGMA: f64 = 0.1;
 /// Floors `θ̂₄, θ̂₅ ≥ 0.01` of the `recommended` controller: `θ₄ = 1/(m r²)` and
 /// `θ₅ = b²/(I r²)` (eq. 50) are positive for every physical robot, as `θ₁`, `θ₃` are.
 pub const THETA_FLOORS_45: [f64; 2] = [0.01, 0.01];
-/// Largest accepted condition estimate of `D̂`.
-pub const MAX_CONDITION: f64 = 1e12;
+/// Largest accepted condition estimate of `D̂`: the one rule of every robot.
+pub use pfaff_control::MAX_CONDITION;
 /// End time of the experiment, s (spec S-6).
 pub const T_END: f64 = 140.0;
 /// Controller period and Euler step, s (spec S-6).

@@ -60,6 +60,15 @@ pub enum ScenarioError {
         /// What is wrong.
         reason: String,
     },
+    /// A command-line override (`--dt`, `--t-end`, …; the Python module's keyword of the same
+    /// name) is out of range, alone or against the scenario.
+    #[error("invalid {flag}: {reason}")]
+    Argument {
+        /// The flag, e.g. `--dt`.
+        flag: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// Neither a built-in scenario of the robot nor a `.toml` file.
     #[error(
         "unknown scenario {name:?}: the built-in scenarios are {known:?}, or give a .toml file"
@@ -401,11 +410,14 @@ pub fn check_name(name: &str) -> Result<(), ScenarioError> {
 pub fn check_time(t_end: f64, dt: f64, substeps: usize) -> Result<(), ScenarioError> {
     for (field, v) in [("t_end", t_end), ("dt", dt)] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(invalid(field, format!("{v} must be finite and > 0")));
+            return Err(invalid(field, format!("{} must be finite and > 0", num(v))));
         }
     }
     if dt > t_end {
-        return Err(invalid("dt", format!("{dt} exceeds t_end = {t_end}")));
+        return Err(invalid(
+            "dt",
+            format!("{} exceeds t_end = {}", num(dt), num(t_end)),
+        ));
     }
     let steps = (t_end / dt).round();
     if steps > MAX_STEPS {
@@ -421,6 +433,17 @@ pub fn check_time(t_end: f64, dt: f64, substeps: usize) -> Result<(), ScenarioEr
         ));
     }
     Ok(())
+}
+
+/// A number for a message: as Rust prints it when that is short, else in exponent form
+/// (`1e300`, not 301 digits).
+pub fn num(v: f64) -> String {
+    let plain = v.to_string();
+    if plain.len() <= 16 {
+        plain
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// The 1-based line of `key` in a TOML text (a `key =` line or a `[key]` header), for
@@ -503,7 +526,7 @@ impl Scenario {
                 error: ErrorKind::SatAware,
                 adaptation: true,
                 regressor: RegressorKind::Ad,
-                max_condition: 1e12,
+                max_condition: pfaff_control::MAX_CONDITION,
             },
             noise: NoiseSpec {
                 enabled: false,
@@ -721,6 +744,34 @@ impl Scenario {
             move |e: pfaff_control::ControlError| invalid(field, e.to_string())
         };
         let x0 = PerEntry::Each(self.initial_state.clone()).resolve::<NX>("initial_state")?;
+        // Every per-entry array is checked against the robot's sizes, whether or not this
+        // controller reads it (an array of the wrong length is never ignored).
+        for (field, p) in [
+            ("controller.beta1", &c.beta1),
+            ("controller.beta2", &c.beta2),
+            ("controller.alpha", &c.alpha),
+            ("controller.u_max", &c.u_max),
+        ] {
+            p.resolve::<K>(field)?;
+        }
+        for (field, p) in [
+            ("controller.gamma", Some(&c.gamma)),
+            ("controller.theta_hat0", c.theta_hat0.as_ref()),
+            (
+                "controller.theta_hat0_factors",
+                c.theta_hat0_factors.as_ref(),
+            ),
+            ("controller.theta_min", Some(&c.theta_min)),
+            ("controller.theta_max", Some(&c.theta_max)),
+            (
+                "controller.recommended_theta_min",
+                Some(&c.recommended_theta_min),
+            ),
+        ] {
+            if let Some(p) = p {
+                p.resolve::<P>(field)?;
+            }
+        }
         let gains = TrackingGains::new(
             c.beta1.resolve::<K>("controller.beta1")?,
             c.beta2.resolve::<K>("controller.beta2")?,
@@ -919,6 +970,38 @@ impl Overrides {
         if let Some(t) = self.t_end {
             s.t_end = t;
         }
-        s.validate()
+        // A bad value the command line gave is named by its flag, not as a scenario field.
+        for (flag, v) in [("--dt", self.dt), ("--t-end", self.t_end)] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(ScenarioError::Argument {
+                    flag: flag.into(),
+                    reason: format!("{} must be finite and > 0", num(v)),
+                });
+            }
+        }
+        s.validate().map_err(|e| match e {
+            ScenarioError::Invalid { field, reason }
+                if (field == "dt" || field == "t_end")
+                    && (self.dt.is_some() || self.t_end.is_some()) =>
+            {
+                let flag = if field == "dt" && self.dt.is_some() || self.t_end.is_none() {
+                    "--dt"
+                } else {
+                    "--t-end"
+                };
+                let reason = if reason.contains("t_end =") {
+                    reason
+                } else {
+                    format!("{reason} (dt = {}, t_end = {})", num(s.dt), num(s.t_end))
+                };
+                ScenarioError::Argument {
+                    flag: flag.into(),
+                    reason,
+                }
+            }
+            e => e,
+        })
     }
 }

@@ -36,7 +36,7 @@ pub mod urdf_cmd;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 use crate::registry::{Registry, RobotInstance};
 
@@ -108,9 +108,16 @@ where
     I: IntoIterator<Item = A>,
     A: Into<std::ffi::OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
+    let args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
-        Err(e) => return argument_error(e),
+        Err(e) => {
+            let args: Vec<String> = args
+                .iter()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect();
+            return argument_error(e, &args);
+        }
     };
     match run(cli, &registry) {
         Ok(()) => ExitCode::SUCCESS,
@@ -129,7 +136,7 @@ where
 
 /// clap's error as one line (`pfaff: error: …`, exit 1), or help and version as clap prints
 /// them (exit 0).
-fn argument_error(e: clap::Error) -> ExitCode {
+fn argument_error(e: clap::Error, args: &[String]) -> ExitCode {
     use clap::error::ErrorKind;
     if matches!(
         e.kind(),
@@ -145,20 +152,75 @@ fn argument_error(e: clap::Error) -> ExitCode {
         };
     }
     let text = e.render().to_string();
-    let first = text
-        .lines()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("invalid arguments")
-        .trim();
-    let first = first.strip_prefix("error: ").unwrap_or(first);
-    let hint = text
-        .lines()
-        .map(str::trim)
-        .find(|l| l.starts_with("tip:"))
-        .map(|t| format!(" ({t})"))
-        .unwrap_or_default();
-    eprintln!("pfaff: error: {first}{hint}");
+    eprintln!("pfaff: error: {}", argument_error_line(&text, &args));
     ExitCode::FAILURE
+}
+
+/// The longest argument value echoed back in a message, characters.
+pub const MAX_ECHO: usize = 60;
+
+/// `text` itself when at most [`MAX_ECHO`] characters, else its first ones and how long it
+/// was (`"999…" (200 characters)`), so a message stays one readable line.
+pub fn shorten(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= MAX_ECHO {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(MAX_ECHO - 20).collect();
+    format!("{head}… ({n} characters)")
+}
+
+/// clap's rendered error as one line: the message lines before `Usage:` joined (the missing
+/// arguments of "the following required arguments were not provided" included), quoted values
+/// shortened, and where to look (`see 'pfaff eval --help'`).
+fn argument_error_line(text: &str, args: &[String]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut tip = String::new();
+    for line in text.lines().map(str::trim) {
+        if line.starts_with("Usage:") || line.starts_with("For more information") {
+            break;
+        }
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(t) = line.strip_prefix("tip:") {
+            tip = format!(" ({})", t.trim());
+            continue;
+        }
+        parts.push(line.strip_prefix("error: ").unwrap_or(line).to_string());
+    }
+    let mut message = if parts.is_empty() {
+        "invalid arguments".to_string()
+    } else {
+        parts.join(" ")
+    };
+    // Long quoted values ('999…') are cut to MAX_ECHO characters.
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message.as_str();
+    while let Some(i) = rest.find('\'') {
+        out.push_str(&rest[..=i]);
+        rest = &rest[i + 1..];
+        match rest.find('\'') {
+            Some(j) => {
+                out.push_str(&shorten(&rest[..j]));
+                out.push('\'');
+                rest = &rest[j + 1..];
+            }
+            None => break,
+        }
+    }
+    out.push_str(rest);
+    message = out;
+    let subcommand = args
+        .iter()
+        .skip(1)
+        .find(|a| !a.starts_with('-'))
+        .filter(|a| Cli::command().find_subcommand(a.as_str()).is_some());
+    let help = match subcommand {
+        Some(s) => format!("; see 'pfaff {s} --help'"),
+        None => "; see 'pfaff --help'".to_string(),
+    };
+    format!("{message}{tip}{help}")
 }
 
 /// Prints what reading a robot's files warned about, one line each on stderr.

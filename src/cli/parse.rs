@@ -11,21 +11,30 @@ pub fn parse_vector(what: &str, text: &str, n: usize) -> Result<Vec<f64>, Error>
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != n {
         return Err(bad(format!(
-            "expected {n} comma-separated numbers, got {} in {text:?}",
-            parts.len()
+            "expected {n} comma-separated numbers, got {} in {:?}",
+            parts.len(),
+            crate::cli::shorten(text)
         )));
     }
     parts
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let v: f64 = p
-                .parse()
-                .map_err(|_| bad(format!("entry {} ({p:?}) is not a number", i + 1)))?;
+            let v: f64 = p.parse().map_err(|_| {
+                bad(format!(
+                    "entry {} ({:?}) is not a number",
+                    i + 1,
+                    crate::cli::shorten(p)
+                ))
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(bad(format!("entry {} ({p}) is not finite", i + 1)))
+                Err(bad(format!(
+                    "entry {} ({}) is not finite",
+                    i + 1,
+                    crate::cli::shorten(p)
+                )))
             }
         })
         .collect()
@@ -56,5 +65,13 @@ mod tests {
             let msg = parse_vector("s", text, 3).unwrap_err().to_string();
             assert!(msg.contains(needle), "{text}: {msg}");
         }
+        // A 50 000-entry list is not echoed back whole.
+        let long = vec!["1"; 50_000].join(",");
+        let msg = parse_vector("--state", &long, 5).unwrap_err().to_string();
+        assert!(
+            msg.contains("expected 5") && msg.contains("got 50000"),
+            "{msg}"
+        );
+        assert!(msg.len() < 200, "{} characters: {msg}", msg.len());
     }
 }

@@ -168,6 +168,9 @@ impl Robot<4, 2, 2, 6> for CarRobot {
     fn description(&self) -> String {
         "a front-steered car (rear-axle drive force, steering torque), look-ahead point".into()
     }
+    fn singular_set(&self) -> String {
+        "|φ| → π/2 (the steering at a right angle to the body) or L = 0".into()
+    }
     fn system(&self) -> &Car {
         &self.car
     }

@@ -281,6 +281,9 @@ impl<const N: usize, const K: usize, const NF: usize, const NX: usize> Robot<N, 
     fn description(&self) -> String {
         "a differential-drive base carrying an arm, from a URDF (default: TurtleBot3 Waffle Pi + OpenMANIPULATOR-X), with gravity".into()
     }
+    fn singular_set(&self) -> String {
+        "L = 0 (the tracked point on the wheel axis)".into()
+    }
     fn system(&self) -> &Self::System {
         &self.robot
     }
@@ -351,7 +354,7 @@ impl<const N: usize, const K: usize, const NF: usize, const NX: usize> Robot<N, 
                 error: ErrorKind::SatAware,
                 adaptation: true,
                 regressor: RegressorKind::ClosedForm,
-                max_condition: 1e12,
+                max_condition: pfaff_control::MAX_CONDITION,
             },
             noise: NoiseSpec {
                 enabled: true,

@@ -103,6 +103,8 @@ pub struct RobotInfo {
     pub default_scenario: String,
     /// Every built-in scenario.
     pub scenarios: Vec<String>,
+    /// Where the decoupling matrix `D` is singular ([`Robot::singular_set`]).
+    pub singular_set: String,
     /// For a family, the names it takes (`trailers-1` … `trailers-10`), and the instance
     /// the sizes above are of.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -209,6 +211,12 @@ pub trait Robot<const N: usize, const M: usize, const K: usize, const NX: usize>
     /// (reported by `pfaff eval`).
     fn look_ahead(&self) -> Option<f64> {
         None
+    }
+    /// Where the robot's decoupling matrix `D` (eq. 12) is singular, in its own coordinates
+    /// (the car: "|φ| → π/2 or L = 0"), named by every command that refuses a singular state;
+    /// empty where unknown.
+    fn singular_set(&self) -> String {
+        String::new()
     }
     /// State, input and output names.
     fn names(&self) -> Names;
@@ -343,6 +351,7 @@ where
                 .map(|s| s.name.clone())
                 .unwrap_or_default(),
             scenarios: scenarios.into_iter().map(|s| s.name).collect(),
+            singular_set: r.singular_set(),
             instances: None,
             sizes_of: None,
         }
@@ -371,11 +380,15 @@ where
     }
 
     fn simulate(&self, scenario: &Scenario, kind: ControllerKind) -> Result<Run, Error> {
-        self.0.simulate(scenario, kind)
+        self.0
+            .simulate(scenario, kind)
+            .map_err(|e| singular(&self.0, e))
     }
 
     fn eval(&self, state: &[f64], request: &EvalRequest) -> Result<Evaluation, Error> {
-        self.0.eval(state, request)
+        self.0
+            .eval(state, request)
+            .map_err(|e| singular(&self.0, e))
     }
 
     fn trace(&self, what: ExportWhat, theta_hat: Option<&[f64]>) -> Result<RobotTrace, Error> {
@@ -388,11 +401,35 @@ where
         theta_hat: Option<&[f64]>,
         x: &[f64],
     ) -> Result<Vec<DirectValue>, Error> {
-        self.0.direct_values(what, theta_hat, x)
+        self.0
+            .direct_values(what, theta_hat, x)
+            .map_err(|e| singular(&self.0, e))
     }
 
     fn warnings(&self) -> Vec<String> {
         self.0.warnings()
+    }
+}
+
+/// One conditioning rule for every robot and command: a singular decoupling matrix (condition
+/// estimate above the limit, [`pfaff_control::MAX_CONDITION`] unless a scenario's
+/// `controller.max_condition` sets it) is refused with the robot's own singular set named.
+fn singular<R, const N: usize, const M: usize, const K: usize, const NX: usize>(
+    robot: &R,
+    e: Error,
+) -> Error
+where
+    R: Robot<N, M, K, NX> + ?Sized,
+{
+    match e {
+        Error::Control(source @ pfaff_control::ControlError::SingularDecoupling { .. }) => {
+            Error::Singular {
+                robot: robot.name(),
+                singular_set: robot.singular_set(),
+                source,
+            }
+        }
+        e => e,
     }
 }
 

@@ -467,6 +467,10 @@ impl Robot<3, 1, 2, 5> for PaperWmr {
     fn description(&self) -> String {
         "the paper's differential-drive WMR (eqs. 47-52), DC motors, look-ahead point".into()
     }
+    fn singular_set(&self) -> String {
+        "L = 0 (the tracked point on the wheel axis), or θ̂₁ θ̂₃ = 0 (a zero input-gain estimate)"
+            .into()
+    }
     fn system(&self) -> &Wmr {
         &self.wmr
     }
@@ -584,11 +588,10 @@ impl Robot<3, 1, 2, 5> for PaperWmr {
     fn eval(&self, state: &[f64], request: &EvalRequest) -> Result<Evaluation, Error> {
         let x = vector::<5>("state", state)?;
         let theta_hat = match &request.theta_hat {
-            Some(t) => Some(SVector::<f64, 6>::from_column_slice(&check_len(
-                "theta_hat",
-                t,
-                6,
-            )?)),
+            Some(t) => {
+                crate::eval::check_wmr_theta_hat(t)?;
+                Some(SVector::<f64, 6>::from_column_slice(t))
+            }
             None => None,
         };
         let report = crate::eval::eval_wmr(
@@ -604,6 +607,9 @@ impl Robot<3, 1, 2, 5> for PaperWmr {
 
     fn trace(&self, what: ExportWhat, theta_hat: Option<&[f64]>) -> Result<RobotTrace, Error> {
         crate::export::check_theta_hat(what, theta_hat, 6)?;
+        theta_hat
+            .map(crate::eval::check_wmr_theta_hat)
+            .transpose()?;
         if what == ExportWhat::Control {
             let export = crate::generated::trace_wmr_control_step(
                 &self.params,
@@ -642,6 +648,9 @@ impl Robot<3, 1, 2, 5> for PaperWmr {
         x: &[f64],
     ) -> Result<Vec<DirectValue>, Error> {
         crate::export::check_theta_hat(what, theta_hat, 6)?;
+        theta_hat
+            .map(crate::eval::check_wmr_theta_hat)
+            .transpose()?;
         if what == ExportWhat::Control {
             return Ok(
                 crate::generated::direct_control_values(&self.params, self.output.l, x)?

@@ -56,6 +56,9 @@ impl<const NT: usize, const NQ: usize, const M: usize, const NX: usize> Robot<NQ
     fn description(&self) -> String {
         "a differential-drive tractor with N on-axle trailers (N = 1..10), look-ahead point".into()
     }
+    fn singular_set(&self) -> String {
+        "L = 0 (the tracked point on the tractor's axle)".into()
+    }
     fn system(&self) -> &Self::System {
         &self.robot
     }

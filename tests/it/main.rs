@@ -9,6 +9,7 @@ mod dynamics_cli;
 mod export;
 mod fuzz_inputs;
 mod generated_step;
+mod input_checks;
 mod lambda_newton;
 mod mm_cli;
 mod model_ad_vs_closed_form;

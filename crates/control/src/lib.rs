@@ -52,8 +52,9 @@ pub use gains::{Kyp, TrackingGains, solve_lyapunov};
 pub use generic_step::{StepInput, StepOutput, control_step_generic};
 pub use input_gains::UnknownInputGains;
 pub use lie::{
-    DecouplingDiagnostic, LieDerivatives, check_finite, decoupling_diagnostic, invert_decoupling,
-    lie_derivatives, lie_derivatives_generic, lie_f_h_generic, lie_g_h, relative_degree,
+    DecouplingDiagnostic, LieDerivatives, MAX_CONDITION, check_finite, decoupling_diagnostic,
+    invert_decoupling, lie_derivatives, lie_derivatives_generic, lie_f_h_generic, lie_g_h,
+    relative_degree,
 };
 pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
 pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};

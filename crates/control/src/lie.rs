@@ -212,6 +212,11 @@ pub fn decoupling_diagnostic<const K: usize>(d: &SMatrix<f64, K, K>) -> Decoupli
 }
 
 /// `D⁻¹`, or a typed error: [`ControlError::NonFinite`] if `D` has a non-finite entry,
+/// The default largest condition estimate of `D` (or `D̂`) accepted, by every command and
+/// robot: beyond it the state is treated as singular (`D⁻¹`, and the law (14) with it, are
+/// meaningless). A scenario's `controller.max_condition` may set another for its runs.
+pub const MAX_CONDITION: f64 = 1e12;
+
 /// [`ControlError::SingularDecoupling`] if `D` is not invertible or its Frobenius condition
 /// estimate `‖D‖_F ‖D⁻¹‖_F` (an upper bound of the 2-norm condition number, cheap and
 /// allocation-free for the control loop) exceeds `max_condition`. `D` is scaled by its largest
