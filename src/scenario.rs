@@ -244,7 +244,7 @@ pub enum RegressorKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
-    /// The unmodified law, `σ = 0` (the paper's ref. \[11\]).
+    /// The unmodified law, `σ = 0` (the paper's reference 11).
     Afl,
     /// The σ-modified law of eq. (13), `σ` = `controller.sigma`.
     RobustAfl,

@@ -152,7 +152,7 @@ fn argument_error(e: clap::Error, args: &[String]) -> ExitCode {
         };
     }
     let text = e.render().to_string();
-    eprintln!("pfaff: error: {}", argument_error_line(&text, &args));
+    eprintln!("pfaff: error: {}", argument_error_line(&text, args));
     ExitCode::FAILURE
 }
 
