@@ -55,7 +55,10 @@ pub fn check_wmr_theta_hat(th: &[f64]) -> Result<(), crate::Error> {
         reason,
     };
     if th.len() != 6 {
-        return Err(bad(format!("{} values given, θ̂ has 6 (eq. 50)", th.len())));
+        return Err(bad(format!(
+            "expected 6 numbers (θ̂ of eq. 50), got {}",
+            th.len()
+        )));
     }
     if let Some((i, v)) = th.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(bad(format!("θ̂{} = {v} is not finite", i + 1)));

@@ -98,3 +98,16 @@ def test_sympy_export_runs_on_its_own(pfaff_bin, tmp_path):
     p = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() == "(2, 2) 5"
+
+
+def test_scenario_files_unknown_keys_and_missing_files(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("tend = 5\n")
+    with pytest.raises(ValueError, match=r"tend.*bad.toml:1: unknown key"):
+        pfaff.simulate(scenario=str(bad))
+    long = tmp_path / "long.toml"
+    long.write_text("initial_state = [1, 2, 0.3, 0, 0, 99]\n")
+    with pytest.raises(ValueError, match="has 6 entries, the robot needs 5"):
+        pfaff.simulate(scenario=str(long))
+    with pytest.raises(FileNotFoundError):
+        pfaff.simulate(scenario=str(tmp_path / "missing.toml"))

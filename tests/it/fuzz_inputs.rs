@@ -362,12 +362,21 @@ fn regression_step_count_is_bounded() {
         dt: Some(1e-300),
         ..Overrides::default()
     };
+    // From the command line's overrides the error names the flag.
     for robot in [None, Some("mobile-manipulator")] {
         let e = Registry::builtin()
             .load(None, robot, &Default::default(), &o)
             .err()
             .unwrap();
-        assert_eq!(field_of(e).0, "dt");
+        match e {
+            pfaff::Error::Scenario(ScenarioError::Argument { flag, reason }) => {
+                assert!(
+                    flag == "--dt" && reason.contains("controller periods"),
+                    "{flag}: {reason}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
     }
     assert!(load("substeps = 18446744073709551615\n").is_err());
     let (field, _) = field_of(load("substeps = 10001\n").unwrap_err());
