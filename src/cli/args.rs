@@ -95,8 +95,8 @@ pub struct ScenarioArgs {
     /// Turn off measurement noise.
     #[arg(long)]
     pub no_noise: bool,
-    /// Noise seed.
-    #[arg(long)]
+    /// Noise seed (0 to 2⁶⁴ − 1).
+    #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<u64>,
     /// Controller period (s); the integration step is dt / substeps.
     #[arg(long, allow_hyphen_values = true)]
