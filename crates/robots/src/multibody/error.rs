@@ -1,6 +1,20 @@
 //! The multibody loader's error type.
 
+#[cfg(doc)]
+use crate::urdf::UrdfDocument;
 use crate::urdf::UrdfError;
+
+impl MultibodyError {
+    /// The error itself, without the file it is about ([`MultibodyError::InFile`] and
+    /// [`UrdfError::InFile`] unwrapped, the latter as [`MultibodyError::Urdf`]).
+    pub fn kind(&self) -> MultibodyError {
+        match self {
+            Self::InFile { error, .. } => error.kind(),
+            Self::Urdf(u) => Self::Urdf(u.kind().clone()),
+            other => other.clone(),
+        }
+    }
+}
 
 /// Why a URDF file could not be turned into a [`super::MultibodyModel`], or a model into a
 /// [`super::Multibody`] of a given size.
@@ -15,6 +29,18 @@ pub enum MultibodyError {
     /// loop, link with two parents, negative mass, inertia not positive definite, ...).
     #[error(transparent)]
     Urdf(#[from] UrdfError),
+    /// An error about the content of a file read by [`UrdfDocument::load`]: the file, the line
+    /// of the joint or link at fault (0 where none is named), and the error
+    /// ([`MultibodyError::kind`] unwraps it).
+    #[error("{}", if *line == 0 { format!("{source_name}: {error}") } else { format!("{source_name}:{line}: {error}") })]
+    InFile {
+        /// The file's path.
+        source_name: String,
+        /// The 1-based line of the joint or link at fault, 0 if none.
+        line: usize,
+        /// The error.
+        error: Box<MultibodyError>,
+    },
     /// A joint type the tree algorithms do not model (`floating`, `planar`, `spherical`).
     #[error(
         "joint '{joint}' is {kind}: only fixed, revolute, continuous and prismatic joints are supported"

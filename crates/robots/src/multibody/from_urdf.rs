@@ -68,8 +68,58 @@ fn unit_axis(
 }
 
 /// See [`UrdfDocument::multibody`]: the model, and the warnings of building it (not the
-/// document's).
+/// document's). Read from a file, errors name it and the line of the joint or link at fault.
 pub(crate) fn build(
+    doc: &UrdfDocument,
+    opts: &MultibodyOptions,
+) -> Result<(MultibodyModel, Vec<UrdfWarning>), MultibodyError> {
+    build_unlocated(doc, opts).map_err(|e| locate(doc, e))
+}
+
+/// `e` naming `doc`'s file and the line of the joint or link it names, if read from a file.
+fn locate(doc: &UrdfDocument, e: MultibodyError) -> MultibodyError {
+    use MultibodyError as E;
+    let e = match e {
+        E::Urdf(u) => return E::Urdf(doc.locate(u)),
+        E::InFile { .. } | E::MassMatrixNotPositiveDefinite { .. } => return e,
+        other => other,
+    };
+    if !doc.is_file() {
+        return e;
+    }
+    let joint = |name: &str| {
+        doc.robot
+            .joints
+            .iter()
+            .position(|j| j.name == name)
+            .map(|j| doc.joint_line(j))
+    };
+    let link = |name: &str| {
+        doc.robot
+            .links
+            .iter()
+            .position(|l| l.name == name)
+            .map(|l| doc.link_line(l))
+    };
+    let line = match &e {
+        E::UnsupportedJoint { joint: j, .. }
+        | E::MissingAxis { joint: j }
+        | E::DegenerateAxis { joint: j }
+        | E::BaseNotRoot { joint: j, .. }
+        | E::MimicLeaderNotFound { joint: j, .. }
+        | E::InvalidMimicLeader { joint: j, .. }
+        | E::NonFiniteMimic { joint: j } => joint(j),
+        E::Disconnected { links } => links.first().and_then(|l| link(l)),
+        _ => None,
+    };
+    E::InFile {
+        source_name: doc.source_name().to_owned(),
+        line: line.unwrap_or(0),
+        error: Box::new(e),
+    }
+}
+
+fn build_unlocated(
     doc: &UrdfDocument,
     opts: &MultibodyOptions,
 ) -> Result<(MultibodyModel, Vec<UrdfWarning>), MultibodyError> {

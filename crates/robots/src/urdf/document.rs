@@ -2,6 +2,7 @@
 //! WMR parameters, the rigid-body tree, the mobile manipulator) takes what it needs.
 
 use std::fmt::Display;
+use std::io::Read;
 use std::path::Path;
 
 use super::inertial::{LinkMass, link_masses};
@@ -38,6 +39,8 @@ pub struct UrdfDocument {
     pub(crate) facts: XmlFacts,
     pub(crate) masses: Vec<LinkMass>,
     warnings: Vec<UrdfWarning>,
+    /// Read by [`Self::load`]: the builders' errors then name the file (and line).
+    from_file: bool,
 }
 
 impl UrdfDocument {
@@ -48,23 +51,30 @@ impl UrdfDocument {
     pub fn parse(text: &str, source_name: &str) -> Result<Self, UrdfError> {
         let parsed = reader::read(text, source_name)?;
         let mut warnings = parsed.warnings;
-        let masses = link_masses(&parsed.robot, &parsed.facts, source_name, &mut warnings)?;
+        let masses = link_masses(&parsed.robot, &parsed.facts, source_name, &mut warnings)
+            .map_err(|e| {
+                let line = error_line(&parsed.robot, &parsed.facts, &e);
+                e.in_file(source_name, line)
+            })?;
         Ok(Self {
             source: source_name.to_owned(),
             robot: parsed.robot,
             facts: parsed.facts,
             masses,
             warnings: condense(warnings),
+            from_file: false,
         })
     }
 
-    /// Reads the URDF file at `path` (named by its path in messages).
+    /// Reads the URDF file at `path` (named by its path in messages): a regular file (not a
+    /// directory, device or FIFO) of at most [`MAX_URDF_BYTES`], in UTF-8; anything else is
+    /// [`UrdfError::Io`] naming the path and the reason.
     pub fn load(path: &Path) -> Result<Self, UrdfError> {
-        let text = std::fs::read_to_string(path).map_err(|e| UrdfError::Io {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-        Self::parse(&text, &path.display().to_string())
+        let text = read_limited(path)?;
+        let mut doc = Self::parse(&text, &path.display().to_string())
+            .map_err(|e| e.in_file(&path.display().to_string(), 0))?;
+        doc.from_file = true;
+        Ok(doc)
     }
 
     /// The file's path, or the name given to [`Self::parse`].
@@ -95,9 +105,25 @@ impl UrdfDocument {
         &self.warnings
     }
 
-    /// The spec S-4 WMR parameters ([`crate::urdf`]).
+    /// The spec S-4 WMR parameters ([`crate::urdf`]). Read by [`Self::load`], errors name the
+    /// file and the line of the element at fault ([`UrdfError::InFile`]).
     pub fn wmr(&self, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
-        super::loader::build(self, opts)
+        super::loader::build(self, opts).map_err(|e| self.locate(e))
+    }
+
+    /// `e` as [`UrdfError::InFile`] if this document was read from a file.
+    pub(crate) fn locate(&self, e: UrdfError) -> UrdfError {
+        if self.from_file {
+            let line = error_line(&self.robot, &self.facts, &e);
+            e.in_file(&self.source, line)
+        } else {
+            e
+        }
+    }
+
+    /// Whether the document was read from a file ([`Self::load`]).
+    pub(crate) fn is_file(&self) -> bool {
+        self.from_file
     }
 
     /// The rigid-body tree ([`crate::multibody`]).
@@ -131,6 +157,119 @@ impl UrdfDocument {
         all.extend(more);
         condense(all)
     }
+}
+
+/// The line of the element an error is about (0 where none is named): the second of two
+/// links or joints of one name, the joint or link named otherwise.
+pub(crate) fn error_line(robot: &urdf_rs::Robot, facts: &XmlFacts, e: &UrdfError) -> usize {
+    let link = |name: &str| {
+        robot
+            .links
+            .iter()
+            .position(|l| l.name == name)
+            .and_then(|i| facts.link_line.get(i).copied())
+    };
+    let joint = |name: &str| {
+        robot
+            .joints
+            .iter()
+            .position(|j| j.name == name)
+            .and_then(|i| facts.joint_line.get(i).copied())
+    };
+    let second = |lines: Vec<usize>| lines.get(1).copied();
+    use UrdfError as E;
+    let found = match e {
+        E::DuplicateLink { name } => second(
+            robot
+                .links
+                .iter()
+                .zip(&facts.link_line)
+                .filter(|(l, _)| &l.name == name)
+                .map(|(_, &n)| n)
+                .collect(),
+        ),
+        E::DuplicateJoint { name } => second(
+            robot
+                .joints
+                .iter()
+                .zip(&facts.joint_line)
+                .filter(|(j, _)| &j.name == name)
+                .map(|(_, &n)| n)
+                .collect(),
+        ),
+        E::MissingLink { joint: j, .. }
+        | E::WheelJointNotContinuous { joint: j, .. }
+        | E::WheelNotOnChassis { joint: j, .. }
+        | E::SameWheelJoint { joint: j }
+        | E::MissingAxis { joint: j }
+        | E::DegenerateAxis { joint: j }
+        | E::WheelsCoincide { right: j, .. }
+        | E::AxleNotLateral { right: j, .. }
+        | E::WheelsSwapped { right: j, .. }
+        | E::NotCoaxial { right: j, .. } => joint(j),
+        E::MultipleParents { link: l, .. }
+        | E::NonPositiveMass { link: l, .. }
+        | E::InertiaNotPositiveDefinite { link: l, .. }
+        | E::NoChassisMass { base: l }
+        | E::NoCollisionCylinder { link: l }
+        | E::AmbiguousCollisionCylinder { link: l, .. }
+        | E::NonPositiveRadius { link: l, .. }
+        | E::WheelMismatch { right: l, .. } => link(l),
+        E::KinematicLoop { links } | E::WmrInertiaNotPositive { links, .. } => {
+            links.first().and_then(|l| link(l))
+        }
+        E::NonFinite { owner, .. } | E::TooLarge { owner, .. } => {
+            link(owner).or_else(|| joint(owner))
+        }
+        _ => None,
+    };
+    found.unwrap_or(0)
+}
+
+/// The largest URDF file [`UrdfDocument::load`] reads: 64 MiB (the largest file of the corpus,
+/// PR2's, is 129 KB).
+pub const MAX_URDF_BYTES: u64 = 64 << 20;
+
+/// The text of the file at `path`: a regular file of at most [`MAX_URDF_BYTES`], in UTF-8.
+/// Devices and FIFOs (`/dev/zero`, a pipe that never ends) are refused before reading, and the
+/// read stops one byte past the limit whatever the metadata said.
+fn read_limited(path: &Path) -> Result<String, UrdfError> {
+    let io = |message: String| UrdfError::Io {
+        path: path.to_owned(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
+    if meta.is_dir() {
+        return Err(io("is a directory, not a URDF file".into()));
+    }
+    if !meta.is_file() {
+        return Err(io(
+            "is not a regular file (a device, FIFO or socket); pfaff reads URDF from files".into(),
+        ));
+    }
+    let too_big = || {
+        io(format!(
+            "is larger than {} MiB, the largest URDF file pfaff reads",
+            MAX_URDF_BYTES >> 20
+        ))
+    };
+    if meta.len() > MAX_URDF_BYTES {
+        return Err(too_big());
+    }
+    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_URDF_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > MAX_URDF_BYTES {
+        return Err(too_big());
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io(format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
 }
 
 /// Strict reading: `Ok` if there is no warning, else [`UrdfError::Strict`] with the first one

@@ -2,6 +2,63 @@
 
 use std::path::PathBuf;
 
+/// `FILE:LINE: error`, or `FILE: error` without a line.
+fn at(source: &str, line: usize, error: &UrdfError) -> String {
+    if line == 0 {
+        format!("{source}: {error}")
+    } else {
+        format!("{source}:{line}: {error}")
+    }
+}
+
+/// `'a', 'b'`.
+fn quoted(names: &[String]) -> String {
+    names
+        .iter()
+        .map(|n| format!("'{n}'"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl UrdfError {
+    /// The error itself, without the file it is about ([`UrdfError::InFile`] unwrapped).
+    pub fn kind(&self) -> &UrdfError {
+        match self {
+            Self::InFile { error, .. } => error.kind(),
+            other => other,
+        }
+    }
+
+    /// Whether the message names the file already.
+    pub(crate) fn names_source(&self) -> bool {
+        matches!(
+            self,
+            Self::Io { .. }
+                | Self::Xml { .. }
+                | Self::Attribute { .. }
+                | Self::Element { .. }
+                | Self::Strict { .. }
+                | Self::Xacro { .. }
+                | Self::InFile { .. }
+                | Self::NotDifferentialDrive { .. }
+        )
+    }
+
+    /// This error as [`UrdfError::InFile`] about `source` at `line` (0: no line), unless it
+    /// names its file already.
+    pub(crate) fn in_file(self, source: &str, line: usize) -> Self {
+        if self.names_source() {
+            self
+        } else {
+            Self::InFile {
+                source_name: source.to_owned(),
+                line,
+                error: Box::new(self),
+            }
+        }
+    }
+}
+
 /// Why a URDF file could not be turned into WMR parameters (spec S-4).
 ///
 /// Every variant names the link or joint at fault. Parse errors of the underlying XML/URDF
@@ -88,6 +145,52 @@ pub enum UrdfError {
         line: usize,
         /// That construct, e.g. `<xacro:macro>` or `${namespace} in attribute name`.
         construct: String,
+    },
+    /// An error about the content of a file read by [`super::UrdfDocument::load`]: the file,
+    /// the line of the element at fault (0 where no element is at fault), and the error
+    /// ([`UrdfError::kind`] unwraps it). Errors that name their file already (XML, attribute,
+    /// element, xacro, strict, I/O) are never wrapped.
+    #[error("{}", at(source_name, *line, error))]
+    InFile {
+        /// The file's path.
+        source_name: String,
+        /// The 1-based line of the element at fault, 0 if none.
+        line: usize,
+        /// The error.
+        error: Box<UrdfError>,
+    },
+    /// The file holds more than a differential drive: movable joints other than the two drive
+    /// wheels, which the spec S-4 WMR model does not have. Reading it as the WMR would drop
+    /// them and the links below them; [`super::UrdfOptions::fixed_joints`] takes them as fixed
+    /// at position 0 instead, when asked for.
+    #[error(
+        "{source_name}: more than a differential drive: joint(s) {} move link(s) {} \
+         ({mass:.3} kg of {total_mass:.3} kg), which the WMR model does not have; to run it as a \
+         differential drive make them fixed joints in a copy of the file (`pfaff urdf \
+         {source_name} --fixed-joints {}` shows what that reads), or use `pfaff dynamics` for \
+         the whole tree",
+        quoted(joints), quoted(links), joints.join(",")
+    )]
+    NotDifferentialDrive {
+        /// The file's path, or `URDF text`.
+        source_name: String,
+        /// The movable joints other than the wheels.
+        joints: Vec<String>,
+        /// The links they move.
+        links: Vec<String>,
+        /// The mass of those links, kg.
+        mass: f64,
+        /// The mass of every link of the file, kg.
+        total_mass: f64,
+    },
+    /// A joint named in [`super::UrdfOptions::fixed_joints`] does not exist, is fixed already,
+    /// or is a drive wheel.
+    #[error("fixed joint '{joint}' {reason}")]
+    InvalidFixedJoint {
+        /// The name given.
+        joint: String,
+        /// What is wrong with it.
+        reason: String,
     },
     /// An option has an invalid value.
     #[error("invalid option {name} = {value}: {requirement}")]

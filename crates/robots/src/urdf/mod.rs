@@ -81,7 +81,7 @@ mod wmr;
 
 use std::path::Path;
 
-pub use document::{UrdfDocument, refuse_warnings};
+pub use document::{MAX_URDF_BYTES, UrdfDocument, refuse_warnings};
 pub use error::UrdfError;
 pub(crate) use warning::condense as condense_warnings;
 pub use warning::{REPEAT_LIMIT, UrdfWarning};
