@@ -29,6 +29,10 @@ pub struct UrdfArgs {
     /// The base link (default: the root of the tree).
     #[arg(long)]
     pub base_link: Option<String>,
+    /// Movable joints to take as fixed at 0, `NAME,...` (a file with more than a differential
+    /// drive is refused otherwise; each one taken is a warning saying what it drops).
+    #[arg(long, value_delimiter = ',')]
+    pub fixed_joints: Vec<String>,
 }
 
 /// Runs `pfaff urdf`.
@@ -37,6 +41,7 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         right_wheel_joint: args.right_wheel_joint.clone(),
         left_wheel_joint: args.left_wheel_joint.clone(),
         base_link: args.base_link.clone(),
+        fixed_joints: args.fixed_joints.clone(),
         ..UrdfOptions::default()
     };
     let doc = UrdfDocument::load(&args.file)?;

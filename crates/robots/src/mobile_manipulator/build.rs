@@ -351,7 +351,11 @@ fn select(
     doc: &UrdfDocument,
     opts: &MobileManipulatorOptions,
 ) -> Result<Selection, MobileManipulatorError> {
-    let base = doc.wmr(&opts.base)?;
+    // The arm and every other joint are the tree's: the base reads only the wheels.
+    let base = doc.wmr(&UrdfOptions {
+        ignore_other_joints: true,
+        ..opts.base.clone()
+    })?;
     let robot = &doc.robot;
     if let Some(j) = robot.joints.iter().find(|j| {
         matches!(

@@ -25,6 +25,21 @@ fn line_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.dot(b).abs().min(1.0).acos()
 }
 
+/// Link `l` and every link below it (through fixed joints only, if `rigid`), in tree order.
+fn subtree(tree: &Tree<'_>, l: usize, rigid: bool) -> Vec<usize> {
+    let mut out = vec![l];
+    let mut k = 0;
+    while k < out.len() {
+        for &j in tree.child_joints(out[k]) {
+            if !rigid || tree.robot.joints[j].joint_type == JointType::Fixed {
+                out.push(tree.joint_child(j));
+            }
+        }
+        k += 1;
+    }
+    out
+}
+
 /// See [`UrdfDocument::wmr`].
 pub(crate) fn build(doc: &UrdfDocument, opts: &UrdfOptions) -> Result<UrdfWmr, UrdfError> {
     let tol = opts.axis_tolerance_rad;
@@ -35,7 +50,34 @@ pub(crate) fn build(doc: &UrdfDocument, opts: &UrdfOptions) -> Result<UrdfWmr, U
             requirement: "finite, >= 0 and < pi/2",
         });
     }
-    let (robot, facts, masses) = (&doc.robot, &doc.facts, &doc.masses[..]);
+    let (facts, masses) = (&doc.facts, &doc.masses[..]);
+    // The joints asked to be fixed: movable ones of the file, not a named wheel.
+    let mut as_fixed = doc.robot.clone();
+    let mut fixed_asked = Vec::new();
+    for (i, name) in opts.fixed_joints.iter().enumerate() {
+        let bad = |reason: &str| UrdfError::InvalidFixedJoint {
+            joint: name.clone(),
+            reason: reason.to_owned(),
+        };
+        let Some(j) = as_fixed.joints.iter().position(|j| &j.name == name) else {
+            return Err(bad("does not exist"));
+        };
+        if opts.fixed_joints[..i].contains(name) {
+            return Err(bad("is named twice"));
+        }
+        if doc.robot.joints[j].joint_type == JointType::Fixed {
+            return Err(bad("is fixed already"));
+        }
+        if [&opts.right_wheel_joint, &opts.left_wheel_joint]
+            .iter()
+            .any(|w| w.as_deref() == Some(name.as_str()))
+        {
+            return Err(bad("is named as a drive wheel"));
+        }
+        as_fixed.joints[j].joint_type = JointType::Fixed;
+        fixed_asked.push(j);
+    }
+    let robot = &as_fixed;
     let tree = Tree::build(robot, opts.base_link.as_deref())?;
     let mut warnings = Vec::new();
     let name = |l: usize| robot.links[l].name.clone();
@@ -193,8 +235,52 @@ pub(crate) fn build(doc: &UrdfDocument, opts: &UrdfOptions) -> Result<UrdfWmr, U
         .iter()
         .chain(&left.body.links)
         .for_each(|&l| modelled[l] = true);
+    // The joints taken as fixed, and what that drops: said on stderr.
+    for &j in &fixed_asked {
+        let moved = subtree(&tree, tree.joint_child(j), true);
+        let mass: f64 = moved.iter().map(|&l| masses[l].mass()).sum();
+        let original = &doc.robot.joints[j];
+        warnings.push(doc.warning(
+            doc.joint_line(j),
+            "movable joint taken as fixed",
+            format!(
+                "{} joint '{}' taken as fixed at 0, as asked: link(s) {} ({mass:.3} kg) move rigidly \
+                 with its parent; its motion is not modelled",
+                joint_kind(&original.joint_type),
+                original.name,
+                moved
+                    .iter()
+                    .map(|&l| format!("'{}'", name(l)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
     let mut ignored = Vec::new();
     let mut ignored_mass = 0.0;
+    let other_joints: Vec<usize> = (0..robot.joints.len())
+        .filter(|&j| {
+            robot.joints[j].joint_type != JointType::Fixed && j != right.joint && j != left.joint
+        })
+        .collect();
+    if !other_joints.is_empty() && !opts.ignore_other_joints {
+        let mut moved: Vec<usize> = Vec::new();
+        for &j in &other_joints {
+            for l in subtree(&tree, tree.joint_child(j), false) {
+                if !moved.contains(&l) && !modelled[l] {
+                    moved.push(l);
+                }
+            }
+        }
+        moved.sort_unstable();
+        return Err(UrdfError::NotDifferentialDrive {
+            source_name: doc.source_name().to_owned(),
+            joints: other_joints.iter().map(|&j| joint_name(j)).collect(),
+            links: moved.iter().map(|&l| name(l)).collect(),
+            mass: moved.iter().map(|&l| masses[l].mass()).sum(),
+            total_mass: masses.iter().map(LinkMass::mass).sum(),
+        });
+    }
     for (j, joint) in robot.joints.iter().enumerate() {
         if joint.joint_type != JointType::Fixed && j != right.joint && j != left.joint {
             let reason = format!(

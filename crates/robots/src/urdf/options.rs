@@ -14,6 +14,15 @@ pub struct UrdfOptions {
     /// between the axle line and the base `y` axis. Default `0.01` rad (0.57°): real files
     /// write `rpy="-1.57 0 0"` for a quarter turn, 8·10⁻⁴ rad short of `π/2`.
     pub axis_tolerance_rad: f64,
+    /// Movable joints (not the drive wheels) to take as fixed at position 0, as asked for: the
+    /// links they move become part of the chassis (or of the wheel they hang from), each with a
+    /// warning saying what that drops. Default none.
+    pub fixed_joints: Vec<String>,
+    /// Leave the other movable joints, and the links below them, out of the model (listed in
+    /// [`super::UrdfDiagnostics::ignored`]) instead of refusing the file with
+    /// [`super::UrdfError::NotDifferentialDrive`]. Default `false`; the mobile manipulator's
+    /// base sets it, as its tree models every joint.
+    pub ignore_other_joints: bool,
 }
 
 impl Default for UrdfOptions {
@@ -23,6 +32,8 @@ impl Default for UrdfOptions {
             left_wheel_joint: None,
             base_link: None,
             axis_tolerance_rad: 0.01,
+            fixed_joints: Vec::new(),
+            ignore_other_joints: false,
         }
     }
 }
