@@ -13,3 +13,9 @@ pub fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f
 pub fn vector<const R: usize>(v: &SVector<f64, R>) -> Vec<f64> {
     v.iter().copied().collect()
 }
+
+/// The first of the named `values` that is not finite (JSON has no infinity or NaN: serde
+/// writes them as `null`), with its value; `None` if all are finite.
+pub fn first_non_finite<S>(values: impl IntoIterator<Item = (S, f64)>) -> Option<(S, f64)> {
+    values.into_iter().find(|(_, x)| !x.is_finite())
+}

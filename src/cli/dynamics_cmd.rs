@@ -64,6 +64,7 @@ pub struct DynamicsReport {
 pub fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec<f64>, Error> {
     let mut out = vec![0.0; model.nv()];
     let mut unknown = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let bad = |reason: String| Error::InvalidArgument {
             what: format!("--{what}"),
@@ -79,9 +80,16 @@ pub fn assignments(model: &MultibodyModel, what: &str, text: &str) -> Result<Vec
         if !value.is_finite() {
             return Err(bad(format!("{name}: value is not finite")));
         }
-        match model.coordinate_index(name.trim()) {
+        let name = name.trim();
+        if seen.iter().any(|s| s == name) {
+            return Err(bad(format!(
+                "joint '{name}' is given twice; give each joint once"
+            )));
+        }
+        seen.push(name.to_owned());
+        match model.coordinate_index(name) {
             Some(i) => out[i] = value,
-            None => unknown.push(name.trim().to_owned()),
+            None => unknown.push(name.to_owned()),
         }
     }
     if unknown.is_empty() {
@@ -170,7 +178,46 @@ pub fn dynamics_report(
             });
         }
     }
-    dispatch!(model.nv(), model, q, v; 1 2 3 4 5 6 7 8 16 24 32 40 48 56 64)
+    let r = dispatch!(model.nv(), model, q, v; 1 2 3 4 5 6 7 8 16 24 32 40 48 56 64)?;
+    check_finite(&r)?;
+    Ok(r)
+}
+
+/// Every number of the report is finite, or an error naming the first that is not: JSON has no
+/// infinity or NaN (serde writes `null`), and pfaff writes no number it cannot stand behind.
+fn check_finite(r: &DynamicsReport) -> Result<(), Error> {
+    let name = |i: usize| r.joints.get(i).map_or("?", String::as_str);
+    let mut entries: Vec<(String, f64)> = Vec::new();
+    for (i, row) in r.m.iter().enumerate() {
+        for (j, &x) in row.iter().enumerate() {
+            entries.push((format!("M['{}', '{}']", name(i), name(j)), x));
+        }
+    }
+    for (i, &x) in r.g.iter().enumerate() {
+        entries.push((format!("g['{}']", name(i)), x));
+    }
+    for (i, &x) in r.coriolis.iter().enumerate() {
+        entries.push((format!("coriolis['{}']", name(i)), x));
+    }
+    for (link, p) in &r.frames {
+        for (k, &x) in p.iter().enumerate() {
+            entries.push((format!("frames['{link}'][{k}]"), x));
+        }
+    }
+    for (k, &x) in r.com.iter().enumerate() {
+        entries.push((format!("com[{k}]"), x));
+    }
+    entries.push(("total_mass".into(), r.total_mass));
+    match crate::json::first_non_finite(entries) {
+        None => Ok(()),
+        Some((what, x)) => Err(Error::InvalidArgument {
+            what: "state (--q, --v)".into(),
+            reason: format!(
+                "{what} is {x}, not a finite number: the state given is too large for f64 \
+                 arithmetic; pfaff writes only finite numbers"
+            ),
+        }),
+    }
 }
 
 /// [`dynamics_report`] with `M(q)` checked against the file's inertias

@@ -21,7 +21,9 @@ impl<const NV: usize> Multibody<'_, NV> {
             .iter()
             .zip(poses)
             .map(|(b, p)| {
-                if b.mass == 0.0 {
+                // A body of mass 0 keeps its rotational inertia (a tensor without mass, as the
+                // file gives it and Pinocchio uses it); with a zero tensor it is massless.
+                if b.mass == 0.0 && b.inertia == nalgebra::Matrix3::zeros() {
                     return Inertia::zero();
                 }
                 let c = p.pos + p.rot * lift_v::<T>(&b.com);

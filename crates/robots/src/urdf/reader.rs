@@ -961,6 +961,19 @@ impl Walk<'_> {
                 limit.upper = get("upper").map_or(0.0, |[x]| x);
                 limit.effort = get("effort").map_or(0.0, |[x]| x);
                 limit.velocity = get("velocity").map_or(0.0, |[x]| x);
+                if let (Some([lower]), Some([upper])) = (get("lower"), get("upper"))
+                    && lower > upper
+                    && matches!(joint_type, J::Revolute | J::Prismatic)
+                {
+                    self.warn(
+                        l.line,
+                        "joint limits reversed",
+                        format!(
+                            "<limit> of {owner}: lower {lower} > upper {upper} (URDF requires \
+                             lower <= upper; pfaff does not use limits)"
+                        ),
+                    );
+                }
             }
             None if matches!(joint_type, J::Revolute | J::Prismatic) => self.warn(
                 e.line,
