@@ -49,12 +49,21 @@ impl UrdfDocument {
     ///
     /// Never panics: any text gives `Ok` or a typed error (`crates/robots/tests/it/fuzz_urdf.rs`).
     pub fn parse(text: &str, source_name: &str) -> Result<Self, UrdfError> {
+        Self::read(text, source_name, false)
+    }
+
+    /// [`Self::parse`]; `from_file`: errors name the file ([`UrdfError::InFile`]).
+    fn read(text: &str, source_name: &str, from_file: bool) -> Result<Self, UrdfError> {
         let parsed = reader::read(text, source_name)?;
         let mut warnings = parsed.warnings;
         let masses = link_masses(&parsed.robot, &parsed.facts, source_name, &mut warnings)
             .map_err(|e| {
-                let line = error_line(&parsed.robot, &parsed.facts, &e);
-                e.in_file(source_name, line)
+                if from_file {
+                    let line = error_line(&parsed.robot, &parsed.facts, &e);
+                    e.in_file(source_name, line)
+                } else {
+                    e
+                }
             })?;
         Ok(Self {
             source: source_name.to_owned(),
@@ -62,7 +71,7 @@ impl UrdfDocument {
             facts: parsed.facts,
             masses,
             warnings: condense(warnings),
-            from_file: false,
+            from_file,
         })
     }
 
@@ -71,10 +80,7 @@ impl UrdfDocument {
     /// [`UrdfError::Io`] naming the path and the reason.
     pub fn load(path: &Path) -> Result<Self, UrdfError> {
         let text = read_limited(path)?;
-        let mut doc = Self::parse(&text, &path.display().to_string())
-            .map_err(|e| e.in_file(&path.display().to_string(), 0))?;
-        doc.from_file = true;
-        Ok(doc)
+        Self::read(&text, &path.display().to_string(), true)
     }
 
     /// The file's path, or the name given to [`Self::parse`].

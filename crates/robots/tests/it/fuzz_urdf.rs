@@ -362,15 +362,20 @@ fn the_unmutated_files_load_or_are_refused_as_expected() {
             }
         }
     }
-    // pfaff's own files are two-wheel robots (the manipulator carries an arm); the expanded
-    // TurtleBot3 files keep xacro's `$(find …)` in a comment, their only warning.
+    // pfaff's own files are two-wheel robots (the manipulator carries an arm, which the WMR
+    // reading leaves out only when asked); the expanded TurtleBot3 files keep xacro's
+    // `$(find …)` in a comment, their only warning.
     for (k, xml) in FILES
         .iter()
         .enumerate()
         .take(7)
         .filter(|(k, _)| ![4, 5].contains(k))
     {
-        let wmr = parse_wmr_urdf(xml, &UrdfOptions::default());
+        let opts = UrdfOptions {
+            ignore_other_joints: k == 3,
+            ..UrdfOptions::default()
+        };
+        let wmr = parse_wmr_urdf(xml, &opts);
         let wmr = wmr.unwrap_or_else(|e| panic!("file {k}: {e}"));
         check_wmr(&wmr);
         for w in &wmr.warnings {

@@ -11,5 +11,6 @@ mod multibody;
 mod trailers;
 mod urdf;
 mod urdf_corpus;
+mod urdf_input;
 mod urdf_reader;
 mod xacro;

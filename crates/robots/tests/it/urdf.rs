@@ -351,7 +351,20 @@ fn movable_non_wheel_joints_are_listed_with_their_mass() {
         r#"<inertial><mass value="0"/>
         <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#,
     );
-    let wmr = parse(&[BASE, &right(), &left(), caster, &massless]).expect("loads");
+    // Refused unless asked (more than a differential drive), naming the joints and the mass.
+    let xml = robot(&[BASE, &right(), &left(), caster, &massless]);
+    let err = parse_wmr_urdf(&xml, &UrdfOptions::default()).unwrap_err();
+    assert!(
+        matches!(&err, UrdfError::NotDifferentialDrive { joints, links, mass, .. }
+            if joints == &["swivel", "caster_axle"] && links == &["fork", "caster"]
+                && close(*mass, 0.3, TOL)),
+        "{err:?}"
+    );
+    let opts = UrdfOptions {
+        ignore_other_joints: true,
+        ..UrdfOptions::default()
+    };
+    let wmr = parse_wmr_urdf(&xml, &opts).expect("loads when asked to leave them out");
     let diag = &wmr.diagnostics;
     let ignored: Vec<(IgnoredKind, &str)> = diag
         .ignored

@@ -164,7 +164,7 @@ fn the_files_pinocchio_refuses_are_refused_naming_file_line_element_and_attribut
     // xacro's output of a file whose robot holds nothing: no name (urdfdom's refusal), no link.
     let ur3 = build("example-robot-data/ur_description/urdf/ur3.urdf").unwrap_err();
     assert!(
-        matches!(ur3, MultibodyError::Urdf(UrdfError::NoBaseLink)),
+        matches!(ur3.kind(), MultibodyError::Urdf(UrdfError::NoBaseLink)),
         "{ur3:?}"
     );
 }

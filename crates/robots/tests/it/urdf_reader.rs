@@ -282,10 +282,15 @@ fn builders_from_one_document_equal_the_text_entry_points() {
     let b = MobileManipulator4::from_urdf_str(&text, &opts).unwrap();
     assert_eq!(a.tree_model(), b.tree_model());
     assert_eq!(a.warnings(), b.warnings());
-    let wmr = doc.wmr(&UrdfOptions::default()).unwrap();
+    // The arm is more than a differential drive: the WMR reading leaves it out when asked.
+    let base_only = UrdfOptions {
+        ignore_other_joints: true,
+        ..UrdfOptions::default()
+    };
+    let wmr = doc.wmr(&base_only).unwrap();
     assert_eq!(
         wmr,
-        pfaff_robots::urdf::parse_wmr_urdf(&text, &UrdfOptions::default()).unwrap()
+        pfaff_robots::urdf::parse_wmr_urdf(&text, &base_only).unwrap()
     );
     let tree = MultibodyModel::from_document(&doc, &MultibodyOptions::default()).unwrap();
     assert_eq!(
