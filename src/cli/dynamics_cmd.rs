@@ -210,6 +210,14 @@ fn check_finite(r: &DynamicsReport) -> Result<(), Error> {
     entries.push(("total_mass".into(), r.total_mass));
     match crate::json::first_non_finite(entries) {
         None => Ok(()),
+        Some((what, _)) if what.starts_with("com") && r.total_mass == 0.0 => {
+            Err(Error::InvalidArgument {
+                what: "URDF".into(),
+                reason: "com (the centre of mass) is undefined: no link has mass \
+                         (total_mass 0); pfaff writes only finite numbers"
+                    .into(),
+            })
+        }
         Some((what, x)) => Err(Error::InvalidArgument {
             what: "state (--q, --v)".into(),
             reason: format!(
