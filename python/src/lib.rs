@@ -598,19 +598,42 @@ fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py
     })
 }
 
+/// A URDF loading error as a Python exception with the command line's message:
+/// `FileNotFoundError` for a path that does not exist, `OSError` for one that cannot be read
+/// (a directory, a device, a file over the size limit), `ValueError` for bad content.
+fn urdf_err(path: &Path, e: pfaff::Error) -> PyErr {
+    if !path.exists() {
+        PyFileNotFoundError::new_err(e.to_string())
+    } else {
+        py_err(e)
+    }
+}
+
 /// The WMR parameters extracted from a URDF file (spec S-4): the keys of
 /// ``pfaff urdf FILE --json`` (``r, b, d, m_c, m_w, i_c, i_w, i_m``, the totals
 /// ``m = m_c + 2 m_w`` and ``i = i_c + m_c d^2 + 2 m_w b^2 + 2 i_m``, ``wheel_joints``,
 /// ``diagnostics``, ``warnings``). Each warning (``FILE:LINE: message``) is also emitted as a
 /// ``UserWarning`` through Python's ``warnings`` module; ``strict=True`` raises ``ValueError``
-/// on the first instead. Raises ``FileNotFoundError`` for a missing file, ``ValueError`` for one
-/// that is not a usable WMR.
+/// on the first instead. ``fixed_joints`` (a list of joint names) takes movable joints other
+/// than the drive wheels as fixed at 0, as ``pfaff urdf --fixed-joints`` (a file with more than
+/// a differential drive is a ``ValueError`` otherwise). Raises ``FileNotFoundError`` for a
+/// missing file, ``OSError`` for one that cannot be read (a directory, a device, over 64 MiB),
+/// ``ValueError`` for one that is not a usable WMR, each with the command line's message.
 #[pyfunction]
-#[pyo3(signature = (path, strict=false))]
-fn urdf<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Bound<'py, PyAny>> {
-    must_exist("urdf", &path)?;
-    let doc = pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| py_err(e.into()))?;
-    let wmr = doc.wmr(&Default::default()).map_err(|e| py_err(e.into()))?;
+#[pyo3(signature = (path, strict=false, fixed_joints=None))]
+fn urdf<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    strict: bool,
+    fixed_joints: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let doc =
+        pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| urdf_err(&path, e.into()))?;
+    let opts = pfaff::robots::urdf::UrdfOptions {
+        fixed_joints: fixed_joints.unwrap_or_default(),
+        ..Default::default()
+    };
+    let wmr = doc.wmr(&opts).map_err(|e| py_err(e.into()))?;
     if strict {
         pfaff::robots::urdf::refuse_warnings(&wmr.warnings).map_err(|e| py_err(e.into()))?;
     }
@@ -671,8 +694,8 @@ fn dynamics<'py>(
     v: Option<&Bound<'py, PyAny>>,
     strict: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    must_exist("urdf", &urdf)?;
-    let doc = pfaff::robots::urdf::UrdfDocument::load(&urdf).map_err(|e| py_err(e.into()))?;
+    let doc =
+        pfaff::robots::urdf::UrdfDocument::load(&urdf).map_err(|e| urdf_err(&urdf, e.into()))?;
     let model = pfaff::robots::multibody::MultibodyModel::from_document(&doc, &Default::default())
         .map_err(|e| py_err(e.into()))?;
     let qv = coordinates(&model, "q", q)?;
