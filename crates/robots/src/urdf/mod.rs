@@ -60,9 +60,13 @@
 //! * `<gazebo>` tags, sensors and plugins, `<transmission>`, `<ros2_control>`;
 //! * joint `<limit>`, `<dynamics>` (damping, friction), `<calibration>`, `<mimic>`,
 //!   `<safety_controller>`;
-//! * movable non-wheel joints (casters on `continuous` joints, arms, ...) and the links below
-//!   them: their masses are not counted. Each is listed in [`UrdfDiagnostics::ignored`] with
-//!   the mass dropped, never silently;
+//! * nothing movable but the wheels: a file with any other movable joint (a steering joint,
+//!   a caster on a `continuous` joint, an arm) is refused with
+//!   [`UrdfError::NotDifferentialDrive`], naming the joints and the mass they move, unless
+//!   [`UrdfOptions::fixed_joints`] takes them as fixed at 0 (a warning each) or
+//!   [`UrdfOptions::ignore_other_joints`] leaves them and the links below them out (each
+//!   listed in [`UrdfDiagnostics::ignored`] with the mass dropped; the mobile manipulator's
+//!   base, whose tree models them);
 //! * the chassis centre of mass's lateral offset and height: the model puts `P_C` on the
 //!   forward axis; the offset is reported in [`UrdfDiagnostics::com_lateral_offset`].
 
