@@ -126,7 +126,7 @@ def test_every_robot_simulates_sweeps_and_evaluates():
         (lambda: pfaff.eval_robot("paper-wmr", [0.0] * 5, look_ahead=-0.2), ValueError, "look_ahead"),
         (lambda: pfaff.eval_robot("car", [0.0] * 6, urdf="x.urdf"), FileNotFoundError, "no such file"),
         (lambda: pfaff.eval_robot("mobile-manipulator", STATE, urdf="nope.urdf"), FileNotFoundError, "no such file"),
-        (lambda: pfaff.dynamics("nope.urdf"), FileNotFoundError, "no such file"),
+        (lambda: pfaff.dynamics("nope.urdf"), FileNotFoundError, "nope.urdf: No such file"),
         (lambda: pfaff.simulate(robot="mobile-manipulator", integrator="rk5"), ValueError, "integrator"),
         (lambda: pfaff.sweep(robot="trailers-11"), ValueError, "trailers-10"),
     ],
