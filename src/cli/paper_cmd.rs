@@ -9,7 +9,7 @@ use crate::Error;
 use crate::plot::Trace;
 use crate::progress::DelayedProgress;
 use crate::registry::{Registry, RobotTable};
-use crate::runner::{Run, write_run};
+use crate::runner::{Run, is_run_file, write_dir_atomically, write_run_files};
 use crate::scenario::{ControllerKind, ErrorKind, Scenario};
 
 /// Arguments of `pfaff paper`.
@@ -65,14 +65,49 @@ pub fn run_experiment(registry: &Registry, paper_literal: bool) -> Result<Vec<Pa
     runs
 }
 
-/// Writes every run's folder and the figures into `out`; `theta` is the robot's true `θ`
-/// (eq. 50), for the `θ̂/θ` figure.
+/// Whether `rel` (a path inside the experiment's folder) is something
+/// [`write_experiment`] writes: the figures, the scenario folders, the controller folders in
+/// them and the run files in those.
+fn is_experiment_entry(rel: &Path, is_dir: bool) -> bool {
+    let parts: Vec<&str> = rel.iter().filter_map(|c| c.to_str()).collect();
+    let scenario = |s: &str| s == "paper-text" || s == "paper-figure";
+    let controller = |c: &str| c == "afl" || c == "robust-afl";
+    match parts.as_slice() {
+        [f] if !is_dir => {
+            (is_run_file(f) && f.starts_with('.'))
+                || ["fig2_", "fig3_", "theta_hat_"].iter().any(|p| {
+                    f.strip_prefix(p).is_some_and(|rest| {
+                        rest.strip_suffix(".png")
+                            .or_else(|| rest.strip_suffix(".svg"))
+                            .is_some_and(scenario)
+                    })
+                })
+        }
+        [s] => is_dir && scenario(s),
+        [s, c] => is_dir && scenario(s) && controller(c),
+        [s, c, f] => !is_dir && scenario(s) && controller(c) && is_run_file(f),
+        _ => false,
+    }
+}
+
+/// Writes every run's folder and the figures into `out`, whole: into a fresh folder that
+/// then replaces `out` ([`crate::runner::write_dir_atomically`]; a failure or an interrupt
+/// leaves `out` as it was, and a folder holding anything else is refused); `theta` is the
+/// robot's true `θ` (eq. 50), for the `θ̂/θ` figure.
 pub fn write_experiment(out: &Path, runs: &[PaperRun], theta: &[f64; 6]) -> Result<(), Error> {
+    write_dir_atomically(out, &is_experiment_entry, |stage| {
+        write_experiment_files(stage, runs, theta)
+    })
+}
+
+fn write_experiment_files(out: &Path, runs: &[PaperRun], theta: &[f64; 6]) -> Result<(), Error> {
     runs.par_iter().try_for_each(|r| {
-        write_run(
-            &out.join(&r.scenario.name).join(r.controller.name()),
-            &r.result,
-        )
+        let dir = out.join(&r.scenario.name).join(r.controller.name());
+        std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        write_run_files(&dir, &r.result)
     })?;
     let traces: Vec<Trace> = runs.iter().map(|r| Trace::of(&r.result)).collect();
     for name in ["paper-text", "paper-figure"] {
@@ -145,7 +180,15 @@ pub fn comparison_table(runs: &[PaperRun]) -> String {
 
 /// Runs `pfaff paper`.
 pub fn run(args: &PaperArgs, registry: &Registry) -> Result<(), Error> {
-    let runs = run_experiment(registry, args.paper_literal)?;
+    crate::progress::install_interrupt_handler();
+    let runs = run_experiment(registry, args.paper_literal);
+    if crate::progress::interrupted() {
+        return Err(crate::cli::sim_cmd::interrupted_error(
+            "the experiment was",
+            &args.out,
+        ));
+    }
+    let runs = runs?;
     let theta: [f64; 6] = crate::registry::PaperWmr::paper()?.params().theta().into();
     write_experiment(&args.out, &runs, &theta)?;
     crate::out!("{}", comparison_table(&runs));

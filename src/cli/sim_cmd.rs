@@ -6,6 +6,7 @@ use clap::Args;
 
 use crate::Error;
 use crate::cli::args::{RobotArgs, ScenarioArgs};
+use crate::progress::{Progress, ProgressMode};
 use crate::registry::Registry;
 use crate::runner::{Run, write_run};
 
@@ -18,9 +19,15 @@ pub struct SimulateArgs {
     /// Scenario and overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Output folder (default `out/simulate/<scenario>/<controller>`).
+    /// Output folder (default `out/simulate/<scenario>/<controller>`), written whole: it ends
+    /// up holding this run's files only, or (after a failure or an interrupt) the previous
+    /// run's as they were.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Report progress as lines on stderr when stderr is not a terminal (on a terminal a bar
+    /// is shown anyway).
+    #[arg(long)]
+    pub progress: bool,
 }
 
 /// Prints the no-slip warning on stderr when the margin went negative.
@@ -55,19 +62,74 @@ pub fn summary_line(scenario: &str, controller: &str, run: &Run) -> String {
     )
 }
 
+/// Prints the warnings of a run's summary ([`crate::runner::Summary::warnings`]) on stderr.
+pub fn warn_summary(run: &Run, t_end: f64) {
+    for w in run
+        .summary
+        .warnings(run.column_at(0).last().copied(), t_end)
+    {
+        eprintln!("pfaff: warning: {w}");
+    }
+}
+
+/// The error of a command whose work an interrupt stopped: nothing was written to `dir`.
+pub fn interrupted_error(what: &str, dir: &std::path::Path) -> Error {
+    let kept = if dir.exists() {
+        "it holds the previous run as it was"
+    } else {
+        "nothing was written there"
+    };
+    Error::Io {
+        path: dir.display().to_string(),
+        message: format!("{what} interrupted before it was written; {kept}"),
+    }
+}
+
 /// Runs `pfaff simulate`.
 pub fn run(args: &SimulateArgs, registry: &Registry) -> Result<(), Error> {
     let (robot, s) = args.scenario.load(registry, &args.robot)?;
     let kind = args.scenario.controller;
-    let result = robot.simulate(&s, kind)?;
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("out/simulate")
             .join(&s.name)
             .join(kind.name())
     });
+    crate::progress::install_interrupt_handler();
+    let mode = if args.progress {
+        ProgressMode::Lines
+    } else {
+        ProgressMode::Terminal
+    };
+    let steps = (s.t_end / s.dt).round().max(0.0) as u64;
+    let progress = std::rc::Rc::new(Progress::scaled(
+        &format!("simulate {} / {}: t", s.name, kind.name()),
+        steps,
+        "s",
+        s.dt,
+        mode,
+    ));
+    let p = progress.clone();
+    let dt = s.dt;
+    let result = crate::progress::with_run_report(
+        move |t| p.set((t / dt).round() as u64),
+        || robot.simulate(&s, kind),
+    );
+    if let Ok(r) = &result
+        && r.failure.is_none()
+    {
+        progress.set(steps);
+    }
+    if let Ok(p) = std::rc::Rc::try_unwrap(progress) {
+        p.finish();
+    }
+    let result = result?;
+    if crate::progress::interrupted() {
+        return Err(interrupted_error("the run was", &dir));
+    }
     write_run(&dir, &result)?;
     crate::outln!("{}", summary_line(&s.name, kind.name(), &result));
     warn_slip(result.summary.min_slip_margin, result.summary.mu);
+    warn_summary(&result, s.t_end);
     if let Some(f) = &result.failure {
         crate::outln!("stopped early: {f}");
     }

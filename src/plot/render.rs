@@ -64,15 +64,30 @@ pub(super) fn write_png_and_svg(out_base: &Path, fig: &impl Figure) -> Result<()
         let path = path.to_path_buf();
         move |e: DrawFail| PlotError::Draw { path, reason: e.0 }
     };
-    {
-        let root = BitMapBackend::new(&png, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root, Target::Png).map_err(draw_err(&png))?;
-        root.present().map_err(|e| draw_err(&png)(e.into()))?;
-    }
-    {
-        let root = SVGBackend::new(&svg, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root, Target::Svg).map_err(draw_err(&svg))?;
-        root.present().map_err(|e| draw_err(&svg)(e.into()))?;
-    }
+    // Each file is drawn under a temporary name beside it and renamed into place
+    // (`crate::runner::render_file_atomically`): a failed or interrupted figure never leaves
+    // a truncated file under its name.
+    let rename_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source: std::io::Error| PlotError::Io { path, source }
+    };
+    crate::runner::render_file_atomically(
+        &png,
+        |tmp| {
+            let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
+            fig.draw(&root, Target::Png).map_err(draw_err(&png))?;
+            root.present().map_err(|e| draw_err(&png)(e.into()))
+        },
+        rename_err(&png),
+    )?;
+    crate::runner::render_file_atomically(
+        &svg,
+        |tmp| {
+            let root = SVGBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
+            fig.draw(&root, Target::Svg).map_err(draw_err(&svg))?;
+            root.present().map_err(|e| draw_err(&svg)(e.into()))
+        },
+        rename_err(&svg),
+    )?;
     Ok(())
 }

@@ -21,7 +21,12 @@ pub use noise::MeasurementNoise;
 pub use plant::{AffinePlant, ConstraintForces, Plant, ReducedPlant};
 pub use reference::ScenarioReference;
 pub use run::{
-    ClosedLoop, DIVERGENCE_LIMIT, Extras, Names, NoExtras, Run, run_closed_loop, simulate_system,
+    ClosedLoop, DIVERGENCE_LIMIT, Extras, INTERRUPTED, Names, NoExtras, Run, run_closed_loop,
+    simulate_system,
 };
 pub use summary::{LAST_WINDOW, Layout, STEADY_FROM, Summary};
-pub use write::{write_file_atomically, write_run, write_summary, write_trajectory};
+pub use write::{
+    RUN_FIGURES, is_run_file, render_file_atomically, temporary_name, trajectory_to,
+    write_dir_atomically, write_file_atomically, write_run, write_run_files, write_summary,
+    write_trajectory,
+};

@@ -154,6 +154,9 @@ impl Run {
     }
 }
 
+/// The `failure` text of a run stopped by an interrupt ([`crate::progress::interrupted`]).
+pub const INTERRUPTED: &str = "interrupted";
+
 /// Runs `scenario` with controller `kind` on a closed-loop problem. Every array of the
 /// scenario is checked against the sizes (`N` coordinates, `K` inputs and outputs, `P`
 /// parameters, `NX = N + K` states); settings errors are returned before the run starts,
@@ -227,6 +230,11 @@ where
             Some(nz) => nz.measure(&x),
             None => x,
         };
+        // Progress and the interrupt flag (`pfaff::progress`), every 256 controller periods.
+        if k % 256 == 0 && crate::progress::run_tick(t) {
+            failure = Some(format!("t = {t:.2} s: {INTERRUPTED}"));
+            break;
+        }
         let theta_used = *ctl.theta_hat();
         let step = if adaptation {
             ctl.step(t, &xm, &r.reference, s.dt)

@@ -204,6 +204,43 @@ impl Summary {
         }
     }
 
+    /// What a reader of this summary must be told: the metrics whose window held no sample
+    /// (`null` in `summary.json`, NaN in a sweep's CSV) and why. `last_t` is the time of the
+    /// run's last row (`None`: no row), `t_end` the scenario's end time.
+    pub fn warnings(&self, last_t: Option<f64>, t_end: f64) -> Vec<String> {
+        let mut w = Vec::new();
+        let Some(last) = last_t else {
+            w.push("the run has no rows: every metric is null".to_string());
+            return w;
+        };
+        let empty = |v: &[f64]| !v.is_empty() && v.iter().all(|x| x.is_nan());
+        if empty(&self.rms_e) && empty(&self.max_e) {
+            let why = if t_end < STEADY_FROM {
+                format!(
+                    "t_end = {t_end} s is shorter than the error window, which starts at \
+                     t = {STEADY_FROM} s"
+                )
+            } else {
+                format!(
+                    "the run stopped at t = {last:.2} s, before the error window starts \
+                     (t = {STEADY_FROM} s)"
+                )
+            };
+            w.push(format!(
+                "{why}: rms_e and max_e (rms_e_<output>, max_e_<output>) have no samples and \
+                 are null"
+            ));
+        }
+        if self.rms_e_last40.is_nan() {
+            w.push(format!(
+                "the run stopped at t = {last:.2} s, before the last {LAST_WINDOW} s \
+                 (t >= {:.2} s): rms_e_last40 has no samples and is null",
+                t_end - LAST_WINDOW
+            ));
+        }
+        w
+    }
+
     /// The names of [`Self::metrics`] for a robot with these outputs and `p` parameters.
     pub fn metric_names(outputs: &[String], p: usize) -> Vec<String> {
         let s = Summary {
