@@ -27,6 +27,10 @@ pub enum Error {
     /// A figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// Sweep shards that cannot be merged (different settings, missing or overlapping seeds, a
+    /// file that disagrees with another), naming the files.
+    #[error(transparent)]
+    Shard(#[from] crate::sweep::ShardError),
     /// A malformed command-line value.
     #[error("invalid {what}: {reason}")]
     InvalidArgument {

@@ -21,7 +21,7 @@ use pfaff::eval::{EvalRequest, EvalValue, Evaluation};
 use pfaff::registry::{Registry, RobotInstance, table_of};
 use pfaff::runner::{Integrator, Run, Summary};
 use pfaff::scenario::{ControllerKind, ErrorKind, Overrides, ScenarioError};
-use pfaff::sweep::{Aggregate, SweepResult};
+use pfaff::sweep::{Aggregate, SweepResult, SweepSettings};
 
 /// A pfaff error as a Python exception (the orphan rule forbids `From<pfaff::Error> for PyErr`
 /// here).
@@ -426,8 +426,19 @@ fn sweep_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyDi
         agg.set_item(&a.metric, aggregate_dict(py, a)?)?;
     }
     d.set_item("aggregate", agg)?;
+    let settings = match &r.settings {
+        Some(st) => {
+            let v = serde_json::to_value(st).map_err(|e| value_err(e.to_string()))?;
+            json_to_py(py, &v)?
+        }
+        None => py.None().into_bound(py),
+    };
+    d.set_item("settings", settings)?;
     Ok(d)
 }
+
+/// The keys of a sweep dict that are not metric columns.
+const SWEEP_KEYS: [&str; 3] = ["seed", "aggregate", "settings"];
 
 fn item<'py>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<Bound<'py, PyAny>> {
     d.get_item(key)?
@@ -443,7 +454,7 @@ fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
         .map(|k| k.extract::<String>())
         .collect::<PyResult<Vec<_>>>()?
         .into_iter()
-        .filter(|k| k != "seed" && k != "aggregate")
+        .filter(|k| !SWEEP_KEYS.contains(&k.as_str()))
         .collect();
     let seeds: Vec<u64> = item(d, "seed")?.extract()?;
     let cols: Vec<Vec<f64>> = names
@@ -486,11 +497,26 @@ fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
             })
         })
         .collect::<PyResult<_>>()?;
+    let settings = match d.get_item("settings")? {
+        Some(v) if !v.is_none() => {
+            let text: String = d
+                .py()
+                .import("json")?
+                .call_method1("dumps", (v,))?
+                .extract()?;
+            Some(
+                serde_json::from_str::<SweepSettings>(&text)
+                    .map_err(|e| value_err(format!("sweep result key \"settings\": {e}")))?,
+            )
+        }
+        _ => None,
+    };
     Ok(SweepResult {
         seeds,
         names,
         values,
         aggregate,
+        settings,
     })
 }
 
@@ -538,20 +564,32 @@ fn sweep<'py>(
         dt,
         integrator,
         projection,
-        urdf,
+        urdf: urdf.clone(),
         look_ahead,
     }
     .load(py)?;
-    let r = py
+    let mut r = py
         .detach(|| pfaff::sweep::sweep(&*robot, &s, kind, seed_start, seed_count, false))
         .map_err(py_err)?;
+    if let Some(st) = r.settings.take() {
+        r.settings = Some(
+            st.with_inputs(scenario, urdf.as_deref(), look_ahead)
+                .map_err(py_err)?,
+        );
+    }
+    let warnings = py.import("warnings")?;
+    for w in r.warnings(Some(s.t_end)) {
+        warnings.call_method1("warn", (w,))?;
+    }
     sweep_dict(py, &r)
 }
 
 /// Merges :func:`sweep` results over adjacent seed ranges (any order) into one: the rows by
 /// seed, the statistics from the sums (``count``, ``sum``, ``sum_sq``, ``min``, ``max`` add up
 /// or combine; ``m2 = m2_a + m2_b + (mean_b - mean_a)^2 n_a n_b / n``, Chan et al.), equal to a
-/// single sweep over the union up to rounding. Raises ``ValueError`` if the ranges do not tile.
+/// single sweep over the union up to rounding. Raises ``ValueError`` naming the parts
+/// (``part <i>``, in the order given) if their ``settings`` differ, their seeds overlap or
+/// leave a gap, or a part's columns disagree with its ``aggregate``.
 #[pyfunction]
 fn merge_sweeps<'py>(py: Python<'py>, parts: &Bound<'py, PyList>) -> PyResult<Bound<'py, PyDict>> {
     let parts = parts
@@ -563,10 +601,13 @@ fn merge_sweeps<'py>(py: Python<'py>, parts: &Bound<'py, PyList>) -> PyResult<Bo
 }
 
 /// Writes a :func:`sweep` / :func:`merge_sweeps` result as ``pfaff sweep`` does:
-/// ``out/seeds_<a>_<b>.csv`` and ``out/aggregate_<a>_<b>.json``; returns the two paths.
+/// ``out/seeds_<a>_<b>.csv``, ``out/aggregate_<a>_<b>.json`` and the manifest
+/// ``out/shard_<a>_<b>.json`` (seeds, digests, ``settings``); returns the first two paths.
+/// Raises ``ValueError`` if the columns disagree with the aggregate.
 #[pyfunction]
 fn write_sweep(result: &Bound<'_, PyDict>, out: PathBuf) -> PyResult<(PathBuf, PathBuf)> {
     let r = sweep_from_dict(result)?;
+    r.check("the sweep result").map_err(|e| py_err(e.into()))?;
     r.write(&out).map_err(py_err)
 }
 

@@ -7,8 +7,10 @@ use clap::Args;
 
 use crate::Error;
 use crate::cli::args::{RobotArgs, ScenarioArgs};
+use crate::cli::sim_cmd::interrupted_error;
+use crate::progress::ProgressMode;
 use crate::registry::Registry;
-use crate::sweep::{SweepResult, sweep};
+use crate::sweep::{MAX_SEED_COUNT, SweepResult, sweep};
 
 /// Arguments of `pfaff sweep`.
 #[derive(Debug, Args)]
@@ -22,12 +24,16 @@ pub struct SweepArgs {
     /// First noise seed (to shard a sweep over a batch scheduler).
     #[arg(long, default_value_t = 0)]
     pub seed_start: u64,
-    /// Number of seeds.
+    /// Number of seeds (at most 1000000; shard larger sweeps and merge them).
     #[arg(long, default_value_t = 100)]
     pub seed_count: u64,
     /// Output folder (default `out/sweep/<scenario>/<controller>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Report progress as lines on stderr when stderr is not a terminal (on a terminal a bar
+    /// is shown anyway).
+    #[arg(long)]
+    pub progress: bool,
 }
 
 fn print_table(result: &SweepResult) -> Result<(), Error> {
@@ -40,6 +46,18 @@ fn print_table(result: &SweepResult) -> Result<(), Error> {
         "max"
     );
     for a in &result.aggregate {
+        if a.count == 0 {
+            // No seed has a value (an empty window): say so rather than print NaN.
+            crate::outln!(
+                "{:<22} {:>14} {:>12} {:>14} {:>14}",
+                a.metric,
+                "n/a",
+                "n/a",
+                "n/a",
+                "n/a"
+            );
+            continue;
+        }
         crate::outln!(
             "{:<22} {:>14.6} {:>12.6} {:>14.6} {:>14.6}",
             a.metric,
@@ -72,16 +90,43 @@ pub fn run(args: &SweepArgs, registry: &Registry) -> Result<(), Error> {
             reason: "a sweep over noise seeds needs noise on".into(),
         });
     }
+    if args.seed_count > MAX_SEED_COUNT {
+        return Err(Error::InvalidArgument {
+            what: "--seed-count".into(),
+            reason: format!(
+                "{} is more than {MAX_SEED_COUNT}, the most one sweep runs; run a larger sweep \
+                 as shards (--seed-start, --seed-count) and join them with `pfaff sweep-merge`",
+                args.seed_count
+            ),
+        });
+    }
     let (robot, base) = args.scenario.load(registry, &args.robot)?;
     let kind = args.scenario.controller;
-    let started = std::time::Instant::now();
-    let result = sweep(&*robot, &base, kind, args.seed_start, args.seed_count, true)?;
-    let wall = started.elapsed().as_secs_f64();
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("out/sweep")
             .join(&base.name)
             .join(kind.name())
     });
+    crate::progress::install_interrupt_handler();
+    let mode = if args.progress {
+        ProgressMode::Lines
+    } else {
+        ProgressMode::Terminal
+    };
+    let started = std::time::Instant::now();
+    let result = sweep(&*robot, &base, kind, args.seed_start, args.seed_count, mode);
+    if crate::progress::interrupted() {
+        return Err(interrupted_error("the sweep was", &dir));
+    }
+    let mut result = result?;
+    if let Some(s) = result.settings.take() {
+        result.settings = Some(s.with_inputs(
+            args.scenario.scenario.as_deref(),
+            args.robot.urdf.as_deref(),
+            args.robot.look_ahead,
+        )?);
+    }
+    let wall = started.elapsed().as_secs_f64();
     let (csv_path, agg_path) = result.write(&dir)?;
     let (a, b) = result.range().unwrap_or_default();
     crate::outln!(
@@ -91,15 +136,24 @@ pub fn run(args: &SweepArgs, registry: &Registry) -> Result<(), Error> {
         result.seeds.len(),
     );
     print_table(&result)?;
-    crate::outln!("wrote {} and {}", csv_path.display(), agg_path.display());
+    for w in result.warnings(Some(base.t_end)) {
+        eprintln!("pfaff: warning: {w}");
+    }
+    crate::outln!(
+        "wrote {}, {} and {}",
+        csv_path.display(),
+        agg_path.display(),
+        SweepResult::manifest_path(&dir, a, b).display()
+    );
     Ok(())
 }
 
 /// Arguments of `pfaff sweep-merge`.
 #[derive(Debug, Args)]
 pub struct SweepMergeArgs {
-    /// Shards: `seeds_<a>_<b>.csv` files (each with its `aggregate_<a>_<b>.json` beside it), or
-    /// folders holding them. Their seed ranges must tile one range.
+    /// Shards: `seeds_<a>_<b>.csv` files (each with its `aggregate_<a>_<b>.json` and
+    /// `shard_<a>_<b>.json` beside it), or folders holding them. Their seed ranges must tile
+    /// one range, and they must have been run with the same settings.
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
     /// Output folder for `seeds_<first>_<last>.csv` and `aggregate_<first>_<last>.json`.
@@ -133,14 +187,27 @@ pub fn run_merge(args: &SweepMergeArgs) -> Result<(), Error> {
     }
     let parts = files
         .iter()
-        .map(|f| SweepResult::read(f))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|f| Ok((f.display().to_string(), SweepResult::read(f)?)))
+        .collect::<Result<Vec<_>, Error>>()?;
     let n = parts.len();
-    let merged = SweepResult::merge(parts)?;
+    let merged = SweepResult::merge_labelled(parts)?;
     let (csv_path, agg_path) = merged.write(&args.out)?;
     let (a, b) = merged.range().unwrap_or_default();
     crate::outln!("merged {n} shards: {} seeds [{a}, {b}]", merged.seeds.len());
     print_table(&merged)?;
-    crate::outln!("wrote {} and {}", csv_path.display(), agg_path.display());
+    let t_end = merged
+        .settings
+        .as_ref()
+        .and_then(|s| s.scenario_settings.get("t_end"))
+        .and_then(serde_json::Value::as_f64);
+    for w in merged.warnings(t_end) {
+        eprintln!("pfaff: warning: {w}");
+    }
+    crate::outln!(
+        "wrote {}, {} and {}",
+        csv_path.display(),
+        agg_path.display(),
+        SweepResult::manifest_path(&args.out, a, b).display()
+    );
     Ok(())
 }
