@@ -17,6 +17,7 @@ mod model_identities;
 mod model_mechanical_engine;
 mod model_no_alloc;
 mod model_small_items;
+mod outputs_cli;
 mod outside_robot;
 mod plot;
 mod recommended_controller;
