@@ -30,7 +30,7 @@ pub enum Error {
     /// Sweep shards that cannot be merged (different settings, missing or overlapping seeds, a
     /// file that disagrees with another), naming the files.
     #[error(transparent)]
-    Shard(#[from] crate::sweep::ShardError),
+    Shard(Box<crate::sweep::ShardError>),
     /// A malformed command-line value.
     #[error("invalid {what}: {reason}")]
     InvalidArgument {
@@ -47,4 +47,10 @@ pub enum Error {
         /// The OS error.
         message: String,
     },
+}
+
+impl From<crate::sweep::ShardError> for Error {
+    fn from(e: crate::sweep::ShardError) -> Self {
+        Self::Shard(Box::new(e))
+    }
 }

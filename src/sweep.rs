@@ -317,7 +317,7 @@ fn json_difference(
             })
         }
         _ if a == b => None,
-        _ => Some((format!("{path}"), a.to_string(), b.to_string())),
+        _ => Some((path.to_string(), a.to_string(), b.to_string())),
     }
 }
 
@@ -1172,7 +1172,7 @@ mod tests {
 
     fn shard_err(r: Result<SweepResult, Error>) -> ShardError {
         match r {
-            Err(Error::Shard(e)) => e,
+            Err(Error::Shard(e)) => *e,
             other => panic!("expected a shard error, got {other:?}"),
         }
     }
@@ -1277,7 +1277,7 @@ mod tests {
             format!("{p:?}")
         );
         let read_err = |path: &Path| match SweepResult::read(path) {
-            Err(Error::Shard(e)) => e,
+            Err(Error::Shard(e)) => *e,
             other => panic!("expected a shard error, got {other:?}"),
         };
         // One value of the CSV edited: the aggregate disagrees.

@@ -125,15 +125,21 @@ def sweep(
     ``theta_hat_final<i>``, ``theta_hat_norm_final``, ``saturation_fraction``, ``diverged``,
     ``max_abs_lambda``, ``min_slip_margin``), and ``aggregate``: ``{metric: {mean, std, min, max, count, sum,
     sum_sq, m2}}`` with ``mean = sum / count``, ``std = sqrt(m2 / (count - 1))``,
-    ``m2 = sum (v - mean)^2`` over the finite values.
+    ``m2 = sum (v - mean)^2`` over the finite values, and ``settings``: what the sweep was run
+    with (pfaff version, robot, controller, scenario and its digest, robot options), which
+    :func:`merge_sweeps` compares. ``seed_count`` is at most 1000000; a metric no seed has a
+    value for (``t_end`` < 20 s) is NaN and emits a ``UserWarning``.
     """
 
 def merge_sweeps(parts: List[Dict[str, Any]]) -> Dict[str, Any]:
     """One sweep from sweeps over adjacent seed ranges: rows by seed, statistics from the
-    sums (``m2 = m2_a + m2_b + (mean_b - mean_a)^2 n_a n_b / n``)."""
+    sums (``m2 = m2_a + m2_b + (mean_b - mean_a)^2 n_a n_b / n``). Raises ``ValueError``
+    naming the parts (``part <i>``) if their ``settings`` differ, their seeds overlap or leave
+    a gap, or a part's columns disagree with its ``aggregate``."""
 
 def write_sweep(result: Dict[str, Any], out: _Path) -> Tuple[Path, Path]:
-    """Writes ``out/seeds_<a>_<b>.csv`` and ``out/aggregate_<a>_<b>.json`` as ``pfaff sweep``."""
+    """Writes ``out/seeds_<a>_<b>.csv``, ``out/aggregate_<a>_<b>.json`` and the manifest
+    ``out/shard_<a>_<b>.json`` as ``pfaff sweep``; returns the first two paths."""
 
 def urdf(path: _Path, strict: bool = False) -> Dict[str, Any]:
     """The keys of ``pfaff urdf FILE --json``: ``r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,

@@ -41,7 +41,12 @@ def test_sweep_equals_the_cli(tmp_path, run_cli):
     csv, agg = cli_sweep(run_cli, tmp_path, 5, 4)
     r = pfaff.sweep("paper-figure", "robust-afl", seed_start=5, seed_count=4, t_end=40.0)
     assert r["seed"].tolist() == [5, 6, 7, 8]
-    assert list(csv) == [k for k in r if k != "aggregate"]
+    assert list(csv) == [k for k in r if k not in ("aggregate", "settings")]
+    assert r["settings"]["robot"] == "paper-wmr"
+    assert r["settings"]["controller"] == "robust-afl"
+    assert r["settings"]["scenario_settings"]["t_end"] == 40.0
+    with open(tmp_path / "shard_5_8.json") as f:
+        assert json.load(f)["settings"] == r["settings"]
     for k, col in csv.items():
         assert np.array_equal(r[k], np.asarray(col), equal_nan=True), k
     assert_aggregates_close(r["aggregate"], agg, 0.0)
@@ -66,7 +71,7 @@ def test_merged_chunks_equal_one_sweep_and_write_the_cli_files(tmp_path, run_cli
 def test_merge_rejects_gaps_and_sweep_rejects_no_noise(tmp_path):
     a = pfaff.sweep("paper-figure", seed_start=0, seed_count=2, t_end=25.0)
     b = pfaff.sweep("paper-figure", seed_start=3, seed_count=2, t_end=25.0)
-    with pytest.raises(ValueError, match="do not tile"):
+    with pytest.raises(ValueError, match=r"seeds 2..=2 are missing: no shard holds them between part 0 and part 1"):
         pfaff.merge_sweeps([a, b])
     with pytest.raises(ValueError, match="seed count"):
         pfaff.sweep("paper-figure", seed_count=0)

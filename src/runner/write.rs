@@ -315,7 +315,13 @@ pub fn write_dir_atomically(
         return Err(fail(e, &stage));
     }
     if !exists {
-        return std::fs::rename(&stage, &dir).map_err(|e| fail(io_err(&dir, e), &stage));
+        match std::fs::rename(&stage, &dir) {
+            Ok(()) => return Ok(()),
+            // Another writer made `dir` meanwhile: replace it as a second run would, if it
+            // holds only what this writer may replace.
+            Err(_) if dir.is_dir() && foreign_entry(&dir, Path::new(""), own)?.is_none() => {}
+            Err(e) => return Err(fail(io_err(&dir, e), &stage)),
+        }
     }
     if exchange(&stage, &dir) {
         // `stage` now holds the previous run.
