@@ -25,7 +25,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 use crate::Error;
 use crate::progress::{Progress, ProgressMode};
 use crate::registry::RobotInstance;
-use crate::runner::{STEADY_FROM, Summary, write_file_atomically};
+use crate::runner::{STEADY_FROM, Summary};
 use crate::scenario::{ControllerKind, Scenario};
 
 /// The most seeds one sweep runs (its rows are held in memory, and at a second a run it is
@@ -755,9 +755,10 @@ impl SweepResult {
 
     /// Writes `dir/seeds_<a>_<b>.csv` (a `seed` column, then the metrics),
     /// `dir/aggregate_<a>_<b>.json` and the manifest `dir/shard_<a>_<b>.json`
-    /// ([`ShardManifest`]), each atomically, returning the first two paths. The manifest is
-    /// removed first and written last, so a shard interrupted while it is rewritten has no
-    /// manifest, and [`Self::read`] refuses it.
+    /// ([`ShardManifest`]), returning the first two paths. The three are written under
+    /// temporary names first (a full disk leaves the previous shard as it was), then renamed,
+    /// the old manifest removed first and the new one last: a shard interrupted while it is
+    /// renamed has no manifest, and [`Self::read`] refuses it.
     pub fn write(&self, dir: &Path) -> Result<(PathBuf, PathBuf), Error> {
         let (a, b) = self.range().ok_or_else(|| bad("sweep", "no seeds"))?;
         let io = |p: &Path, e: &dyn std::fmt::Display| Error::Io {
@@ -783,17 +784,53 @@ impl SweepResult {
         };
         let manifest_text =
             serde_json::to_string_pretty(&manifest).map_err(|e| io(&manifest_path, &e))?;
+        // All three are written under temporary names first (where a full disk fails, with
+        // the previous shard untouched), then renamed, the manifest last.
+        let files = [
+            (&csv_path, csv.as_slice()),
+            (&agg_path, agg.as_bytes()),
+            (&manifest_path, manifest_text.as_bytes()),
+        ];
+        let mut temps: Vec<PathBuf> = Vec::new();
+        let cleanup = |temps: &[PathBuf]| {
+            for t in temps {
+                let _ = std::fs::remove_file(t);
+            }
+        };
+        for (path, bytes) in files {
+            let tmp = crate::runner::temporary_name(path);
+            let written = (|| -> std::io::Result<()> {
+                let mut f = std::fs::File::create(&tmp)?;
+                std::io::Write::write_all(&mut f, bytes)?;
+                f.sync_all()
+            })();
+            temps.push(tmp);
+            if let Err(e) = written {
+                cleanup(&temps);
+                let kept = if manifest_path.exists() {
+                    "the shard there was left as it was"
+                } else {
+                    "nothing was written"
+                };
+                return Err(io(path, &format!("{e} ({kept})")));
+            }
+        }
         match std::fs::remove_file(&manifest_path) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                cleanup(&temps);
                 return Err(io(&manifest_path, &e));
             }
             _ => {}
         }
-        write_file_atomically(&csv_path, |w| std::io::Write::write_all(w, &csv))?;
-        write_file_atomically(&agg_path, |w| std::io::Write::write_all(w, agg.as_bytes()))?;
-        write_file_atomically(&manifest_path, |w| {
-            std::io::Write::write_all(w, manifest_text.as_bytes())
-        })?;
+        for (tmp, (path, _)) in temps.iter().zip(files) {
+            if let Err(e) = std::fs::rename(tmp, path) {
+                cleanup(&temps);
+                return Err(io(
+                    path,
+                    &format!("{e} (the shard is incomplete: no manifest)"),
+                ));
+            }
+        }
         Ok((csv_path, agg_path))
     }
 
