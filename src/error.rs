@@ -37,6 +37,10 @@ pub enum Error {
         /// The control error.
         source: pfaff_control::ControlError,
     },
+    /// Sweep shards that cannot be merged (different settings, missing or overlapping seeds, a
+    /// file that disagrees with another), naming the files.
+    #[error(transparent)]
+    Shard(Box<crate::sweep::ShardError>),
     /// A malformed command-line value.
     #[error("invalid {what}: {reason}")]
     InvalidArgument {
@@ -60,5 +64,11 @@ fn singular_where(robot: &str, set: &str) -> String {
         String::new()
     } else {
         format!("; {robot}'s D is singular where {set}")
+    }
+}
+
+impl From<crate::sweep::ShardError> for Error {
+    fn from(e: crate::sweep::ShardError) -> Self {
+        Self::Shard(Box::new(e))
     }
 }
