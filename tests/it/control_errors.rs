@@ -196,7 +196,13 @@ fn bad_command_lines_fail_with_a_message() {
     );
     // A tiny but physical θ̂₁ still reaches the conditioning rule: D̂ is refused as singular.
     assert_fails_naming(
-        &["eval", "--state", "1,2,3,0,0", "--theta-hat", "1e-300,1,1,1,1,1"],
+        &[
+            "eval",
+            "--state",
+            "1,2,3,0,0",
+            "--theta-hat",
+            "1e-300,1,1,1,1,1",
+        ],
         &["D_hat", "singular", "θ̂₁ θ̂₃ = 0"],
     );
     assert_fails_naming(

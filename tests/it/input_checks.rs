@@ -45,7 +45,10 @@ fn argument_errors_are_one_line_naming_the_flag() {
             &["eval", "--robot", "car"],
             &["--state", "pfaff eval --help"],
         ),
-        (&["sweep", "--seed", "-1"], &["--seed", "'-1'", "pfaff sweep --help"]),
+        (
+            &["sweep", "--seed", "-1"],
+            &["--seed", "'-1'", "pfaff sweep --help"],
+        ),
         (
             &["simulate", "--bogus"],
             &["--bogus", "pfaff simulate --help"],
