@@ -971,7 +971,7 @@ impl Overrides {
             s.t_end = t;
         }
         // A bad value the command line gave is named by its flag, not as a scenario field.
-        for (flag, v) in [("--dt", self.dt), ("--t-end", self.t_end)] {
+        for (flag, v) in [("--dt", self.dt), ("--t-end (t_end)", self.t_end)] {
             if let Some(v) = v
                 && !(v.is_finite() && v > 0.0)
             {
@@ -989,7 +989,7 @@ impl Overrides {
                 let flag = if field == "dt" && self.dt.is_some() || self.t_end.is_none() {
                     "--dt"
                 } else {
-                    "--t-end"
+                    "--t-end (t_end)"
                 };
                 let reason = if reason.contains("t_end =") {
                     reason

@@ -961,10 +961,16 @@ impl SweepResult {
     /// runs' end time, for the reason.
     pub fn warnings(&self, t_end: Option<f64>) -> Vec<String> {
         let n = self.seeds.len();
+        // `min_slip_margin` has no value for a robot whose wheel loads are unknown, whatever
+        // the run's length: said on its own, not blamed on the window.
+        let no_loads = self
+            .aggregate
+            .iter()
+            .any(|a| a.count == 0 && a.metric == "min_slip_margin");
         let empty: Vec<&str> = self
             .aggregate
             .iter()
-            .filter(|a| a.count == 0)
+            .filter(|a| a.count == 0 && a.metric != "min_slip_margin")
             .map(|a| a.metric.as_str())
             .collect();
         let partial: Vec<String> = self
@@ -986,6 +992,13 @@ impl SweepResult {
                 "no seed has a value for {}{why}: their statistics are null",
                 empty.join(", ")
             ));
+        }
+        if no_loads {
+            w.push(
+                "no seed has a value for min_slip_margin (the robot's wheel loads are unknown, \
+                 so there is no no-slip margin): its statistics are null"
+                    .into(),
+            );
         }
         if !partial.is_empty() {
             w.push(format!(

@@ -96,12 +96,12 @@ fn overrides_are_named_by_their_flag() {
         ),
         (
             &["simulate", "--t-end", "-1"],
-            "invalid --t-end: -1 must be finite and > 0",
+            "invalid --t-end (t_end): -1 must be finite and > 0",
         ),
         (&["sweep", "--dt", "0"], "invalid --dt"),
         (
             &["simulate", "--t-end", "0.001"],
-            "invalid --t-end: 0.02 exceeds t_end = 0.001",
+            "invalid --t-end (t_end): 0.02 exceeds t_end = 0.001",
         ),
     ] {
         let line = one_error_line(args);
