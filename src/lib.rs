@@ -26,6 +26,7 @@ mod error;
 pub mod eval;
 pub mod export;
 pub mod generated;
+pub mod input;
 pub mod json;
 pub mod paper;
 pub mod plot;

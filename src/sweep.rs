@@ -33,6 +33,13 @@ use crate::scenario::{ControllerKind, Scenario};
 /// `--seed-count`) and joined with `pfaff sweep-merge`.
 pub const MAX_SEED_COUNT: u64 = 1_000_000;
 
+/// The largest shard CSV `sweep-merge` reads: 1 GiB (a full shard of [`MAX_SEED_COUNT`] seeds
+/// with twenty metrics is about 0.4 GiB).
+pub const MAX_SHARD_CSV_BYTES: u64 = 1 << 30;
+
+/// The largest shard JSON (aggregate, manifest) `sweep-merge` reads: 16 MiB.
+pub const MAX_SHARD_JSON_BYTES: u64 = 16 << 20;
+
 /// The `format` of a [`ShardManifest`].
 pub const SHARD_FORMAT: &str = "pfaff-sweep-shard-1";
 
@@ -860,7 +867,8 @@ impl SweepResult {
         let agg_path = csv_path.with_file_name(format!("aggregate_{first}_{last}.json"));
         let dir = csv_path.parent().unwrap_or(Path::new(""));
         let manifest_path = Self::manifest_path(dir, first, last);
-        let csv_bytes = std::fs::read(csv_path).map_err(|e| malformed(csv_path, &e))?;
+        let csv_bytes = crate::input::read_bounded(csv_path, MAX_SHARD_CSV_BYTES, "shard CSV")
+            .map_err(|e| malformed(csv_path, &e))?;
         if !manifest_path.exists() {
             return Err(ShardError::NoManifest {
                 file: shown,
@@ -892,11 +900,14 @@ impl SweepResult {
                     .collect::<Result<Vec<f64>, _>>()?,
             );
         }
-        let agg_text = std::fs::read_to_string(&agg_path).map_err(|e| malformed(&agg_path, &e))?;
+        let agg_text =
+            crate::input::read_bounded_text(&agg_path, MAX_SHARD_JSON_BYTES, "shard JSON")
+                .map_err(|e| malformed(&agg_path, &e))?;
         let aggregate: Vec<Aggregate> =
             serde_json::from_str(&agg_text).map_err(|e| malformed(&agg_path, &e))?;
         let manifest_text =
-            std::fs::read_to_string(&manifest_path).map_err(|e| malformed(&manifest_path, &e))?;
+            crate::input::read_bounded_text(&manifest_path, MAX_SHARD_JSON_BYTES, "shard JSON")
+                .map_err(|e| malformed(&manifest_path, &e))?;
         let manifest: ShardManifest =
             serde_json::from_str(&manifest_text).map_err(|e| malformed(&manifest_path, &e))?;
         if manifest.format != SHARD_FORMAT {

@@ -730,7 +730,8 @@ fn is_file(name_or_path: &str) -> bool {
     name_or_path.ends_with(".toml") || Path::new(name_or_path).is_file()
 }
 
-/// The largest scenario file read, bytes (a scenario is a few hundred).
+/// The largest scenario file read, bytes (1 MiB; a scenario is a few hundred). Devices and
+/// FIFOs are refused.
 pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
 fn read_scenario(path: &Path) -> Result<String, Error> {
@@ -740,14 +741,7 @@ fn read_scenario(path: &Path) -> Result<String, Error> {
             message,
         })
     };
-    let meta = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
-    if meta.len() > MAX_SCENARIO_BYTES {
-        return Err(io(format!(
-            "{} bytes: a scenario file is at most {MAX_SCENARIO_BYTES}",
-            meta.len()
-        )));
-    }
-    std::fs::read_to_string(path).map_err(|e| io(e.to_string()))
+    crate::input::read_bounded_text(path, MAX_SCENARIO_BYTES, "scenario file").map_err(io)
 }
 
 /// A file's `robot` key: the robot's name (`robot = "car"` or `[robot] name = "car"`) and its

@@ -338,3 +338,30 @@ fn any_wrong_length_in_any_scenario_key_is_refused() {
 fn leak(s: String) -> &'static str {
     Box::leak(s.into_boxed_str())
 }
+
+/// Build item 5: a scenario file or a sweep shard that is a FIFO (it may never end) or a
+/// device is refused before reading, naming the file.
+#[cfg(unix)]
+#[test]
+fn fifos_and_devices_are_not_read() {
+    let dir = std::env::temp_dir().join(format!("pfaff-fifo-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("s.toml");
+    let shard = dir.join("seeds_0_1.csv");
+    for f in [&fifo, &shard] {
+        let ok = Command::new("mkfifo").arg(f).status().unwrap();
+        assert!(ok.success());
+    }
+    let line = one_error_line(&["simulate", "--scenario", fifo.to_str().unwrap()]);
+    assert_has(&line, &["s.toml", "not a regular file"]);
+    let out = dir.join("merged");
+    let line = one_error_line(&[
+        "sweep-merge",
+        "--out",
+        out.to_str().unwrap(),
+        shard.to_str().unwrap(),
+    ]);
+    assert_has(&line, &["seeds_0_1.csv", "not a regular file"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
