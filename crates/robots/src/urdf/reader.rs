@@ -251,8 +251,13 @@ fn substitution(value: &str) -> Option<String> {
     let rest = &value[start..];
     let close = if rest.as_bytes()[1] == b'{' { '}' } else { ')' };
     let end = rest.find(close).map_or(rest.len(), |i| i + 1);
-    let shown: String = rest[..end].chars().take(60).collect();
-    Some(shown)
+    // An unclosed substitution is shown up to its line's end.
+    let shown = rest[..end].lines().next().unwrap_or_default();
+    let mut out: String = shown.chars().take(60).collect();
+    if shown.len() < end || shown.chars().count() > 60 {
+        out.push('…');
+    }
+    Some(out)
 }
 
 /// Where an element sits, for messages: `<origin> of joint 'imu_joint'`.
@@ -1097,7 +1102,9 @@ fn short(s: &str) -> String {
     if s.chars().count() > 40 {
         out.push('…');
     }
-    out.replace('\n', " ")
+    out.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
 }
 
 /// Exactly `N` numbers separated by white space, or why not.

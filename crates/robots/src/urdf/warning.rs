@@ -40,10 +40,16 @@ impl UrdfWarning {
         kind: impl Into<String>,
         message: impl Into<String>,
     ) -> Self {
+        // One line whatever the file holds: a quoted fragment of it may span lines.
+        let message: String = message
+            .into()
+            .chars()
+            .map(|c| if c.is_control() { ' ' } else { c })
+            .collect();
         Self {
             source: source.to_owned(),
             line,
-            message: message.into(),
+            message,
             kind: kind.into(),
             more_lines: Vec::new(),
         }

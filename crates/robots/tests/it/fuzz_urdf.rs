@@ -496,3 +496,28 @@ fn regression_huge_finite_numbers_are_too_large_not_infinite_inertia() {
         "{e:?}"
     );
 }
+
+/// A mutation of the Burger file (CI, proptest) cut `$(find turtlebot3_description)` in a
+/// comment before its `)`: the warning quoted the unclosed substitution to the comment's end,
+/// across lines, so `pfaff: warning: …` spanned three. The quote now stops at the line's end,
+/// marked `…`, and no warning holds a line break or other control character.
+#[test]
+fn regression_an_unclosed_substitution_in_a_comment_is_quoted_on_one_line() {
+    let xml = "<robot name=\"r\">\n  <!-- $(find turtlebot3_descripti\n  burger\">\n \
+               <!-- \t x -->\n  <link name=\"a\"/>\n</robot>\n";
+    let doc = UrdfDocument::parse(xml, "f.urdf").expect("a comment is not an error");
+    let w: Vec<String> = doc.warnings().iter().map(|w| w.to_string()).collect();
+    assert_eq!(
+        w,
+        [
+            "f.urdf:2: unexpanded xacro substitution $(find turtlebot3_descripti… in a comment; \
+          ignored"
+        ]
+    );
+    // Text quoted from an element's body: tabs and line breaks become spaces.
+    let xml = "<robot name=\"r\">\n  <link name=\"a\">x\ty\r\nz</link>\n</robot>\n";
+    let doc = UrdfDocument::parse(xml, "f.urdf").expect("stray text is not an error");
+    let w: Vec<String> = doc.warnings().iter().map(|w| w.to_string()).collect();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("text \"x y  z\" inside <link>"), "{}", w[0]);
+}
