@@ -13,6 +13,7 @@ mod input_checks;
 mod lambda_newton;
 mod mm_cli;
 mod model_ad_vs_closed_form;
+mod model_elimination;
 mod model_generalized_forces;
 mod model_identities;
 mod model_mechanical_engine;

@@ -63,4 +63,25 @@ pub enum ModelError {
         /// Which matrix.
         matrix: &'static str,
     },
+    /// The velocities chosen as independent for `S(q)` by elimination
+    /// ([`crate::null_space_by_elimination`]) are not a valid choice.
+    #[error("invalid choice of independent velocities: {reason}")]
+    IndependentVelocities {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// `A_d`, the columns of `A(q)` of the dependent coordinates, is singular: the chosen
+    /// velocities are not independent there, so `S = [I; −A_d⁻¹ A_i]` does not exist.
+    #[error(
+        "the velocities of coordinates {independent:?} are not independent{}: the columns {dependent:?} of A(q) (the dependent coordinates) are singular; choose other independent velocities",
+        configuration.as_ref().map(|q| format!(" at q = {q:?}")).unwrap_or_default()
+    )]
+    DependentVelocitiesSingular {
+        /// The coordinates chosen as independent (in `v` order).
+        independent: Vec<usize>,
+        /// The others.
+        dependent: Vec<usize>,
+        /// The configuration `q`, where known.
+        configuration: Option<Vec<f64>>,
+    },
 }

@@ -28,6 +28,7 @@ mod actuator;
 mod christoffel;
 mod constraint;
 mod control_affine;
+mod elimination;
 mod error;
 pub mod linalg;
 mod null_space;
@@ -46,6 +47,7 @@ pub use constraint::{
 pub use control_affine::{
     ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state,
 };
+pub use elimination::{null_space_basis_by_elimination, null_space_by_elimination};
 pub use error::ModelError;
 pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel};

@@ -39,9 +39,25 @@ pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
 
     /// Null-space basis `S(q)` (eqs. 3–4), `N × K`, full column rank with `A(q) S(q) = 0`.
     ///
-    /// A robot author who only has `A(q)` can return [`crate::orthonormal_null_space`] of it
-    /// (f64 only); a closed form is needed for AD.
-    fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
+    /// The default is `S` by elimination from [`Self::constraint_matrix`]
+    /// ([`crate::null_space_by_elimination`], generic over the scalar, so AD works through it)
+    /// with the velocities of [`Self::independent_velocities`] as the pseudo-velocities: a robot
+    /// author who has only `A(q)` need not write `S`. Where those velocities are not
+    /// independent (singular `A_d`) the default is NaN, which every engine refuses as a
+    /// non-finite result; [`crate::null_space_basis_by_elimination`] gives the typed error
+    /// naming `q`.
+    #[inline]
+    fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K> {
+        crate::null_space_by_elimination(&self.constraint_matrix(q), &self.independent_velocities())
+            .unwrap_or_else(|_| SMatrix::repeat(T::from(f64::NAN)))
+    }
+
+    /// The coordinates whose velocities are the pseudo-velocities `v` of the default
+    /// [`Self::null_space_basis`] (in `v` order). Default: the last `K` coordinates.
+    #[inline]
+    fn independent_velocities(&self) -> [usize; K] {
+        core::array::from_fn(|k| N - K.min(N) + k)
+    }
 
     /// Known generalized forces `G(q, q̇)` of eq. (1) extended, `N`-vector, on the left-hand
     /// side: `M q̈ + C q̇ + G + d = B τ − Aᵀ λ`. Gravity `∂V/∂q`, springs, known viscous
