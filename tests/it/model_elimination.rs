@@ -12,8 +12,8 @@
 use nalgebra::{SMatrix, SVector};
 use pfaff::control::{Reduced, lie_derivatives, null_space_basis_dot};
 use pfaff::model::{
-    DirectTorque, ModelError, OnConfiguration, OutputMap, PfaffianSystem, Scalar,
-    null_space_basis_by_elimination,
+    DependentVelocities, DirectTorque, ModelError, OnConfiguration, OutputMap, PfaffianSystem,
+    Scalar, null_space_basis_by_elimination,
 };
 use pfaff::robots::car::{Car, SteeredLookAhead};
 use pfaff::robots::trailers::NTrailer;
@@ -163,11 +163,11 @@ fn dependent_velocities_that_are_not_independent_are_a_typed_error_naming_q() {
     let e = null_space_basis_by_elimination::<_, f64, 3, 1, 2>(&wmr, &q, &[1, 2]).unwrap_err();
     assert_eq!(
         e,
-        ModelError::DependentVelocitiesSingular {
+        ModelError::DependentVelocitiesSingular(Box::new(DependentVelocities {
             independent: vec![1, 2],
             dependent: vec![0],
             configuration: Some(vec![1.0, 2.0, 0.0]),
-        }
+        }))
     );
     assert!(e.to_string().contains("at q = [1.0, 2.0, 0.0]"), "{e}");
     // The trait's default gives NaN there, which the engines refuse as non-finite.

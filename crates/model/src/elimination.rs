@@ -41,10 +41,12 @@ pub fn null_space_by_elimination<T: Scalar, const M: usize, const N: usize, cons
     }
     let a_d = SMatrix::<T, M, M>::from_fn(|r, c| a[(r, dependent[c])]);
     let a_i = SMatrix::<T, M, K>::from_fn(|r, c| a[(r, independent[c])]);
-    let x = linalg::solve(&a_d, &a_i).ok_or_else(|| ModelError::DependentVelocitiesSingular {
-        independent: independent.to_vec(),
-        dependent: dependent.clone(),
-        configuration: None,
+    let x = linalg::solve(&a_d, &a_i).ok_or_else(|| {
+        ModelError::DependentVelocitiesSingular(Box::new(crate::DependentVelocities {
+            independent: independent.to_vec(),
+            dependent: dependent.clone(),
+            configuration: None,
+        }))
     })?;
     let mut s = SMatrix::<T, N, K>::zeros();
     for (k, &i) in independent.iter().enumerate() {
@@ -72,15 +74,10 @@ pub fn null_space_basis_by_elimination<
     independent: &[usize; K],
 ) -> Result<SMatrix<T, N, K>, ModelError> {
     null_space_by_elimination(&system.constraint_matrix(q), independent).map_err(|e| match e {
-        ModelError::DependentVelocitiesSingular {
-            independent,
-            dependent,
-            ..
-        } => ModelError::DependentVelocitiesSingular {
-            independent,
-            dependent,
-            configuration: Some(q.iter().map(|v| v.re()).collect()),
-        },
+        ModelError::DependentVelocitiesSingular(mut d) => {
+            d.configuration = Some(q.iter().map(|v| v.re()).collect());
+            ModelError::DependentVelocitiesSingular(d)
+        }
         e => e,
     })
 }
@@ -141,11 +138,11 @@ mod tests {
         let e = null_space_by_elimination::<f64, 2, 4, 2>(&b, &[0, 1]).unwrap_err();
         assert_eq!(
             e,
-            ModelError::DependentVelocitiesSingular {
+            ModelError::DependentVelocitiesSingular(Box::new(crate::DependentVelocities {
                 independent: vec![0, 1],
                 dependent: vec![2, 3],
                 configuration: None
-            }
+            }))
         );
     }
 }

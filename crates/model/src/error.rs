@@ -73,15 +73,21 @@ pub enum ModelError {
     /// `A_d`, the columns of `A(q)` of the dependent coordinates, is singular: the chosen
     /// velocities are not independent there, so `S = [I; −A_d⁻¹ A_i]` does not exist.
     #[error(
-        "the velocities of coordinates {independent:?} are not independent{}: the columns {dependent:?} of A(q) (the dependent coordinates) are singular; choose other independent velocities",
-        configuration.as_ref().map(|q| format!(" at q = {q:?}")).unwrap_or_default()
+        "the velocities of coordinates {:?} are not independent{}: the columns {:?} of A(q) (the dependent coordinates) are singular; choose other independent velocities",
+        .0.independent,
+        .0.configuration.as_ref().map(|q| format!(" at q = {q:?}")).unwrap_or_default(),
+        .0.dependent
     )]
-    DependentVelocitiesSingular {
-        /// The coordinates chosen as independent (in `v` order).
-        independent: Vec<usize>,
-        /// The others.
-        dependent: Vec<usize>,
-        /// The configuration `q`, where known.
-        configuration: Option<Vec<f64>>,
-    },
+    DependentVelocitiesSingular(Box<DependentVelocities>),
+}
+
+/// What [`ModelError::DependentVelocitiesSingular`] names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DependentVelocities {
+    /// The coordinates chosen as independent (in `v` order).
+    pub independent: Vec<usize>,
+    /// The others.
+    pub dependent: Vec<usize>,
+    /// The configuration `q`, where known.
+    pub configuration: Option<Vec<f64>>,
 }

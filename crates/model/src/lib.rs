@@ -48,7 +48,7 @@ pub use control_affine::{
     ControlAffine, OnConfiguration, Output, OutputMap, join_state, split_state,
 };
 pub use elimination::{null_space_basis_by_elimination, null_space_by_elimination};
-pub use error::ModelError;
+pub use error::{DependentVelocities, ModelError};
 pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel};
 pub use reduction::{ReducedMatrices, reduce};

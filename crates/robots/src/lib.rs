@@ -22,6 +22,7 @@ pub mod mobile_manipulator;
 pub mod multibody;
 pub mod trailers;
 pub mod urdf;
+pub mod wheeled;
 pub mod wmr;
 
 /// The README example, compiled and run as a doctest.

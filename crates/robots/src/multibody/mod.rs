@@ -64,8 +64,8 @@ mod energy;
 mod error;
 mod from_urdf;
 pub(crate) use from_urdf::{build as build_tree, from_document};
-mod kinematics;
-mod model;
+pub(crate) mod kinematics;
+pub(crate) mod model;
 mod rnea;
 mod spatial;
 

@@ -13,4 +13,5 @@ mod urdf;
 mod urdf_corpus;
 mod urdf_input;
 mod urdf_reader;
+mod wheeled;
 mod xacro;

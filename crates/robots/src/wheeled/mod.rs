@@ -1,0 +1,1068 @@
+//! Wheeled robots from any URDF on a planar root: the wheels found in the tree, the no-slip
+//! rows of `A(q)` (eq. 2) derived from the kinematics, redundant rows removed and reported,
+//! and what the constraints leave (`docs/wheels.md`).
+//!
+//! The root link moves parallel to the ground: coordinates `root_x`, `root_y`, `root_yaw`
+//! (a planar root, [`crate::multibody::RootJoint::Planar`], with the root link's frame as the
+//! planar frame at `q = 0`), then every movable joint that is not locked, depth-first. The
+//! ground is the horizontal plane under the wheels at `q = 0`.
+//!
+//! A **wheel** is a `continuous` joint with a horizontal spin axis whose child link has a
+//! collision cylinder or sphere (its radius is the wheel's `r`), found automatically or named
+//! ([`WheelOptions::wheels`]); the radius may be given where the file has only meshes
+//! ([`WheelOptions::wheel_radius`]). The wheel angle stays a coordinate. Each wheel with
+//! centre `c` (on the spin axis, in the plane of its collision shape's centre), unit spin axis
+//! `a(q)` (horizontal) and forward direction `f = a × ẑ` contributes two rows of eq. (2):
+//!
+//! ```text
+//! lateral:  aᵀ J_c(q) q̇ = 0                 (no sideways velocity of the contact point)
+//! rolling:  fᵀ J_c(q) q̇ − r φ̇ = 0           (forward velocity = r × spin rate)
+//! ```
+//!
+//! where `J_c` is the Jacobian of the centre (the contact point's material velocity is
+//! `ċ + ω × (−r ẑ)`, and only the spin `φ̇ a` of `ω` has a horizontal part, since every joint
+//! carrying a wheel turns about a vertical axis). Rows that are linearly dependent at a generic
+//! configuration are removed and named ([`RemovedRow`]); what is left gives `M`, and
+//! `K = N − M`.
+
+mod error;
+
+use std::collections::BTreeSet;
+
+use nalgebra::{DMatrix, SVector, Vector3};
+use pfaff_model::Scalar;
+use serde::Serialize;
+use urdf_rs::{Geometry, JointType};
+
+pub use error::WheelError;
+
+use crate::multibody::kinematics::{body_poses, motion_subspace};
+use crate::multibody::model::{JointCoord, JointKind};
+use crate::multibody::{MultibodyModel, MultibodyOptions, RootJoint};
+use crate::urdf::UrdfDocument;
+use crate::urdf::spatial::rpy_matrix;
+
+/// The most coordinates a wheeled robot may have (the analysis runs at this fixed size,
+/// allocation-free per evaluation).
+pub const MAX_COORDINATES: usize = 24;
+
+/// The fixed size the rows are evaluated at (the model padded with coordinates that move
+/// nothing).
+const NV: usize = MAX_COORDINATES;
+
+/// Largest angle (rad) between a wheel's spin axis and the root's x or y axis at `q = 0` that
+/// is taken as exactly along it (rpy written to 4 decimals is up to 5·10⁻⁵ rad off).
+const TOE_TOLERANCE: f64 = 1e-4;
+
+/// Smallest horizontal distance (m) between a free swivel's axis and a wheel's contact point
+/// that makes the wheel a castor.
+const TRAIL_TOLERANCE: f64 = 1e-6;
+
+/// Relative size below which a row is taken as a combination of the rows kept (and a singular
+/// value as zero). Real files give their geometry to a few decimals: `rpy="0 1.5708 0"` moves a
+/// 2 cm offset by 8·10⁻⁸ m, which must not make two rows of one axle independent.
+const RANK_TOLERANCE: f64 = 1e-6;
+
+/// How to read a URDF file as a wheeled robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelOptions {
+    /// The root link (default: the unique root of the tree).
+    pub base_link: Option<String>,
+    /// The wheel joints (default: found automatically).
+    pub wheels: Vec<String>,
+    /// Radii given by joint name, m (they win over the file's collision shapes).
+    pub wheel_radius: Vec<(String, f64)>,
+    /// Movable joints held at 0 (no coordinate).
+    pub locked: Vec<String>,
+    /// The actuated joints (default: the rule of [`WheeledModel::actuated`]).
+    pub actuated: Vec<String>,
+    /// Largest angle (rad) between a wheel's spin axis and the horizontal plane, or a
+    /// carrying joint's axis and the vertical, taken as exact. Default `0.01` rad, as the WMR
+    /// loader's (real files write `rpy="-1.57 0 0"`, 8·10⁻⁴ rad short of a quarter turn).
+    pub axis_tolerance_rad: f64,
+    /// Largest spread of the wheels' lowest points at `q = 0`, m. Default `1e-4`.
+    pub ground_tolerance_m: f64,
+}
+
+impl Default for WheelOptions {
+    fn default() -> Self {
+        Self {
+            base_link: None,
+            wheels: Vec::new(),
+            wheel_radius: Vec::new(),
+            locked: Vec::new(),
+            actuated: Vec::new(),
+            axis_tolerance_rad: 0.01,
+            ground_tolerance_m: 1e-4,
+        }
+    }
+}
+
+/// Where a wheel's radius comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RadiusSource {
+    /// A `<collision><cylinder>`.
+    Cylinder,
+    /// A `<collision><sphere>`.
+    Sphere,
+    /// [`WheelOptions::wheel_radius`].
+    Given,
+}
+
+/// One wheel found in the tree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Wheel {
+    /// The wheel's (continuous) joint.
+    pub joint: String,
+    /// Its child link.
+    pub link: String,
+    /// Radius `r`, m.
+    pub radius: f64,
+    /// Where `r` comes from.
+    pub radius_from: RadiusSource,
+    /// Its coordinate's index in `q`.
+    pub coordinate: usize,
+    /// The unit spin axis in the world frame at `q = 0` (made exactly horizontal).
+    pub spin_axis: [f64; 3],
+    /// The contact point in the world frame at `q = 0`.
+    pub contact_point: [f64; 3],
+    /// The movable joints between the root and the wheel (steering hinges, castor swivels,
+    /// hitches), root first.
+    pub carried_by: Vec<String>,
+    /// Whether a `continuous` joint with a vertical axis carries it (a castor: passive).
+    pub castor: bool,
+    #[serde(skip)]
+    body: usize,
+    /// The revolute bodies carrying it, and whether each turns about the wheel's own axis.
+    #[serde(skip)]
+    carriers: Vec<(usize, bool)>,
+    /// The centre in the wheel body's frame (on the spin axis).
+    #[serde(skip)]
+    centre: Vector3<f64>,
+    /// The spin axis in the wheel body's frame (unit).
+    #[serde(skip)]
+    axis: Vector3<f64>,
+}
+
+/// The two kinds of no-slip row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RowKind {
+    /// No sideways velocity of the contact point.
+    Lateral,
+    /// Forward velocity of the centre = `r` × spin rate.
+    Rolling,
+}
+
+impl RowKind {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Lateral => "lateral",
+            Self::Rolling => "rolling",
+        }
+    }
+}
+
+/// A row of `A(q)` kept: its wheel and kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintRow {
+    /// The wheel joint.
+    pub wheel: String,
+    /// `lateral` or `rolling`.
+    pub kind: RowKind,
+}
+
+/// A row removed as a combination of the rows kept, at a generic configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RemovedRow {
+    /// The wheel joint.
+    pub wheel: String,
+    /// `lateral` or `rolling`.
+    pub kind: RowKind,
+    /// Why: the rows it is a combination of.
+    pub reason: String,
+}
+
+/// A URDF robot on a planar root with rolling wheels: its tree, wheels and rows.
+#[derive(Debug, Clone)]
+pub struct WheeledModel {
+    model: MultibodyModel,
+    padded: MultibodyModel,
+    wheels: Vec<Wheel>,
+    /// Every candidate row `(wheel index, kind)`, in wheel order, lateral first.
+    rows: Vec<(usize, RowKind)>,
+    /// Indices into `rows` of those kept.
+    kept: Vec<usize>,
+    removed: Vec<RemovedRow>,
+    rank_at_zero: usize,
+    base_mobility: usize,
+    actuated: Vec<usize>,
+    independent: Option<Vec<usize>>,
+    notes: Vec<String>,
+    warnings: Vec<String>,
+}
+
+/// What `pfaff urdf FILE --json` adds for a wheeled robot.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheeledReport {
+    /// The wheels.
+    pub wheels: Vec<Wheel>,
+    /// The rows kept and removed.
+    pub constraints: ConstraintReport,
+    /// Coordinates `N`.
+    #[serde(rename = "N")]
+    pub n: usize,
+    /// Constraints kept `M`.
+    #[serde(rename = "M")]
+    pub m: usize,
+    /// `K = N − M`.
+    #[serde(rename = "K")]
+    pub k: usize,
+    /// `x = [q; v]`: the coordinates, then the pseudo-velocities (the independent velocities,
+    /// `<coordinate>_dot`; `v1`… where none are chosen).
+    pub state_names: Vec<String>,
+    /// `tau_<joint>` for each actuated joint.
+    pub input_names: Vec<String>,
+    /// The coordinates whose velocities are `v` (`S` by elimination), or `null` with a note.
+    pub independent: Option<Vec<String>>,
+    /// Dimension of the root's velocity space the rows leave (2 for a differential drive or a
+    /// car, 1 for straight motion only, 0 when the root cannot move).
+    pub base_mobility: usize,
+    /// What the constraints leave, in words (rank changes, straight motion only, …).
+    pub notes: Vec<String>,
+}
+
+/// The rows kept and removed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintReport {
+    /// The rows of `A(q)`, in order.
+    pub kept: Vec<ConstraintRow>,
+    /// The rows removed, and why.
+    pub removed: Vec<RemovedRow>,
+    /// The rank of the kept rows at `q = 0` (less than `M` where the constraints are singular
+    /// at `q = 0`).
+    pub rank_at_zero: usize,
+}
+
+/// A generic configuration (no special angle), deterministic.
+fn generic_q(seed: f64) -> SVector<f64, NV> {
+    SVector::from_fn(|i, _| ((i as f64 + 1.0) * 1.618_033_988_75 + seed).sin() * 1.1)
+}
+
+impl WheeledModel {
+    /// Reads `doc` as a wheeled robot ([module docs](self)). Read by [`UrdfDocument::load`],
+    /// errors name the file and the line of the joint at fault.
+    pub fn from_document(doc: &UrdfDocument, opts: &WheelOptions) -> Result<Self, WheelError> {
+        Self::build(doc, opts).map_err(|e| locate(doc, e))
+    }
+
+    fn build(doc: &UrdfDocument, opts: &WheelOptions) -> Result<Self, WheelError> {
+        check_unique("--wheels", &opts.wheels)?;
+        check_unique("--locked", &opts.locked)?;
+        check_unique("--actuated", &opts.actuated)?;
+        let radius_names: Vec<String> = opts.wheel_radius.iter().map(|(n, _)| n.clone()).collect();
+        check_unique("--wheel-radius", &radius_names)?;
+        let mb_opts = MultibodyOptions {
+            base_link: opts.base_link.clone(),
+            root: RootJoint::Planar {
+                offset: nalgebra::Isometry3::identity(),
+            },
+            locked_joints: opts.locked.iter().map(|n| (n.clone(), 0.0)).collect(),
+        };
+        let model = doc.multibody(&mb_opts)?;
+        let n = model.nv();
+        if n > MAX_COORDINATES {
+            return Err(WheelError::TooManyCoordinates {
+                n,
+                max: MAX_COORDINATES,
+            });
+        }
+        let padded = model.with_padding(NV)?;
+        let movable: Vec<String> = model.coordinate_names()[3..].to_vec();
+        let coordinate_of = |option: &'static str, name: &str| {
+            model
+                .coordinate_index(name)
+                .filter(|&k| k >= 3)
+                .ok_or_else(|| WheelError::UnknownJoint {
+                    option,
+                    joint: name.to_owned(),
+                    movable: movable.clone(),
+                })
+        };
+        for (name, r) in &opts.wheel_radius {
+            coordinate_of("--wheel-radius", name)?;
+            if !(r.is_finite() && *r > 0.0) {
+                return Err(WheelError::BadRadius {
+                    joint: name.clone(),
+                    radius: *r,
+                });
+            }
+        }
+        let urdf_joint = |name: &str| doc.robot.joints.iter().find(|j| j.name == name);
+        let q0 = SVector::<f64, NV>::zeros();
+        let poses = body_poses(&padded, &q0);
+        let tol = opts.axis_tolerance_rad;
+        // The candidates: revolute bodies with a coordinate of their own.
+        let mut wheels = Vec::new();
+        let named: Vec<usize> = opts
+            .wheels
+            .iter()
+            .map(|w| coordinate_of("--wheels", w))
+            .collect::<Result<_, _>>()?;
+        for (b, body) in padded.bodies.iter().enumerate() {
+            let (JointKind::Revolute(axis), JointCoord::Free(k)) = (body.kind, body.coord) else {
+                continue;
+            };
+            if k < 3 || k >= n {
+                continue;
+            }
+            let Some(joint) = urdf_joint(&body.joint_name) else {
+                continue;
+            };
+            let asked = named.contains(&k);
+            if !opts.wheels.is_empty() && !asked {
+                continue;
+            }
+            if asked && joint.joint_type != JointType::Continuous {
+                return Err(WheelError::NotContinuous {
+                    joint: joint.name.clone(),
+                    kind: crate::urdf::tree::joint_kind(&joint.joint_type).to_owned(),
+                });
+            }
+            if joint.joint_type != JointType::Continuous {
+                continue;
+            }
+            let world_axis = poses[b].rot * axis;
+            let tilt = world_axis.z.abs().min(1.0).asin();
+            if tilt > tol {
+                if asked {
+                    return Err(WheelError::AxisNotHorizontal {
+                        joint: joint.name.clone(),
+                        tilt_deg: tilt.to_degrees(),
+                        tolerance_deg: tol.to_degrees(),
+                    });
+                }
+                continue;
+            }
+            let a = axis.normalize();
+            // The wheel's shape: the largest collision cylinder (along the spin axis) or sphere
+            // of the links of the wheel's body (its child link and the links fixed to it).
+            let mut shape: Option<(RadiusSource, f64, Vector3<f64>, &str)> = None;
+            for l in padded.links.iter().filter(|l| l.body == b) {
+                let Some(ul) = doc.robot.links.iter().find(|u| u.name == l.name) else {
+                    continue;
+                };
+                for c in &ul.collision {
+                    let centre =
+                        (l.pose * nalgebra::Point3::from(Vector3::from(c.origin.xyz.0))).coords;
+                    let found = match c.geometry {
+                        Geometry::Cylinder { radius, .. } => {
+                            let along =
+                                l.pose.rotation * (rpy_matrix(c.origin.rpy.0) * Vector3::z());
+                            (along.dot(&a).abs() >= tol.cos())
+                                .then_some((RadiusSource::Cylinder, radius))
+                        }
+                        Geometry::Sphere { radius } => Some((RadiusSource::Sphere, radius)),
+                        _ => None,
+                    };
+                    if let Some((src, radius)) = found
+                        && shape.is_none_or(|s| radius > s.1)
+                    {
+                        shape = Some((src, radius, centre, l.name.as_str()));
+                    }
+                }
+            }
+            let link_name = &joint.child.link;
+            let given = opts
+                .wheel_radius
+                .iter()
+                .find(|(name, _)| name == &joint.name)
+                .map(|(_, r)| *r);
+            let (radius_from, radius, c_body, shape_link) = match (given, shape) {
+                (Some(r), shape) => (
+                    RadiusSource::Given,
+                    r,
+                    shape.map_or(Vector3::zeros(), |s| s.2),
+                    shape.map_or(link_name.as_str(), |s| s.3),
+                ),
+                (None, Some((src, r, centre, l))) => (src, r, centre, l),
+                (None, None) if asked => {
+                    return Err(WheelError::NoRadius {
+                        joint: joint.name.clone(),
+                        link: link_name.clone(),
+                    });
+                }
+                (None, None) => continue,
+            };
+            if !(radius.is_finite() && radius > 0.0) {
+                return Err(WheelError::BadRadius {
+                    joint: joint.name.clone(),
+                    radius,
+                });
+            }
+            // The centre: the shape's centre (body frame) projected onto the spin axis.
+            let centre = a * a.dot(&c_body);
+            wheels.push(Wheel {
+                joint: joint.name.clone(),
+                link: shape_link.to_owned(),
+                radius,
+                radius_from,
+                coordinate: k,
+                spin_axis: [0.0; 3],
+                contact_point: [0.0; 3],
+                carried_by: Vec::new(),
+                castor: false,
+                body: b,
+                carriers: Vec::new(),
+                centre,
+                axis: a,
+            });
+        }
+        if wheels.is_empty() {
+            let continuous = movable
+                .iter()
+                .filter(|c| urdf_joint(c).is_some_and(|j| j.joint_type == JointType::Continuous))
+                .cloned()
+                .collect();
+            return Err(WheelError::NoWheels { continuous });
+        }
+        // Carriers: every movable joint between the root and the wheel turns about a vertical
+        // axis; castors are carried by a continuous one.
+        let mut tilting: Vec<Option<WheelError>> = vec![None; wheels.len()];
+        for (w, tilt_error) in wheels.iter_mut().zip(&mut tilting) {
+            let mut chain = Vec::new();
+            // Points on the vertical axes of the continuous joints carrying the wheel.
+            let mut swivels: Vec<Vector3<f64>> = Vec::new();
+            let mut b = padded.bodies[w.body].parent;
+            while let Some(p) = b {
+                let body = &padded.bodies[p];
+                if let (JointKind::Revolute(axis), Some(_)) = (body.kind, body.coord.rate_column())
+                {
+                    let k = match body.coord {
+                        JointCoord::Free(k) => k,
+                        JointCoord::Mimic { leader, .. } => leader,
+                        _ => usize::MAX,
+                    };
+                    if k >= 3 && k < n {
+                        let u = poses[p].rot * axis;
+                        let tilt = u.z.abs().min(1.0).acos();
+                        // An axle carrying the wheel on its own axis (a differential's side
+                        // gear) only adds to its spin.
+                        let wheel_pose = &poses[w.body];
+                        let c = wheel_pose.pos + wheel_pose.rot * w.centre;
+                        let spin = wheel_pose.rot * w.axis;
+                        let off = c - poses[p].pos;
+                        let coaxial = u.dot(&spin).abs() >= tol.cos()
+                            && (off - u * u.dot(&off)).norm() <= TRAIL_TOLERANCE;
+                        if coaxial {
+                            w.carriers.push((p, true));
+                            chain.push(body.joint_name.clone());
+                            b = body.parent;
+                            continue;
+                        }
+                        if tilt > tol && tilt_error.is_none() {
+                            *tilt_error = Some(WheelError::TiltingCarrier {
+                                wheel: w.joint.clone(),
+                                joint: body.joint_name.clone(),
+                                tilt_deg: tilt.to_degrees(),
+                            });
+                        }
+                        if urdf_joint(&body.joint_name)
+                            .is_some_and(|j| j.joint_type == JointType::Continuous)
+                        {
+                            swivels.push(poses[p].pos);
+                        }
+                        w.carriers.push((p, false));
+                        chain.push(body.joint_name.clone());
+                    }
+                } else if let (JointKind::Prismatic(axis), Some((k, _))) =
+                    (body.kind, body.coord.rate_column())
+                    && k >= 3
+                    && k < n
+                {
+                    let u = poses[p].rot * axis;
+                    if u.z.abs() > tol.sin() && tilt_error.is_none() {
+                        *tilt_error = Some(WheelError::TiltingCarrier {
+                            wheel: w.joint.clone(),
+                            joint: body.joint_name.clone(),
+                            tilt_deg: 90.0 - u.z.abs().min(1.0).acos().to_degrees(),
+                        });
+                    }
+                    chain.push(body.joint_name.clone());
+                }
+                b = body.parent;
+            }
+            chain.reverse();
+            w.carried_by = chain;
+            let pose = &poses[w.body];
+            let u = horizontal(&(pose.rot * w.axis));
+            let c = pose.pos + pose.rot * w.centre;
+            w.spin_axis = [u.x, u.y, u.z];
+            w.contact_point = [c.x, c.y, c.z - w.radius];
+            // A castor: a free vertical swivel whose axis misses the contact point (a trail),
+            // so the ground turns it. A swivel through the contact point is a steering hinge.
+            w.castor = swivels
+                .iter()
+                .any(|p| (p.xy() - c.xy()).norm() > TRAIL_TOLERANCE);
+        }
+        // Found automatically, the wheels are the candidates whose lowest points are on the
+        // lowest plane (a gear or pulley inside the body is not a wheel).
+        let mut dropped = Vec::new();
+        if opts.wheels.is_empty() {
+            let low = wheels
+                .iter()
+                .map(|w| w.contact_point[2])
+                .fold(f64::INFINITY, f64::min);
+            let on_ground: Vec<bool> = wheels
+                .iter()
+                .map(|w| w.contact_point[2] - low <= opts.ground_tolerance_m)
+                .collect();
+            for (w, &on) in wheels.iter().zip(&on_ground) {
+                if !on {
+                    dropped.push(format!(
+                        "continuous joint '{}' (link '{}', r = {} m) is not taken as a wheel: \
+                         its lowest point is {:.6} m above the ground plane of the other wheels \
+                         (name it with --wheels to make it one)",
+                        w.joint,
+                        w.link,
+                        w.radius,
+                        w.contact_point[2] - low
+                    ));
+                }
+            }
+            let mut keep = on_ground.iter();
+            wheels.retain(|_| *keep.next().expect("one per wheel"));
+            let mut keep = on_ground.iter();
+            tilting.retain(|_| *keep.next().expect("one per wheel"));
+        }
+        // The wheels' carriers turn about vertical axes (the first one that does not).
+        if let Some(e) = tilting.into_iter().flatten().next() {
+            return Err(e);
+        }
+        // One ground plane.
+        let lowest = wheels
+            .iter()
+            .map(|w| w.contact_point[2])
+            .fold(f64::INFINITY, f64::min);
+        let highest = wheels
+            .iter()
+            .map(|w| w.contact_point[2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        if highest - lowest > opts.ground_tolerance_m {
+            return Err(WheelError::NotOnOnePlane {
+                heights: wheels
+                    .iter()
+                    .map(|w| (w.joint.clone(), w.contact_point[2] - lowest))
+                    .collect(),
+                tolerance: opts.ground_tolerance_m,
+            });
+        }
+        let rows: Vec<(usize, RowKind)> = (0..wheels.len())
+            .flat_map(|w| [(w, RowKind::Lateral), (w, RowKind::Rolling)])
+            .collect();
+        // The idealisation (docs/wheels.md): spin axes exactly horizontal, carrying hinges
+        // exactly vertical, and a spin axis within TOE_TOLERANCE of the root's x or y axis
+        // exactly along it, in the tree used for A(q) and for M(q) alike.
+        let mut model = model;
+        let mut padded = padded;
+        for w in &mut wheels {
+            let rot = poses[w.body].rot;
+            let mut u = horizontal(&(rot * w.axis));
+            let toe = TOE_TOLERANCE.sin();
+            if u.x.abs() <= toe {
+                u = Vector3::new(0.0, u.y.signum(), 0.0);
+            } else if u.y.abs() <= toe {
+                u = Vector3::new(u.x.signum(), 0.0, 0.0);
+            }
+            w.axis = rot.transpose() * u;
+            set_axis(&mut model, &mut padded, w.body, w.axis);
+            for &(c, coaxial) in &w.carriers {
+                let rot_c = poses[c].rot;
+                let JointKind::Revolute(a) = padded.bodies[c].kind else {
+                    continue;
+                };
+                let world = rot_c * a;
+                let target = if coaxial {
+                    u * world.dot(&u).signum()
+                } else {
+                    Vector3::new(0.0, 0.0, world.z.signum())
+                };
+                set_axis(&mut model, &mut padded, c, rot_c.transpose() * target);
+            }
+            w.spin_axis = [u.x, u.y, u.z];
+        }
+        let mut this = Self {
+            model,
+            padded,
+            wheels,
+            rows,
+            kept: Vec::new(),
+            removed: Vec::new(),
+            rank_at_zero: 0,
+            base_mobility: 0,
+            actuated: Vec::new(),
+            independent: None,
+            notes: Vec::new(),
+            warnings: Vec::new(),
+        };
+        this.warnings = this.model.warnings().to_vec();
+        this.notes = dropped;
+        this.select_rows()?;
+        this.choose_inputs(opts)?;
+        Ok(this)
+    }
+
+    /// Keeps the rows independent at a generic configuration, in order; names the others.
+    fn select_rows(&mut self) -> Result<(), WheelError> {
+        let n = self.model.nv();
+        let all: Vec<usize> = (0..self.rows.len()).collect();
+        // The generic rank: the larger at two generic configurations.
+        let (qa, qb) = (generic_q(0.0), generic_q(0.7));
+        let (ra, rb) = (self.rank(&all, &qa), self.rank(&all, &qb));
+        let q = if ra >= rb { qa } else { qb };
+        let a = self.rows_at(&all, &q);
+        let mut kept: Vec<usize> = Vec::new();
+        let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
+        for (i, row) in all.iter().enumerate() {
+            let r = a.row(i).transpose().into_owned();
+            let scale = r.norm().max(1.0);
+            let mut res = r.clone();
+            for _ in 0..2 {
+                for e in &basis {
+                    let c = e.dot(&res);
+                    res -= e * c;
+                }
+            }
+            if res.norm() > RANK_TOLERANCE * scale {
+                basis.push(res.normalize());
+                kept.push(*row);
+            } else {
+                let (w, kind) = self.rows[*row];
+                let reason = self.combination(&kept, &q, &r);
+                self.removed.push(RemovedRow {
+                    wheel: self.wheels[w].joint.clone(),
+                    kind,
+                    reason,
+                });
+            }
+        }
+        let m = kept.len();
+        if m >= n {
+            return Err(WheelError::NoMotion {
+                wheels: self.wheels.iter().map(|w| w.joint.clone()).collect(),
+                rank: m,
+                n,
+            });
+        }
+        self.kept = kept;
+        self.rank_at_zero = self.rank(&self.kept, &SVector::zeros());
+        if self.rank_at_zero < m {
+            self.notes.push(format!(
+                "at q = 0 the rows have rank {} < M = {m}: the constraints are singular there, \
+                 so more motion is possible at q = 0 than at a generic configuration (e.g. \
+                 steering hinges with no linkage in the file)",
+                self.rank_at_zero
+            ));
+        }
+        // The root's velocities the rows leave.
+        let a = self.rows_at(&self.kept, &q);
+        let null = null_space(&a, n);
+        let base = null.rows(0, 3).into_owned();
+        self.base_mobility = rank_of(&base);
+        let yaw_free = null.row(2).amax() > RANK_TOLERANCE;
+        match (self.base_mobility, yaw_free) {
+            (0, _) => self.notes.push(format!(
+                "the root cannot move at a generic configuration (rank {m} of {n}): only \
+                 joints move"
+            )),
+            (1, false) => self.notes.push(format!(
+                "only straight motion of the root is left (rank {m} of {n}): it cannot turn"
+            )),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// "a combination of …": the kept rows `row` is made of at `q`.
+    fn combination(
+        &self,
+        kept: &[usize],
+        q: &SVector<f64, NV>,
+        row: &nalgebra::DVector<f64>,
+    ) -> String {
+        if kept.is_empty() {
+            return "zero at a generic configuration".into();
+        }
+        let a = self.rows_at(kept, q);
+        let svd = a.transpose().svd(true, true);
+        let coef = svd
+            .solve(row, 1e-12)
+            .unwrap_or_else(|_| nalgebra::DVector::zeros(kept.len()));
+        let parts: Vec<String> = kept
+            .iter()
+            .zip(coef.iter())
+            .filter(|(_, c)| c.abs() > RANK_TOLERANCE)
+            .map(|(&r, &c)| {
+                let (w, kind) = self.rows[r];
+                let name = format!("the {} row of '{}'", kind.name(), self.wheels[w].joint);
+                if (c - 1.0).abs() < RANK_TOLERANCE {
+                    name
+                } else {
+                    format!("{c:.6} × {name}")
+                }
+            })
+            .collect();
+        match parts.as_slice() {
+            [] => "zero at a generic configuration".into(),
+            [one] if !one.contains('×') => format!("the same as {one}"),
+            _ => format!("a combination of {}", parts.join(" + ")),
+        }
+    }
+
+    /// Inputs: the actuated joints and the independent velocities.
+    fn choose_inputs(&mut self, opts: &WheelOptions) -> Result<(), WheelError> {
+        let n = self.model.nv();
+        let names = self.model.coordinate_names().to_vec();
+        let movable: Vec<String> = names[3..].to_vec();
+        self.actuated = if opts.actuated.is_empty() {
+            let castor_swivels: BTreeSet<&str> = self
+                .wheels
+                .iter()
+                .filter(|w| w.castor)
+                .flat_map(|w| w.carried_by.iter().map(String::as_str))
+                .collect();
+            (3..n)
+                .filter(|&k| {
+                    let name = names[k].as_str();
+                    match self.wheels.iter().find(|w| w.coordinate == k) {
+                        Some(w) => !w.castor,
+                        None => !castor_swivels.contains(name),
+                    }
+                })
+                .collect()
+        } else {
+            opts.actuated
+                .iter()
+                .map(|a| {
+                    self.model
+                        .coordinate_index(a)
+                        .filter(|&k| k >= 3)
+                        .ok_or_else(|| WheelError::UnknownJoint {
+                            option: "--actuated",
+                            joint: a.clone(),
+                            movable: movable.clone(),
+                        })
+                })
+                .collect::<Result<_, _>>()?
+        };
+        let k = n - self.kept.len();
+        if self.actuated.len() != k {
+            self.notes.push(format!(
+                "{} actuated joints for K = {k} pseudo-velocities: the model evaluates, the \
+                 controller needs {k} (name them with --actuated)",
+                self.actuated.len()
+            ));
+            return Ok(());
+        }
+        let dependent: Vec<usize> = (0..n).filter(|c| !self.actuated.contains(c)).collect();
+        let a = self.rows_at(&self.kept, &generic_q(0.0));
+        let a_d = DMatrix::from_fn(a.nrows(), dependent.len(), |r, c| a[(r, dependent[c])]);
+        if rank_of(&a_d) == dependent.len() {
+            self.independent = Some(self.actuated.clone());
+        } else {
+            self.notes.push(format!(
+                "the actuated joints' velocities are not independent under the constraints \
+                 (the columns of the other coordinates have rank {} < {})",
+                rank_of(&a_d),
+                dependent.len()
+            ));
+        }
+        Ok(())
+    }
+
+    /// The candidate rows `which` at `q` (padded), as an `len × N` matrix.
+    fn rows_at(&self, which: &[usize], q: &SVector<f64, NV>) -> DMatrix<f64> {
+        let n = self.model.nv();
+        let mut a = DMatrix::zeros(which.len(), n);
+        for (i, &r) in which.iter().enumerate() {
+            let (w, kind) = self.rows[r];
+            let row = self.row(q, w, kind);
+            for c in 0..n {
+                a[(i, c)] = row[c];
+            }
+        }
+        a
+    }
+
+    fn rank(&self, which: &[usize], q: &SVector<f64, NV>) -> usize {
+        rank_of(&self.rows_at(which, q))
+    }
+
+    /// One no-slip row (module docs) of wheel `w` at `q`, generic over the scalar and
+    /// allocation-free: `aᵀ J_c` or `fᵀ J_c − r e_φ`.
+    pub(crate) fn row<T: Scalar>(
+        &self,
+        q: &SVector<T, NV>,
+        w: usize,
+        kind: RowKind,
+    ) -> SVector<T, NV> {
+        let wheel = &self.wheels[w];
+        let poses = body_poses(&self.padded, q);
+        let pose = &poses[wheel.body];
+        let centre = pose.pos + pose.rot * wheel.centre.map(T::from);
+        let axis = pose.rot * wheel.axis.map(T::from);
+        // The axis made horizontal (the idealisation of `axis_tolerance_rad`).
+        let norm = (axis.x * axis.x + axis.y * axis.y).sqrt();
+        let (ax, ay) = (axis.x / norm, axis.y / norm);
+        // f = a × ẑ = (a_y, −a_x, 0).
+        let (dx, dy) = match kind {
+            RowKind::Lateral => (ax, ay),
+            RowKind::Rolling => (ay, -ax),
+        };
+        let r = T::from(wheel.radius);
+        let mut row = SVector::<T, NV>::zeros();
+        let mut b = Some(wheel.body);
+        while let Some(i) = b {
+            let body = &self.padded.bodies[i];
+            if let Some((k, weight)) = body.coord.rate_column() {
+                let s = motion_subspace(body, &poses[i]);
+                // Velocity of the wheel's material point at the contact `c − r ẑ` for a unit
+                // joint rate: v + w × c + w × (−r ẑ), horizontal part.
+                let v = s.v + s.w.cross(&centre);
+                let (vx, vy) = (v.x - s.w.y * r, v.y + s.w.x * r);
+                row[k] += (vx * dx + vy * dy) * weight;
+            }
+            b = body.parent;
+        }
+        row
+    }
+
+    /// The wheels.
+    pub fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+
+    /// `N`.
+    pub fn n(&self) -> usize {
+        self.model.nv()
+    }
+
+    /// `M`: the rows kept.
+    pub fn m(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// `K = N − M`.
+    pub fn k(&self) -> usize {
+        self.n() - self.m()
+    }
+
+    /// The coordinate names (`root_x`, `root_y`, `root_yaw`, then the joints).
+    pub fn coordinate_names(&self) -> &[String] {
+        self.model.coordinate_names()
+    }
+
+    /// The rows kept, in the order of `A(q)`.
+    pub fn rows(&self) -> Vec<ConstraintRow> {
+        self.kept
+            .iter()
+            .map(|&r| {
+                let (w, kind) = self.rows[r];
+                ConstraintRow {
+                    wheel: self.wheels[w].joint.clone(),
+                    kind,
+                }
+            })
+            .collect()
+    }
+
+    /// The rows removed, and why.
+    pub fn removed_rows(&self) -> &[RemovedRow] {
+        &self.removed
+    }
+
+    /// The actuated joints' coordinates. Default rule (no [`WheelOptions::actuated`]): every
+    /// wheel that is not a castor, and every other movable joint except castor swivels.
+    pub fn actuated(&self) -> &[usize] {
+        &self.actuated
+    }
+
+    /// The coordinates whose velocities are the pseudo-velocities (`S` by elimination): the
+    /// actuated ones when there are `K` of them and they are independent, else `None`.
+    pub fn independent(&self) -> Option<&[usize]> {
+        self.independent.as_deref()
+    }
+
+    /// The rigid-body tree (planar root), for `M(q)`, `C(q, q̇) q̇` and gravity.
+    pub fn multibody(&self) -> &MultibodyModel {
+        &self.model
+    }
+
+    /// The warnings of reading the file and building the tree, one line each.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// `A(q)` (eq. 2) at `q` (`N` entries): the kept rows, `M × N`. `None` if `q` has the
+    /// wrong length.
+    pub fn constraint_matrix(&self, q: &[f64]) -> Option<DMatrix<f64>> {
+        if q.len() != self.n() {
+            return None;
+        }
+        let mut qp = SVector::<f64, NV>::zeros();
+        qp.as_mut_slice()[..q.len()].copy_from_slice(q);
+        Some(self.rows_at(&self.kept, &qp))
+    }
+
+    /// The report `pfaff urdf FILE --json` adds.
+    pub fn report(&self) -> WheeledReport {
+        let names = self.coordinate_names();
+        let v_names: Vec<String> = match &self.independent {
+            Some(ind) => ind.iter().map(|&c| format!("{}_dot", names[c])).collect(),
+            None => (1..=self.k()).map(|i| format!("v{i}")).collect(),
+        };
+        WheeledReport {
+            wheels: self.wheels.clone(),
+            constraints: ConstraintReport {
+                kept: self.rows(),
+                removed: self.removed.clone(),
+                rank_at_zero: self.rank_at_zero,
+            },
+            n: self.n(),
+            m: self.m(),
+            k: self.k(),
+            state_names: names.iter().cloned().chain(v_names).collect(),
+            input_names: self
+                .actuated
+                .iter()
+                .map(|&c| format!("tau_{}", names[c]))
+                .collect(),
+            independent: self
+                .independent
+                .as_ref()
+                .map(|ind| ind.iter().map(|&c| names[c].clone()).collect()),
+            base_mobility: self.base_mobility,
+            notes: self.notes.clone(),
+        }
+    }
+}
+
+/// Sets body `b`'s revolute axis (body frame) in the model and its padded copy.
+fn set_axis(model: &mut MultibodyModel, padded: &mut MultibodyModel, b: usize, axis: Vector3<f64>) {
+    for m in [model, padded] {
+        if let JointKind::Revolute(a) = &mut m.bodies[b].kind {
+            *a = axis;
+        }
+    }
+}
+
+/// `u` with its vertical part removed, unit.
+fn horizontal(u: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(u.x, u.y, 0.0).normalize()
+}
+
+/// Numerical rank (relative tolerance [`RANK_TOLERANCE`]).
+fn rank_of(a: &DMatrix<f64>) -> usize {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return 0;
+    }
+    let sv = a.clone().svd(false, false).singular_values;
+    let top = sv.amax();
+    if top == 0.0 {
+        return 0;
+    }
+    sv.iter()
+        .filter(|&&s| s > RANK_TOLERANCE * top.max(1.0))
+        .count()
+}
+
+/// A basis of the null space of `a` (`n` columns), `n × (n − rank)`, by reduced row echelon
+/// form with partial pivoting (exact where the rows are: an SVD's null vectors carry errors of
+/// `√ε` relative size, which would hide a locked root).
+fn null_space(a: &DMatrix<f64>, n: usize) -> DMatrix<f64> {
+    let mut m = a.clone();
+    let scale = m.amax().max(1.0);
+    let mut pivots: Vec<usize> = Vec::new();
+    let mut row = 0;
+    for col in 0..n {
+        if row == m.nrows() {
+            break;
+        }
+        let (best, value) = (row..m.nrows())
+            .map(|r| (r, m[(r, col)].abs()))
+            .fold((row, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+        if value <= RANK_TOLERANCE * scale {
+            continue;
+        }
+        m.swap_rows(row, best);
+        let p = m[(row, col)];
+        for c in 0..n {
+            m[(row, c)] /= p;
+        }
+        for r in 0..m.nrows() {
+            if r != row {
+                let f = m[(r, col)];
+                if f != 0.0 {
+                    for c in 0..n {
+                        let v = m[(row, c)];
+                        m[(r, c)] -= f * v;
+                    }
+                }
+            }
+        }
+        pivots.push(col);
+        row += 1;
+    }
+    let free: Vec<usize> = (0..n).filter(|c| !pivots.contains(c)).collect();
+    let mut basis = DMatrix::zeros(n, free.len());
+    for (j, &f) in free.iter().enumerate() {
+        basis[(f, j)] = 1.0;
+        for (i, &p) in pivots.iter().enumerate() {
+            basis[(p, j)] = -m[(i, f)];
+        }
+    }
+    basis
+}
+
+fn check_unique(option: &'static str, names: &[String]) -> Result<(), WheelError> {
+    let mut seen = BTreeSet::new();
+    for n in names {
+        if !seen.insert(n) {
+            return Err(WheelError::Duplicate {
+                option,
+                joint: n.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `e` with the file and the line of the joint it names, for a document read from a file.
+fn locate(doc: &UrdfDocument, e: WheelError) -> WheelError {
+    if !doc.is_file() || matches!(e, WheelError::Multibody(_)) {
+        return e;
+    }
+    let joint = match &e {
+        WheelError::UnknownJoint { joint, .. }
+        | WheelError::Duplicate { joint, .. }
+        | WheelError::NotContinuous { joint, .. }
+        | WheelError::AxisNotHorizontal { joint, .. }
+        | WheelError::NoRadius { joint, .. }
+        | WheelError::BadRadius { joint, .. } => Some(joint.as_str()),
+        WheelError::TiltingCarrier { joint, .. } => Some(joint.as_str()),
+        WheelError::NotOnOnePlane { heights, .. } => heights
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(w, _)| w.as_str()),
+        _ => None,
+    };
+    let line = joint
+        .and_then(|j| doc.robot.joints.iter().position(|x| x.name == j))
+        .map_or(0, |j| doc.joint_line(j));
+    WheelError::InFile {
+        source_name: doc.source_name().to_owned(),
+        line,
+        error: Box::new(e),
+    }
+}

@@ -1,0 +1,440 @@
+//! Wheels from any URDF (`pfaff_robots::wheeled`): the wheels found, the rows of `A(q)` derived
+//! from the tree, redundant rows removed and named, what the constraints leave, and bad input.
+//!
+//! Reference values are hand kinematics, independent of the code under test: pure rolling
+//! motions written from the geometry (the WMR loader's `r` and `b`, a separate code path, for
+//! the TurtleBot3 files; the numbers of the castor file's header), which every row of `A(q)`
+//! must annihilate, and the counts that follow from the robots' layout.
+
+use std::path::{Path, PathBuf};
+
+use pfaff_robots::urdf::UrdfDocument;
+use pfaff_robots::wheeled::{RowKind, WheelError, WheelOptions, WheeledModel};
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn load(path: &str, opts: &WheelOptions) -> Result<WheeledModel, WheelError> {
+    let doc = UrdfDocument::load(&repo(path)).expect("reads");
+    WheeledModel::from_document(&doc, opts)
+}
+
+fn text(xml: &str, opts: &WheelOptions) -> Result<WheeledModel, WheelError> {
+    let dir = std::env::temp_dir().join(format!("pfaff-wheeled-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("r{}.urdf", xml.len()));
+    std::fs::write(&file, xml).unwrap();
+    let doc = UrdfDocument::load(&file).expect("reads");
+    WheeledModel::from_document(&doc, opts)
+}
+
+fn max_abs(v: &nalgebra::DVector<f64>) -> f64 {
+    v.amax()
+}
+
+/// A differential drive's rolling motion: root at the axle midpoint, heading ψ, forward speed
+/// `v`, yaw rate `w`; both wheels' spin axes along +y (left at +b, right at −b).
+fn diff_drive_q_dot(psi: f64, v: f64, w: f64, r: f64, b: f64) -> [f64; 5] {
+    [
+        v * psi.cos(),
+        v * psi.sin(),
+        w,
+        (v - b * w) / r,
+        (v + b * w) / r,
+    ]
+}
+
+#[test]
+fn the_turtlebot3_files_are_differential_drives_whose_rolling_motions_satisfy_every_row() {
+    for file in [
+        "data/urdf/turtlebot3_burger.urdf",
+        "data/urdf/turtlebot3_waffle_pi.urdf",
+    ] {
+        let m = load(file, &WheelOptions::default()).unwrap();
+        assert_eq!((m.n(), m.m(), m.k()), (5, 3, 2), "{file}");
+        assert_eq!(
+            m.coordinate_names(),
+            [
+                "root_x",
+                "root_y",
+                "root_yaw",
+                "wheel_left_joint",
+                "wheel_right_joint"
+            ]
+        );
+        let rows: Vec<(String, RowKind)> =
+            m.rows().into_iter().map(|r| (r.wheel, r.kind)).collect();
+        assert_eq!(
+            rows,
+            [
+                ("wheel_left_joint".into(), RowKind::Lateral),
+                ("wheel_left_joint".into(), RowKind::Rolling),
+                ("wheel_right_joint".into(), RowKind::Rolling),
+            ]
+        );
+        let removed = m.removed_rows();
+        assert_eq!(removed.len(), 1);
+        assert_eq!(
+            (
+                removed[0].wheel.as_str(),
+                removed[0].kind,
+                removed[0].reason.as_str()
+            ),
+            (
+                "wheel_right_joint",
+                RowKind::Lateral,
+                "the same as the lateral row of 'wheel_left_joint'"
+            )
+        );
+        assert_eq!(m.independent(), Some(&[3usize, 4][..]));
+        // r and b from the WMR loader (its own reading of the same file).
+        let wmr = UrdfDocument::load(&repo(file))
+            .unwrap()
+            .wmr(&Default::default())
+            .unwrap();
+        for (i, &(psi, v, w)) in [(0.3, 0.2, -0.7), (-2.1, -0.15, 1.3), (1.0, 0.0, 2.0)]
+            .iter()
+            .enumerate()
+        {
+            let q = [0.4 * i as f64, -0.3, psi, 1.7 * i as f64, -0.9];
+            let a = m.constraint_matrix(&q).unwrap();
+            let qd = nalgebra::DVector::from_row_slice(&diff_drive_q_dot(psi, v, w, wmr.r, wmr.b));
+            let res = &a * &qd;
+            assert!(max_abs(&res) < 1e-12, "{file} at {q:?}: A q̇ = {res}");
+            // A slipping motion is refused: sideways (lateral row) and spinning in place.
+            let mut slide = qd.clone();
+            slide[0] -= psi.sin() * 0.1;
+            slide[1] += psi.cos() * 0.1;
+            assert!((&a * &slide)[0].abs() > 0.09, "{file}");
+            let mut spin = qd.clone();
+            spin[3] += 1.0;
+            assert!(
+                ((&a * &spin)[1] + wmr.r).abs() < 1e-12,
+                "{file}: rolling row −r φ̇"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_mobile_manipulator_keeps_its_arm_joints_as_free_coordinates() {
+    let m = load(
+        "data/urdf/turtlebot3_manipulation.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    // 3 root + 2 wheels + 4 arm joints + the gripper (its twin is a mimic follower).
+    assert_eq!((m.n(), m.m(), m.k()), (10, 3, 7));
+    assert_eq!(m.actuated().len(), 7);
+    assert_eq!(m.independent().map(<[usize]>::len), Some(7));
+    // Locking the gripper drops its coordinate and nothing else.
+    let opts = WheelOptions {
+        locked: vec!["gripper_left_joint".into()],
+        ..WheelOptions::default()
+    };
+    let m = load("data/urdf/turtlebot3_manipulation.urdf", &opts).unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (9, 3, 6));
+}
+
+#[test]
+fn castors_add_coordinates_and_rows_but_no_pseudo_velocities() {
+    let m = load(
+        "tests/data/castor_diff_drive.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    // 3 root + 2 drive wheels + 2 × (swivel + castor wheel); rows: 1 lateral + 2 rolling of
+    // the axle, 2 per castor.
+    assert_eq!((m.n(), m.m(), m.k()), (9, 7, 2));
+    let castor: Vec<(&str, bool)> = m
+        .wheels()
+        .iter()
+        .map(|w| (w.joint.as_str(), w.castor))
+        .collect();
+    assert_eq!(
+        castor,
+        [
+            ("left_wheel_joint", false),
+            ("right_wheel_joint", false),
+            ("left_castor_joint", true),
+            ("right_castor_joint", true),
+        ]
+    );
+    // By default the drive wheels are the actuated joints, and their rates are independent.
+    let names: Vec<&str> = m
+        .actuated()
+        .iter()
+        .map(|&c| m.coordinate_names()[c].as_str())
+        .collect();
+    assert_eq!(names, ["left_wheel_joint", "right_wheel_joint"]);
+    assert!(m.independent().is_some());
+    for w in m.wheels() {
+        assert!(
+            (w.contact_point[2] + 0.05).abs() < 1e-12,
+            "{}: {:?}",
+            w.joint,
+            w.contact_point
+        );
+    }
+    // Driving straight ahead at v with the castors trailing (swivels at 0): castor wheels roll
+    // at v / 0.025, swivels still; coordinates in file order (root, left wheel, right wheel,
+    // left swivel, left castor, right swivel, right castor).
+    let order: Vec<&str> = m.coordinate_names().iter().map(String::as_str).collect();
+    assert_eq!(
+        order,
+        [
+            "root_x",
+            "root_y",
+            "root_yaw",
+            "left_wheel_joint",
+            "right_wheel_joint",
+            "left_swivel_joint",
+            "left_castor_joint",
+            "right_swivel_joint",
+            "right_castor_joint"
+        ]
+    );
+    let (psi, v): (f64, f64) = (0.8, 0.3);
+    let q = [1.0, 2.0, psi, 0.3, -1.2, 0.0, 2.0, 0.0, -0.4];
+    let qd = nalgebra::DVector::from_row_slice(&[
+        v * psi.cos(),
+        v * psi.sin(),
+        0.0,
+        v / 0.05,
+        v / 0.05,
+        0.0,
+        v / 0.025,
+        0.0,
+        v / 0.025,
+    ]);
+    let a = m.constraint_matrix(&q).unwrap();
+    assert!(max_abs(&(&a * &qd)) < 1e-12, "{}", &a * &qd);
+    // Turning in place at w with the castors turned 90° (swivel +π/2 on the left wheel's
+    // side): the castor wheels' contacts move on circles; check the left castor's rows by
+    // hand. Contact at swivel + Rz(ψ + β)(−0.03, 0) with β = π/2; its velocity w ẑ × p plus
+    // the swivel's own rate.
+    let w = 0.5;
+    let psi = 0.0;
+    let beta = std::f64::consts::FRAC_PI_2;
+    let q = [0.0, 0.0, psi, 0.0, 0.0, beta, 0.0, 0.0, 0.0];
+    let a = m.constraint_matrix(&q).unwrap();
+    // Left castor: swivel at s = (−0.2, 0.1), wheel centre c = s + Rz(β)(−0.03, 0) = (−0.2, 0.07).
+    // Base yaw w moves c at w ẑ × c = w (−0.07, −0.2). The castor wheel's spin axis is
+    // Rz(β) ŷ = (−1, 0); forward f = a × ẑ = (0, 1). Its lateral velocity a·ċ must vanish:
+    // a·ċ = −(−0.07 w + swivel part). The swivel at rate σ moves c by σ ẑ × (c − s) =
+    // σ (0, −0.03)·… — solve by hand: ċ = w ẑ × c + (w + σ) ẑ × (c − s) − w ẑ × (c − s)
+    //   = w (−0.07, −0.2) + σ ẑ × (0, −0.03) = (−0.07 w + 0.03 σ, −0.2 w).
+    // Lateral (a = (−1, 0)): 0.07 w − 0.03 σ = 0 → σ = 7 w / 3. Rolling: f·ċ = −0.2 w = r φ̇.
+    let sigma = 7.0 * w / 3.0;
+    let phi_dot = -0.2 * w / 0.025;
+    let mut qd = nalgebra::DVector::zeros(9);
+    qd[2] = w;
+    qd[5] = sigma;
+    qd[6] = phi_dot;
+    let rows: Vec<(String, RowKind)> = m.rows().into_iter().map(|r| (r.wheel, r.kind)).collect();
+    for (i, (wheel, kind)) in rows.iter().enumerate() {
+        if wheel == "left_castor_joint" {
+            let got: f64 = (0..9).map(|c| a[(i, c)] * qd[c]).sum();
+            assert!(
+                got.abs() < 1e-12,
+                "{kind:?} row of the left castor: {got:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn four_fixed_wheels_on_two_axles_leave_only_straight_motion() {
+    let m = load(
+        "tests/data/urdf-corpus/pybullet_data/r2d2.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(m.wheels().len(), 4);
+    // Two lateral rows (one per axle, the other two the same) and four rolling rows.
+    assert_eq!(m.m(), 6);
+    assert_eq!(m.removed_rows().len(), 2);
+    let r = m.report();
+    assert_eq!(r.base_mobility, 1);
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.starts_with("only straight motion of the root is left (rank 6 of 11)")),
+        "{:?}",
+        r.notes
+    );
+}
+
+#[test]
+fn two_steering_hinges_without_a_linkage_are_detected() {
+    let m = load(
+        "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (9, 7, 2));
+    let r = m.report();
+    // At a generic configuration the three axles' lateral rows lock the root; at q = 0 (both
+    // hinges straight) the front ones coincide.
+    assert_eq!(r.base_mobility, 0);
+    assert_eq!(r.constraints.rank_at_zero, 6);
+    assert!(
+        r.notes[0].starts_with("at q = 0 the rows have rank 6 < M = 7"),
+        "{:?}",
+        r.notes
+    );
+    assert!(
+        r.notes[1].starts_with("the root cannot move at a generic configuration"),
+        "{:?}",
+        r.notes
+    );
+}
+
+#[test]
+fn a_differential_gear_is_no_wheel_and_its_side_gears_carry_the_rear_wheels() {
+    let m = load(
+        "tests/data/urdf-corpus/pybullet_data/racecar/racecar_differential.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    let wheels: Vec<(&str, &str)> = m
+        .wheels()
+        .iter()
+        .map(|w| (w.joint.as_str(), w.link.as_str()))
+        .collect();
+    assert_eq!(
+        wheels,
+        [
+            ("left_front_wheel_joint", "left_front_wheel"),
+            ("right_front_wheel_joint", "right_front_wheel"),
+            ("diff_sideA_ring", "left_rear_wheel"),
+            ("diff_sideB_ring", "right_rear_wheel"),
+        ]
+    );
+    assert_eq!(m.wheels()[2].carried_by, ["diff_ring_chassis"]);
+}
+
+const BASE: &str = r#"<robot name="t">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="w1"><inertial><mass value="0.1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.02"/></geometry></collision></link>
+  <link name="w2"><inertial><mass value="0.1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    GEOMETRY2</link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="w1"/><origin xyz="0 0.2 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="j2" type="continuous"><parent link="base"/><child link="w2"/><origin xyz="0 -0.2 Z2"/><axis xyz="AXIS2"/></joint>
+</robot>
+"#;
+
+fn robot(geometry2: &str, z2: &str, axis2: &str) -> String {
+    BASE.replace("GEOMETRY2", geometry2)
+        .replace("Z2", z2)
+        .replace("AXIS2", axis2)
+}
+
+const CYL: &str = r#"<collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.02"/></geometry></collision>"#;
+
+#[test]
+fn bad_wheels_are_typed_errors_naming_the_file_the_line_and_the_joint() {
+    let ok = robot(CYL, "0", "0 1 0");
+    assert_eq!(text(&ok, &WheelOptions::default()).unwrap().m(), 3);
+    // Not on one plane: the second wheel 5 mm higher. Named, an error; found automatically,
+    // it is not a wheel (a gear or pulley inside the body), which a note says.
+    let named = WheelOptions {
+        wheels: vec!["j1".into(), "j2".into()],
+        ..WheelOptions::default()
+    };
+    let e = text(&robot(CYL, "0.005", "0 1 0"), &named).unwrap_err();
+    let s = e.to_string();
+    assert!(
+        matches!(e.kind(), WheelError::NotOnOnePlane { .. }),
+        "{e:?}"
+    );
+    assert!(
+        s.contains("'j1' +0.000000 m, 'j2' +0.005000 m") && s.contains(".urdf:8: "),
+        "{s}"
+    );
+    let m = text(&robot(CYL, "0.005", "0 1 0"), &WheelOptions::default()).unwrap();
+    assert_eq!(m.wheels().len(), 1);
+    assert!(
+        m.report().notes[0].starts_with(
+            "continuous joint 'j2' (link 'w2', r = 0.1 m) is not taken as a wheel: its lowest \
+             point is 0.005000 m above"
+        ),
+        "{:?}",
+        m.report().notes
+    );
+    // A wheel named with a vertical axis.
+    let e = text(&robot(CYL, "0", "0 0 1"), &named).unwrap_err();
+    assert!(
+        matches!(e.kind(), WheelError::AxisNotHorizontal { joint, .. } if joint == "j2"),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("90.000° from horizontal"), "{e}");
+    // A wheel named whose link has only a mesh, and the same with --wheel-radius.
+    let mesh = r#"<collision><geometry><mesh filename="w.stl"/></geometry></collision>"#;
+    let e = text(&robot(mesh, "0", "0 1 0"), &named).unwrap_err();
+    assert!(
+        matches!(e.kind(), WheelError::NoRadius { joint, .. } if joint == "j2"),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("--wheel-radius j2=R"), "{e}");
+    let given = WheelOptions {
+        wheel_radius: vec![("j2".into(), 0.1)],
+        ..named.clone()
+    };
+    assert_eq!(text(&robot(mesh, "0", "0 1 0"), &given).unwrap().m(), 3);
+    let bad = WheelOptions {
+        wheel_radius: vec![("j2".into(), -0.1)],
+        ..named.clone()
+    };
+    let e = text(&robot(mesh, "0", "0 1 0"), &bad).unwrap_err();
+    assert!(matches!(e.kind(), WheelError::BadRadius { .. }), "{e:?}");
+    // No wheels at all: both joints fixed.
+    let fixed = robot(CYL, "0", "0 1 0").replace("continuous", "fixed");
+    let e = text(&fixed, &WheelOptions::default()).unwrap_err();
+    assert!(matches!(e.kind(), WheelError::NoWheels { .. }), "{e:?}");
+    // Options naming joints that are not there.
+    let e = text(
+        &ok,
+        &WheelOptions {
+            wheels: vec!["nope".into()],
+            ..WheelOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("--wheels: joint 'nope' is not a movable joint"),
+        "{e}"
+    );
+    let e = text(
+        &ok,
+        &WheelOptions {
+            actuated: vec!["j1".into(), "j1".into()],
+            ..WheelOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("--actuated: joint 'j1' is listed twice"),
+        "{e}"
+    );
+    // A floating joint and a loop: the tree's own errors, naming the joint and the file.
+    let floating = ok.replace(
+        r#"name="j2" type="continuous""#,
+        r#"name="j2" type="floating""#,
+    );
+    let e = text(&floating, &WheelOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("joint 'j2' is floating"), "{e}");
+    assert!(e.to_string().contains(".urdf:"), "{e}");
+    let looped = ok.replace(
+        "</robot>",
+        r#"<joint name="j3" type="fixed"><parent link="w1"/><child link="w2"/></joint></robot>"#,
+    );
+    let e = text(&looped, &WheelOptions::default()).unwrap_err();
+    assert!(e.to_string().contains(".urdf:"), "{e}");
+}
