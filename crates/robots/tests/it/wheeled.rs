@@ -171,6 +171,7 @@ fn castors_add_coordinates_and_rows_but_no_pseudo_velocities() {
         .collect();
     assert_eq!(names, ["left_wheel_joint", "right_wheel_joint"]);
     assert!(m.independent().is_some());
+    assert_eq!(m.report().base_mobility, 2);
     for w in m.wheels() {
         assert!(
             (w.contact_point[2] + 0.05).abs() < 1e-12,
@@ -437,4 +438,30 @@ fn bad_wheels_are_typed_errors_naming_the_file_the_line_and_the_joint() {
     );
     let e = text(&looped, &WheelOptions::default()).unwrap_err();
     assert!(e.to_string().contains(".urdf:"), "{e}");
+}
+
+#[test]
+fn a_tricycle_has_one_root_mobility_and_needs_its_inputs_named() {
+    let m = load("tests/data/tricycle.urdf", &WheelOptions::default()).unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (7, 5, 2));
+    let r = m.report();
+    assert_eq!(r.base_mobility, 1);
+    // The default rule actuates the three wheels and the steering hinge: four for K = 2.
+    assert_eq!(m.actuated().len(), 4);
+    assert!(r.independent.is_none());
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.starts_with("4 actuated joints for K = 2")),
+        "{:?}",
+        r.notes
+    );
+    // Named, one rear wheel and the steering hinge: the rear wheel sets the speed, the hinge
+    // the curvature, so their rates are independent away from the singular steering angle.
+    let opts = WheelOptions {
+        actuated: vec!["rear_left_wheel_joint".into(), "steering_joint".into()],
+        ..WheelOptions::default()
+    };
+    let m = load("tests/data/tricycle.urdf", &opts).unwrap();
+    assert!(m.independent().is_some(), "{:?}", m.report().notes);
 }
