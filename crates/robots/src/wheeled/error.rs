@@ -139,6 +139,27 @@ pub enum WheelError {
         /// The number of coordinates.
         n: usize,
     },
+    /// [`super::WheeledModel::sized`] asked for other sizes than the robot's.
+    #[error("the robot has N, M, K = {have:?}; sizes {asked:?} were asked for")]
+    Sizes {
+        /// `[N, M, K]` of the robot.
+        have: [usize; 3],
+        /// `[N, M, K]` asked for.
+        asked: [usize; 3],
+    },
+    /// The inputs do not make a controllable model: their count is not `K`, or their
+    /// velocities are not independent.
+    #[error("inputs: {reason}")]
+    Inputs {
+        /// What is wrong.
+        reason: String,
+    },
+    /// The output asked for (or the default one) does not fit.
+    #[error("output: {reason}")]
+    Output {
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 impl WheelError {

@@ -26,6 +26,7 @@
 //! `K = N − M`.
 
 mod error;
+mod system;
 
 use std::collections::BTreeSet;
 
@@ -35,6 +36,7 @@ use serde::Serialize;
 use urdf_rs::{Geometry, JointType};
 
 pub use error::WheelError;
+pub use system::{OutputPart, WheeledOutput, WheeledSystem};
 
 use crate::multibody::kinematics::{body_poses, motion_subspace};
 use crate::multibody::model::{JointCoord, JointKind};
@@ -561,36 +563,62 @@ impl WheeledModel {
         let rows: Vec<(usize, RowKind)> = (0..wheels.len())
             .flat_map(|w| [(w, RowKind::Lateral), (w, RowKind::Rolling)])
             .collect();
-        // The idealisation (docs/wheels.md): spin axes exactly horizontal, carrying hinges
-        // exactly vertical, and a spin axis within TOE_TOLERANCE of the root's x or y axis
-        // exactly along it, in the tree used for A(q) and for M(q) alike.
+        // The idealisation (docs/wheels.md): the frames of the carrying hinges turned so their
+        // axes are exactly vertical, then each wheel's frame turned so its spin axis is exactly
+        // horizontal (and within TOE_TOLERANCE of the root's x or y axis, exactly along it):
+        // `rpy="-1.57 0 0"` read as the quarter turn it stands for. The bodies turn with their
+        // frames (inertia and centre of mass are given in them), in the tree used for A(q) and
+        // for M(q) alike.
         let mut model = model;
         let mut padded = padded;
+        let q0 = SVector::<f64, NV>::zeros();
         for w in &mut wheels {
-            let rot = poses[w.body].rot;
-            let mut u = horizontal(&(rot * w.axis));
+            for &(c, coaxial) in w.carriers.iter().rev() {
+                let poses = body_poses(&padded, &q0);
+                let JointKind::Revolute(a) = padded.bodies[c].kind else {
+                    continue;
+                };
+                let world = poses[c].rot * a;
+                let target = if coaxial {
+                    let spin = horizontal(&(poses[w.body].rot * w.axis));
+                    spin * world.dot(&spin).signum()
+                } else {
+                    Vector3::new(0.0, 0.0, world.z.signum())
+                };
+                turn_frame(&mut model, &mut padded, &poses, c, &world, &target);
+            }
+            let poses = body_poses(&padded, &q0);
+            let world = poses[w.body].rot * w.axis;
+            let mut u = horizontal(&world);
             let toe = TOE_TOLERANCE.sin();
             if u.x.abs() <= toe {
                 u = Vector3::new(0.0, u.y.signum(), 0.0);
             } else if u.y.abs() <= toe {
                 u = Vector3::new(u.x.signum(), 0.0, 0.0);
             }
-            w.axis = rot.transpose() * u;
-            set_axis(&mut model, &mut padded, w.body, w.axis);
-            for &(c, coaxial) in &w.carriers {
-                let rot_c = poses[c].rot;
-                let JointKind::Revolute(a) = padded.bodies[c].kind else {
-                    continue;
-                };
-                let world = rot_c * a;
-                let target = if coaxial {
-                    u * world.dot(&u).signum()
-                } else {
-                    Vector3::new(0.0, 0.0, world.z.signum())
-                };
-                set_axis(&mut model, &mut padded, c, rot_c.transpose() * target);
-            }
+            turn_frame(&mut model, &mut padded, &poses, w.body, &world, &u);
+        }
+        let poses = body_poses(&padded, &q0);
+        for w in &mut wheels {
+            let pose = &poses[w.body];
+            let u = pose.rot * w.axis;
+            let c = pose.pos + pose.rot * w.centre;
             w.spin_axis = [u.x, u.y, u.z];
+            w.contact_point = [c.x, c.y, c.z - w.radius];
+        }
+        // Each wheel made axisymmetric about its spin axis (its mass averaged over one turn),
+        // so that no wheel angle enters M(q), as for every wheeled robot of pfaff; the largest
+        // change is a note.
+        let mut averaged: f64 = 0.0;
+        for w in &wheels {
+            let joint = padded.bodies[w.body].joint_name.clone();
+            averaged = averaged.max(model.make_axisymmetric(&joint));
+            padded.make_axisymmetric(&joint);
+        }
+        if averaged > 0.0 {
+            dropped.push(format!(
+                "the wheels' inertias are averaged about their spin axes (largest change {averaged:.3e} kg m² or kg m), so that no wheel angle enters M(q)"
+            ));
         }
         let mut this = Self {
             model,
@@ -799,43 +827,10 @@ impl WheeledModel {
         rank_of(&self.rows_at(which, q))
     }
 
-    /// One no-slip row (module docs) of wheel `w` at `q`, generic over the scalar and
-    /// allocation-free: `aᵀ J_c` or `fᵀ J_c − r e_φ`.
-    pub(crate) fn row<T: Scalar>(
-        &self,
-        q: &SVector<T, NV>,
-        w: usize,
-        kind: RowKind,
-    ) -> SVector<T, NV> {
-        let wheel = &self.wheels[w];
+    /// One no-slip row (module docs) of wheel `w` at `q` (padded size).
+    fn row(&self, q: &SVector<f64, NV>, w: usize, kind: RowKind) -> SVector<f64, NV> {
         let poses = body_poses(&self.padded, q);
-        let pose = &poses[wheel.body];
-        let centre = pose.pos + pose.rot * wheel.centre.map(T::from);
-        let axis = pose.rot * wheel.axis.map(T::from);
-        // The axis made horizontal (the idealisation of `axis_tolerance_rad`).
-        let norm = (axis.x * axis.x + axis.y * axis.y).sqrt();
-        let (ax, ay) = (axis.x / norm, axis.y / norm);
-        // f = a × ẑ = (a_y, −a_x, 0).
-        let (dx, dy) = match kind {
-            RowKind::Lateral => (ax, ay),
-            RowKind::Rolling => (ay, -ax),
-        };
-        let r = T::from(wheel.radius);
-        let mut row = SVector::<T, NV>::zeros();
-        let mut b = Some(wheel.body);
-        while let Some(i) = b {
-            let body = &self.padded.bodies[i];
-            if let Some((k, weight)) = body.coord.rate_column() {
-                let s = motion_subspace(body, &poses[i]);
-                // Velocity of the wheel's material point at the contact `c − r ẑ` for a unit
-                // joint rate: v + w × c + w × (−r ẑ), horizontal part.
-                let v = s.v + s.w.cross(&centre);
-                let (vx, vy) = (v.x - s.w.y * r, v.y + s.w.x * r);
-                row[k] += (vx * dx + vy * dy) * weight;
-            }
-            b = body.parent;
-        }
-        row
+        wheel_row(&self.padded, &poses, &self.wheels[w], kind)
     }
 
     /// The wheels.
@@ -948,12 +943,67 @@ impl WheeledModel {
     }
 }
 
-/// Sets body `b`'s revolute axis (body frame) in the model and its padded copy.
-fn set_axis(model: &mut MultibodyModel, padded: &mut MultibodyModel, b: usize, axis: Vector3<f64>) {
-    for m in [model, padded] {
-        if let JointKind::Revolute(a) = &mut m.bodies[b].kind {
-            *a = axis;
+/// One no-slip row (module docs) of `wheel` at the configuration whose body poses are
+/// `poses`, for any scalar and any size `NV ≥ model.nv()`, allocation-free:
+/// `Σ_k d · (v_k + w_k × c − r w_k × ẑ) q̇_k` with `d = a` (lateral) or `f = a × ẑ` (rolling).
+pub(crate) fn wheel_row<T: Scalar, const NV: usize>(
+    model: &MultibodyModel,
+    poses: &crate::multibody::kinematics::Poses<T>,
+    wheel: &Wheel,
+    kind: RowKind,
+) -> SVector<T, NV> {
+    let pose = &poses[wheel.body];
+    let centre = pose.pos + pose.rot * wheel.centre.map(T::from);
+    let axis = pose.rot * wheel.axis.map(T::from);
+    // Horizontal at q = 0 by construction (the idealisation), and so at every q, since every
+    // carrying joint turns about a vertical axis or the wheel's own.
+    let norm = (axis.x * axis.x + axis.y * axis.y).sqrt();
+    let (ax, ay) = (axis.x / norm, axis.y / norm);
+    // f = a × ẑ = (a_y, −a_x, 0).
+    let (dx, dy) = match kind {
+        RowKind::Lateral => (ax, ay),
+        RowKind::Rolling => (ay, -ax),
+    };
+    let r = T::from(wheel.radius);
+    let mut row = SVector::<T, NV>::zeros();
+    let mut b = Some(wheel.body);
+    while let Some(i) = b {
+        let body = &model.bodies[i];
+        if let Some((k, weight)) = body.coord.rate_column() {
+            let s = motion_subspace(body, &poses[i]);
+            // Velocity of the wheel's material point at the contact `c − r ẑ` for a unit
+            // joint rate: v + w × c + w × (−r ẑ), horizontal part.
+            let v = s.v + s.w.cross(&centre);
+            let (vx, vy) = (v.x - s.w.y * r, v.y + s.w.x * r);
+            row[k] += (vx * dx + vy * dy) * weight;
         }
+        b = body.parent;
+    }
+    row
+}
+
+/// Turns body `b`'s frame (at `q = 0`, world poses `poses`) by the smallest rotation taking
+/// the world vector `from` to `to`, in the model and its padded copy: its placement in its
+/// parent becomes `R_pᵀ Q R_p P`. Its inertia, centre of mass and children turn with it.
+fn turn_frame(
+    model: &mut MultibodyModel,
+    padded: &mut MultibodyModel,
+    poses: &crate::multibody::kinematics::Poses<f64>,
+    b: usize,
+    from: &Vector3<f64>,
+    to: &Vector3<f64>,
+) {
+    let Some(q) = nalgebra::Rotation3::rotation_between(from, to) else {
+        return;
+    };
+    let parent = padded.bodies[b]
+        .parent
+        .map_or(nalgebra::Matrix3::identity(), |p| poses[p].rot);
+    for m in [model, padded] {
+        let body = &mut m.bodies[b];
+        let turned = parent.transpose() * q.matrix() * parent * body.placement_rot;
+        body.placement_rot = turned;
+        body.placement.rotation = nalgebra::UnitQuaternion::from_matrix(&turned);
     }
 }
 

@@ -465,3 +465,105 @@ fn a_tricycle_has_one_root_mobility_and_needs_its_inputs_named() {
     let m = load("tests/data/tricycle.urdf", &opts).unwrap();
     assert!(m.independent().is_some(), "{:?}", m.report().notes);
 }
+
+/// The TurtleBot3 files read as wheeled robots against the WMR loader + `Wmr` (κ = 1: wheel
+/// spin included, which the tree has) on the same file, at the same physical states, with
+/// `τ = u` on both sides. Same idealisations: wheel axes horizontal, wheels axisymmetric.
+#[test]
+fn the_turtlebot3_files_equal_the_wmr_model() {
+    use nalgebra::{Matrix2, SVector};
+    use pfaff_control::{Reduced, lie_derivatives};
+    use pfaff_model::{DirectTorque, OnConfiguration, OutputMap, PfaffianSystem};
+    use pfaff_robots::wheeled::WheeledOutput;
+    use pfaff_robots::wmr::{LookAhead, WheelSpin, Wmr};
+    for file in [
+        "data/urdf/turtlebot3_burger.urdf",
+        "data/urdf/turtlebot3_waffle_pi.urdf",
+    ] {
+        let m = load(file, &WheelOptions::default()).unwrap();
+        let sys = m.sized::<5, 3, 2>().unwrap();
+        let l = 0.1;
+        let out = WheeledOutput::<5, 2>::new(m.default_output(l).unwrap()).unwrap();
+        let doc = UrdfDocument::load(&repo(file)).unwrap();
+        let mut p = doc
+            .wmr(&Default::default())
+            .unwrap()
+            .to_params(1.0, 0.0, WheelSpin::Included)
+            .unwrap();
+        // The one idealisation that differs: the WMR loader takes I_m about the vertical at
+        // q = 0 (about the wheel link's y), the tree averages the wheel about its spin axis
+        // (link z), so I_m = (ixx + iyy)/2, from the file's numbers (a change of 8.4e-9 kg m²
+        // for the Burger).
+        let raw = urdf_rs::read_file(repo(file)).unwrap();
+        let wheel = raw
+            .links
+            .iter()
+            .find(|l| l.name == "wheel_left_link")
+            .unwrap();
+        let i = &wheel.inertial.inertia;
+        p.i_m = 0.5 * (i.ixx + i.iyy);
+        let wmr = Wmr::new(p).unwrap();
+        let (r, b) = (p.r, p.b);
+        // ν = (φ̇_L, φ̇_R) → (v, ω): v = r (φ̇_R + φ̇_L)/2, ω = r (φ̇_R − φ̇_L)/(2b).
+        let g = Matrix2::new(r / 2.0, r / 2.0, -r / (2.0 * b), r / (2.0 * b));
+        let reduced_u = Reduced::<_, _, 5, 3, 2>::new(&sys, &DirectTorque);
+        let reduced_w = Reduced::<_, _, 3, 1, 2>::new(&wmr, &DirectTorque);
+        for &(psi, wl, wr) in &[(0.3, 2.0, -1.0), (-2.0, 5.0, 4.0), (1.2, -3.0, 0.5)] {
+            let q = SVector::<f64, 5>::new(0.2, -0.4, psi, 0.7, -1.9);
+            let nu = nalgebra::Vector2::new(wl, wr);
+            let vw = g * nu;
+            let qw = nalgebra::Vector3::new(0.2, -0.4, psi);
+            // M₂ in each basis: M₂(ν) = Gᵀ M₂(v, ω) G.
+            let s_u = sys.null_space_basis(&q);
+            let m2_u = s_u.transpose() * sys.inertia_matrix(&q) * s_u;
+            let s_w = wmr.null_space_basis(&qw);
+            let m2_w = g.transpose() * (s_w.transpose() * wmr.inertia_matrix(&qw) * s_w) * g;
+            crate_close(file, "M2", m2_u.as_slice(), m2_w.as_slice(), 1e-12);
+            // B₂ = Sᵀ B: inputs (τ_L, τ_R) here, (τ_R, τ_L) in Wmr.
+            let b2_u = s_u.transpose() * sys.input_matrix(&q);
+            let bw = wmr.input_matrix(&qw);
+            let b2_w = g.transpose() * (s_w.transpose() * bw) * Matrix2::new(0.0, 1.0, 1.0, 0.0);
+            crate_close(file, "B2", b2_u.as_slice(), b2_w.as_slice(), 1e-12);
+            // h, L_f h, L_f²h, D at the same motion.
+            let xu = SVector::<f64, 7>::from_column_slice(&[0.2, -0.4, psi, 0.7, -1.9, wl, wr]);
+            let xw = SVector::<f64, 5>::from_column_slice(&[0.2, -0.4, psi, vw[0], vw[1]]);
+            let lu =
+                lie_derivatives::<_, _, 7, 2, 2>(&reduced_u, &OnConfiguration(&out), &xu).unwrap();
+            let lw = lie_derivatives::<_, _, 5, 2, 2>(
+                &reduced_w,
+                &OnConfiguration(&LookAhead { l }),
+                &xw,
+            )
+            .unwrap();
+            crate_close(file, "h", lu.h.as_slice(), lw.h.as_slice(), 1e-12);
+            crate_close(
+                file,
+                "Lf_h",
+                lu.lie_f_h.as_slice(),
+                lw.lie_f_h.as_slice(),
+                1e-12,
+            );
+            crate_close(
+                file,
+                "Lf2_h",
+                lu.lie_f2_h.as_slice(),
+                lw.lie_f2_h.as_slice(),
+                1e-12,
+            );
+            let dw = lw.decoupling * Matrix2::new(0.0, 1.0, 1.0, 0.0);
+            crate_close(file, "D", lu.decoupling.as_slice(), dw.as_slice(), 1e-12);
+            assert_eq!(out.output(&q).len(), 2);
+        }
+    }
+}
+
+fn crate_close(file: &str, key: &str, got: &[f64], want: &[f64], rel: f64) {
+    let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= rel * scale,
+            "{file} {key}[{i}]: {g:e} vs {w:e} (|diff| {:e}, scale {scale:e})",
+            (g - w).abs()
+        );
+    }
+}
