@@ -24,6 +24,9 @@ pub enum Error {
     /// A URDF file could not be turned into a rigid-body tree.
     #[error(transparent)]
     Multibody(#[from] pfaff_robots::multibody::MultibodyError),
+    /// A URDF file could not be read as a wheeled robot.
+    #[error(transparent)]
+    Wheel(Box<pfaff_robots::wheeled::WheelError>),
     /// A figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
@@ -64,6 +67,12 @@ fn singular_where(robot: &str, set: &str) -> String {
         String::new()
     } else {
         format!("; {robot}'s D is singular where {set}")
+    }
+}
+
+impl From<pfaff_robots::wheeled::WheelError> for Error {
+    fn from(e: pfaff_robots::wheeled::WheelError) -> Self {
+        Self::Wheel(Box::new(e))
     }
 }
 

@@ -61,16 +61,67 @@ pub struct RobotArgs {
     /// Look-ahead distance L of the tracked point, m (the robot's option `look_ahead`).
     #[arg(long, allow_hyphen_values = true)]
     pub look_ahead: Option<f64>,
+    /// The wheel joints, `NAME,...` (robot urdf; default: found in the tree).
+    #[arg(long, value_delimiter = ',')]
+    pub wheels: Vec<String>,
+    /// Wheel radii, `NAME=R,...` in m (robot urdf; for wheels with only meshes).
+    #[arg(long, value_delimiter = ',')]
+    pub wheel_radius: Vec<String>,
+    /// Joints held at 0, `NAME,...` (robot urdf).
+    #[arg(long, value_delimiter = ',')]
+    pub locked: Vec<String>,
+    /// The actuated joints, `NAME,...` (robot urdf; default: every wheel that is not a castor
+    /// and every other movable joint but castor swivels).
+    #[arg(long, value_delimiter = ',')]
+    pub actuated: Vec<String>,
 }
 
 impl RobotArgs {
+    /// The robot's table from these flags: `urdf`, `look_ahead`, and for robot urdf `wheels`,
+    /// `wheel_radius` (a table of radii), `locked`, `actuated` (each only when given, so that a
+    /// robot without the option refuses it by name).
+    pub fn table(&self) -> Result<crate::registry::RobotTable, Error> {
+        let mut t = table_of(self.urdf.as_ref(), self.look_ahead);
+        let list = |v: &[String]| {
+            toml::Value::Array(v.iter().map(|s| toml::Value::String(s.clone())).collect())
+        };
+        for (key, v) in [
+            ("wheels", &self.wheels),
+            ("locked", &self.locked),
+            ("actuated", &self.actuated),
+        ] {
+            if !v.is_empty() {
+                t.insert(key.into(), list(v));
+            }
+        }
+        if !self.wheel_radius.is_empty() {
+            let mut radii = toml::Table::new();
+            for item in &self.wheel_radius {
+                let bad = |reason: &str| Error::InvalidArgument {
+                    what: "--wheel-radius".into(),
+                    reason: format!("{:?}: {reason}", crate::cli::shorten(item)),
+                };
+                let (name, r) = item.split_once('=').ok_or_else(|| bad("expected NAME=R"))?;
+                let r: f64 = r.trim().parse().map_err(|_| bad("R is not a number"))?;
+                if radii
+                    .insert(name.trim().to_owned(), toml::Value::Float(r))
+                    .is_some()
+                {
+                    return Err(bad("the wheel is given twice"));
+                }
+            }
+            t.insert("wheel_radius".into(), toml::Value::Table(radii));
+        }
+        Ok(t)
+    }
+
     /// The robot built from its table (no scenario).
     pub fn build(&self, registry: &Registry) -> Result<Box<dyn RobotInstance>, Error> {
         let name = self
             .robot
             .as_deref()
             .unwrap_or(crate::registry::DEFAULT_ROBOT);
-        let robot = registry.build(name, &table_of(self.urdf.as_ref(), self.look_ahead))?;
+        let robot = registry.build(name, &self.table()?)?;
         crate::cli::print_warnings(&*robot);
         Ok(robot)
     }
@@ -132,7 +183,7 @@ impl ScenarioArgs {
         let (instance, scenario) = registry.load(
             self.scenario.as_deref(),
             robot.robot.as_deref(),
-            &table_of(robot.urdf.as_ref(), robot.look_ahead),
+            &robot.table()?,
             &self.overrides(),
         )?;
         crate::cli::print_warnings(&*instance);

@@ -21,6 +21,7 @@ mod car;
 mod mobile_manipulator;
 mod paper_wmr;
 mod trailers;
+mod urdf;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -37,6 +38,9 @@ pub use paper_wmr::{
     differential_drive_load,
 };
 pub use trailers::{MAX_TRAILERS, TrailersEntry, TrailersRobot, trailer_count};
+pub use urdf::{
+    SIZES as URDF_SIZES, TURTLEBOT3_BURGER_URDF, UrdfEntry, UrdfRobot, urdf_scenario, wheeled_model,
+};
 
 use crate::Error;
 use crate::eval::{EvalRequest, Evaluation};
@@ -509,7 +513,7 @@ impl Registry {
     }
 
     /// The built-in robots: `paper-wmr`, `car`, `trailers-N` (N = 1…10),
-    /// `mobile-manipulator`.
+    /// `mobile-manipulator`, `urdf` (a wheeled URDF, `docs/wheels.md`).
     pub fn builtin() -> Self {
         let mut r = Self::empty();
         r.register(
@@ -520,6 +524,7 @@ impl Registry {
         r.register("car", vec!["car".into()], CarRobot::from_table);
         r.add(Box::new(TrailersEntry));
         r.add(Box::new(MobileManipulatorEntry));
+        r.add(Box::new(UrdfEntry));
         r
     }
 

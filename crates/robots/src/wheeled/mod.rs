@@ -615,7 +615,7 @@ impl WheeledModel {
             averaged = averaged.max(model.make_axisymmetric(&joint));
             padded.make_axisymmetric(&joint);
         }
-        if averaged > 0.0 {
+        if averaged > 1e-12 {
             dropped.push(format!(
                 "the wheels' inertias are averaged about their spin axes (largest change {averaged:.3e} kg m² or kg m), so that no wheel angle enters M(q)"
             ));

@@ -7,6 +7,7 @@ use pfaff_model::{OutputMap, PfaffianSystem, Scalar, christoffel_coriolis};
 use super::{RowKind, Wheel, WheelError, WheeledModel, wheel_row};
 use crate::multibody::MultibodyModel;
 use crate::multibody::kinematics::body_poses;
+use crate::multibody::model::JointCoord;
 
 /// A wheeled URDF robot with `N` coordinates, `M` rows and `K` inputs fixed at compile time
 /// ([`WheeledModel::sized`]):
@@ -135,34 +136,48 @@ pub enum OutputPart {
     RootPoint(Vector2<f64>),
     /// A joint's coordinate (index in `q`): one output.
     Joint(usize),
+    /// A point fixed to a rigid body of the tree (index into the tree's bodies), at `offset`
+    /// in its frame: two outputs, its world `x` and `y` (a point ahead of a steered wheel).
+    BodyPoint {
+        /// The body.
+        body: usize,
+        /// The point in the body's frame, m.
+        offset: nalgebra::Vector3<f64>,
+    },
 }
 
 /// The tracked output of a wheeled robot (eq. 9): parts in order, `K` values in all.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheeledOutput<const N: usize, const K: usize> {
     parts: Vec<OutputPart>,
+    model: MultibodyModel,
 }
 
 impl<const N: usize, const K: usize> WheeledOutput<N, K> {
-    /// An output of `parts` (`K` values in all, joints `< N`), or why not.
-    pub fn new(parts: Vec<OutputPart>) -> Result<Self, WheelError> {
+    /// An output of `parts` on `system`'s tree (`K` values in all, joints `< N`), or why not.
+    pub fn new<const M: usize>(
+        system: &WheeledSystem<N, M, K>,
+        parts: Vec<OutputPart>,
+    ) -> Result<Self, WheelError> {
+        let model = system.multibody().clone();
         let count: usize = parts
             .iter()
             .map(|p| match p {
-                OutputPart::RootPoint(_) => 2,
                 OutputPart::Joint(_) => 1,
+                _ => 2,
             })
             .sum();
-        if count != K
-            || parts
-                .iter()
-                .any(|p| matches!(p, OutputPart::Joint(j) if *j >= N))
-        {
+        let bad = parts.iter().any(|p| match p {
+            OutputPart::Joint(j) => *j >= N,
+            OutputPart::BodyPoint { body, .. } => *body >= model.body_count(),
+            OutputPart::RootPoint(_) => false,
+        });
+        if count != K || bad {
             return Err(WheelError::Output {
                 reason: format!("{count} outputs for K = {K} inputs"),
             });
         }
-        Ok(Self { parts })
+        Ok(Self { parts, model })
     }
 
     /// Its parts.
@@ -188,6 +203,13 @@ impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
                     y[i] = q[j];
                     i += 1;
                 }
+                OutputPart::BodyPoint { body, offset } => {
+                    let poses = body_poses(&self.model, q);
+                    let p = poses[body].pos + poses[body].rot * offset.map(T::from);
+                    y[i] = p.x;
+                    y[i + 1] = p.y;
+                    i += 2;
+                }
             }
         }
         y
@@ -195,50 +217,86 @@ impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
 }
 
 impl WheeledModel {
-    /// The default output (eq. 9): the point `look_ahead` m ahead of the drive axle's midpoint
-    /// (the mean contact point of the wheels that are neither castors nor steered, in the root
-    /// frame at `q = 0`), then every independent coordinate that is not a wheel's (arm joints).
-    /// [`WheelError::Output`] when that does not make `K` outputs or `look_ahead` is not
-    /// finite and positive.
+    /// The default output (eq. 9):
+    ///
+    /// * with a steering hinge among the independent coordinates (a joint carrying a wheel
+    ///   that is not a castor): the point `look_ahead` m ahead of that steered wheel's contact
+    ///   point, fixed to the hinge's body, as `SteeredLookAhead` of the car;
+    /// * otherwise the point `look_ahead` m ahead of the drive axle's midpoint (the mean
+    ///   contact point of the wheels fixed to the root), fixed to the root;
+    ///
+    /// then every other independent coordinate that is neither a wheel's nor a steering
+    /// hinge's (arm joints). [`WheelError::Output`] when that does not make `K` outputs or
+    /// `look_ahead` is not finite and positive.
     pub fn default_output(&self, look_ahead: f64) -> Result<Vec<OutputPart>, WheelError> {
         if !(look_ahead.is_finite() && look_ahead > 0.0) {
             return Err(WheelError::Output {
                 reason: format!(
-                    "look-ahead {look_ahead} m: must be a positive finite number (L = 0 makes D singular)"
+                    "look-ahead {look_ahead} m: must be a positive finite number (L = 0 makes \
+                     D singular)"
                 ),
             });
         }
-        let drive: Vec<&Wheel> = self
-            .wheels
-            .iter()
-            .filter(|w| !w.castor && w.carried_by.is_empty())
-            .collect();
-        if drive.is_empty() {
-            return Err(WheelError::Output {
-                reason:
-                    "no wheel is fixed to the root (all are steered or castors): no drive axle \
-                         to put the tracked point ahead of"
-                        .into(),
-            });
-        }
-        let count = drive.len() as f64;
-        let mid = drive.iter().fold(Vector2::zeros(), |acc, w| {
-            acc + Vector2::new(w.contact_point[0], w.contact_point[1])
-        }) / count;
-        let mut parts = vec![OutputPart::RootPoint(mid + Vector2::new(look_ahead, 0.0))];
-        if let Some(ind) = &self.independent {
-            for &c in ind {
-                if !self.wheels.iter().any(|w| w.coordinate == c) {
-                    parts.push(OutputPart::Joint(c));
+        let ind: Vec<usize> = self.independent.clone().unwrap_or_default();
+        let names = self.coordinate_names();
+        let hinge_of = |c: usize| {
+            self.wheels
+                .iter()
+                .find(|w| !w.castor && w.carried_by.iter().any(|j| names[c] == *j))
+        };
+        let steered = ind.iter().find_map(|&c| hinge_of(c).map(|w| (c, w)));
+        let mut parts = match steered {
+            Some((c, w)) => {
+                // The hinge's body, and the point ahead of the wheel's contact in its frame.
+                let body = self
+                    .model
+                    .bodies
+                    .iter()
+                    .position(|b| matches!(b.coord, JointCoord::Free(k) if k == c))
+                    .ok_or_else(|| WheelError::Output {
+                        reason: format!("no body moves coordinate {c}"),
+                    })?;
+                let q0 = SVector::<f64, { super::MAX_COORDINATES }>::zeros();
+                let poses = body_poses(&self.padded, &q0);
+                let mut f = nalgebra::Vector3::new(w.spin_axis[1], -w.spin_axis[0], 0.0);
+                if f.x < 0.0 {
+                    f = -f;
                 }
+                let point = nalgebra::Vector3::from(w.contact_point) + f * look_ahead;
+                let offset = poses[body].rot.transpose() * (point - poses[body].pos);
+                vec![OutputPart::BodyPoint { body, offset }]
+            }
+            None => {
+                let drive: Vec<&Wheel> = self
+                    .wheels
+                    .iter()
+                    .filter(|w| !w.castor && w.carried_by.is_empty())
+                    .collect();
+                if drive.is_empty() {
+                    return Err(WheelError::Output {
+                        reason: "no wheel is fixed to the root and none is steered by an \
+                                 independent joint: no point to track"
+                            .into(),
+                    });
+                }
+                let count = drive.len() as f64;
+                let mid = drive.iter().fold(Vector2::zeros(), |acc, w| {
+                    acc + Vector2::new(w.contact_point[0], w.contact_point[1])
+                }) / count;
+                vec![OutputPart::RootPoint(mid + Vector2::new(look_ahead, 0.0))]
+            }
+        };
+        for &c in &ind {
+            if !self.wheels.iter().any(|w| w.coordinate == c) && hinge_of(c).is_none() {
+                parts.push(OutputPart::Joint(c));
             }
         }
         let total = 1 + parts.len();
         if total != self.k() {
             return Err(WheelError::Output {
                 reason: format!(
-                    "the default output (the point ahead of the axle, then the independent \
-                     joints that are not wheels) has {total} values for K = {}",
+                    "the default output (the tracked point, then the independent joints that \
+                     are neither wheels nor steering hinges) has {total} values for K = {}",
                     self.k()
                 ),
             });

@@ -483,7 +483,7 @@ fn the_turtlebot3_files_equal_the_wmr_model() {
         let m = load(file, &WheelOptions::default()).unwrap();
         let sys = m.sized::<5, 3, 2>().unwrap();
         let l = 0.1;
-        let out = WheeledOutput::<5, 2>::new(m.default_output(l).unwrap()).unwrap();
+        let out = WheeledOutput::<5, 2>::new(&sys, m.default_output(l).unwrap()).unwrap();
         let doc = UrdfDocument::load(&repo(file)).unwrap();
         let mut p = doc
             .wmr(&Default::default())

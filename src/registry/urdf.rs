@@ -1,0 +1,295 @@
+//! `urdf`: any wheeled URDF on a planar root ([`pfaff_robots::wheeled`], `docs/wheels.md`) as a
+//! registered robot. The rows of `A(q)` come from the tree, `S(q)` by elimination, the inputs
+//! are the actuated joints' torques about their own axes (`τ = u`, no motor model), and the
+//! output is the point `look_ahead` m ahead of the drive axle, then the arm joints. The closed
+//! loop is the registry's default: the paper's controller with the `K` input gains unknown.
+
+use std::path::PathBuf;
+
+use pfaff_model::DirectTorque;
+use pfaff_robots::urdf::UrdfDocument;
+use pfaff_robots::wheeled::{WheelOptions, WheeledModel, WheeledOutput, WheeledSystem};
+
+use super::{
+    OptionInfo, Robot, RobotEntry, RobotInstance, RobotTable, check_table_keys, instance,
+    look_ahead, table_value,
+};
+use crate::Error;
+use crate::runner::{Integrator, Names};
+use crate::scenario::{
+    ControllerSpec, ErrorKind, NoiseSpec, PerEntry, ReferenceSpec, RegressorKind, Scenario,
+    SlipSpec,
+};
+
+/// The file `--robot urdf` reads without `--urdf`: the TurtleBot3 Burger.
+pub const TURTLEBOT3_BURGER_URDF: &str = include_str!("../../data/urdf/turtlebot3_burger.urdf");
+
+/// The table keys of `urdf`.
+const KEYS: [&str; 6] = [
+    "urdf",
+    "wheels",
+    "wheel_radius",
+    "locked",
+    "actuated",
+    "look_ahead",
+];
+
+/// The default look-ahead distance, m.
+const LOOK_AHEAD: f64 = 0.1;
+
+/// A wheeled URDF robot at its sizes.
+#[derive(Debug, Clone)]
+pub struct UrdfRobot<const N: usize, const M: usize, const K: usize> {
+    system: WheeledSystem<N, M, K>,
+    output: WheeledOutput<N, K>,
+    names: Names,
+    look_ahead: f64,
+    warnings: Vec<String>,
+    description: String,
+}
+
+impl<const N: usize, const M: usize, const K: usize, const NX: usize> Robot<N, M, K, NX>
+    for UrdfRobot<N, M, K>
+{
+    type System = WheeledSystem<N, M, K>;
+    type Actuator = DirectTorque;
+    type Output = WheeledOutput<N, K>;
+
+    fn name(&self) -> String {
+        "urdf".into()
+    }
+    fn description(&self) -> String {
+        self.description.clone()
+    }
+    fn singular_set(&self) -> String {
+        "L = 0, or where the actuated joints' velocities stop being independent".into()
+    }
+    fn system(&self) -> &Self::System {
+        &self.system
+    }
+    fn actuator(&self) -> &DirectTorque {
+        &DirectTorque
+    }
+    fn output(&self) -> &Self::Output {
+        &self.output
+    }
+    fn look_ahead(&self) -> Option<f64> {
+        Some(self.look_ahead)
+    }
+    fn names(&self) -> Names {
+        self.names.clone()
+    }
+    fn scenarios(&self) -> Vec<Scenario> {
+        vec![urdf_scenario(N, K)]
+    }
+    fn options(&self) -> Vec<OptionInfo> {
+        options()
+    }
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+}
+
+/// The table's options.
+fn options() -> Vec<OptionInfo> {
+    vec![
+        OptionInfo::new(
+            "urdf",
+            serde_json::json!(null),
+            "the URDF file (default: the embedded TurtleBot3 Burger)",
+        ),
+        OptionInfo::new(
+            "wheels",
+            serde_json::json!([]),
+            "the wheel joints (default: found in the tree)",
+        ),
+        OptionInfo::new(
+            "wheel_radius",
+            serde_json::json!({}),
+            "radii by wheel joint, m (for wheels with only meshes)",
+        ),
+        OptionInfo::new("locked", serde_json::json!([]), "joints held at 0"),
+        OptionInfo::new(
+            "actuated",
+            serde_json::json!([]),
+            "the actuated joints (default: every wheel that is not a castor, every other \
+             movable joint but castor swivels)",
+        ),
+        OptionInfo::new(
+            "look_ahead",
+            serde_json::json!(LOOK_AHEAD),
+            "distance L of the tracked point ahead of the drive axle, m",
+        ),
+    ]
+}
+
+/// The built-in scenario `urdf` for `n` coordinates and `k` inputs: 60 s at 0.01 s (RK4,
+/// 4 substeps), the figure-eight `(0, 0, 1, 0.1)` for the base point and sinusoids for the
+/// joints, the base starting 0.2 m off; input gains unknown (`θ̂(0) = 1`), inputs limited to
+/// 1 N m (base) and 1.5 N m (joints).
+pub fn urdf_scenario(n: usize, k: usize) -> Scenario {
+    let joints = k.saturating_sub(2);
+    let channels = |base: f64, arm: f64| {
+        PerEntry::Each((0..k).map(|i| if i < 2 { base } else { arm }).collect())
+    };
+    let mut x0 = vec![-0.2, -0.2, 0.3];
+    x0.extend(std::iter::repeat_n(0.0, n - 3));
+    x0.extend(std::iter::repeat_n(0.0, k));
+    let mut std = vec![0.002, 0.002, 0.005];
+    std.extend(std::iter::repeat_n(0.001, n - 3));
+    std.extend(std::iter::repeat_n(0.01, k));
+    Scenario {
+        name: "urdf".into(),
+        t_end: 60.0,
+        dt: 0.01,
+        substeps: 4,
+        integrator: Integrator::Rk4,
+        initial_state: x0,
+        reference: ReferenceSpec {
+            offset: PerEntry::Each(vec![0.0; joints]),
+            amplitude: PerEntry::Each(vec![0.3; joints]),
+            frequency: PerEntry::Each((0..joints).map(|i| 0.3 + 0.1 * i as f64).collect()),
+            ..ReferenceSpec::figure_eight(0.0, 0.0, 1.0, 0.1)
+        },
+        controller: ControllerSpec {
+            beta1: channels(6.0, 20.0),
+            beta2: channels(9.0, 100.0),
+            alpha: channels(3.0, 10.0),
+            gamma: 0.05.into(),
+            sigma: 0.1,
+            prior_sigma: 0.1,
+            u_max: channels(1.0, 1.5),
+            theta_hat0: Some(1.0.into()),
+            theta_hat0_factors: None,
+            projection: true,
+            theta_min: 0.2.into(),
+            theta_max: 5.0.into(),
+            recommended_theta_min: 0.2.into(),
+            error: ErrorKind::SatAware,
+            adaptation: true,
+            regressor: RegressorKind::Ad,
+            max_condition: pfaff_control::MAX_CONDITION,
+        },
+        noise: NoiseSpec {
+            enabled: true,
+            seed: 1,
+            std: PerEntry::Each(std),
+        },
+        slip: SlipSpec::default(),
+    }
+}
+
+/// The `urdf` entry: reads the file once, finds the wheels and maps the sizes onto the
+/// compiled ones ([`SIZES`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct UrdfEntry;
+
+/// The sizes `(N, M, K)` the registry compiles the `urdf` robot for.
+pub const SIZES: [(usize, usize, usize); 5] =
+    [(5, 3, 2), (7, 5, 2), (9, 7, 2), (9, 3, 6), (10, 3, 7)];
+
+/// The wheel options of a table.
+fn wheel_options(table: &RobotTable) -> Result<WheelOptions, Error> {
+    let radii: toml::Table = table_value(table, "wheel_radius", toml::Table::new())?;
+    let mut wheel_radius = Vec::new();
+    for (joint, r) in radii {
+        let r: f64 = r.clone().try_into().map_err(|e: toml::de::Error| {
+            Error::Scenario(crate::scenario::ScenarioError::Invalid {
+                field: format!("robot.wheel_radius.{joint}"),
+                reason: e.message().trim().replace('\n', " "),
+            })
+        })?;
+        wheel_radius.push((joint, r));
+    }
+    Ok(WheelOptions {
+        wheels: table_value(table, "wheels", Vec::new())?,
+        wheel_radius,
+        locked: table_value(table, "locked", Vec::new())?,
+        actuated: table_value(table, "actuated", Vec::new())?,
+        ..WheelOptions::default()
+    })
+}
+
+/// The wheeled model of a table (its `urdf`, or the embedded Burger) and the document.
+pub fn wheeled_model(table: &RobotTable) -> Result<(WheeledModel, UrdfDocument), Error> {
+    let urdf: Option<PathBuf> = table_value(table, "urdf", None)?;
+    let doc = match &urdf {
+        None => UrdfDocument::parse(TURTLEBOT3_BURGER_URDF, "turtlebot3_burger.urdf (embedded)")?,
+        Some(p) => UrdfDocument::load(p)?,
+    };
+    let model = WheeledModel::from_document(&doc, &wheel_options(table)?)?;
+    Ok((model, doc))
+}
+
+fn build_sized<const N: usize, const M: usize, const K: usize, const NX: usize>(
+    model: &WheeledModel,
+    l: f64,
+    source: &str,
+) -> Result<Box<dyn RobotInstance>, Error> {
+    let system = model.sized::<N, M, K>()?;
+    let output = WheeledOutput::<N, K>::new(&system, model.default_output(l)?)?;
+    let report = model.report();
+    let coordinate = |c: usize| model.coordinate_names()[c].clone();
+    let mut output_names = vec!["px".to_owned(), "py".to_owned()];
+    output_names.extend(output.parts().iter().filter_map(|p| match p {
+        pfaff_robots::wheeled::OutputPart::Joint(c) => Some(coordinate(*c)),
+        _ => None,
+    }));
+    let names = Names {
+        state: report.state_names.clone(),
+        input: report.input_names.clone(),
+        output: output_names,
+    };
+    let mut warnings = model.warnings().to_vec();
+    warnings.extend(report.notes.iter().cloned());
+    Ok(instance::<UrdfRobot<N, M, K>, N, M, K, NX>(UrdfRobot {
+        system,
+        output,
+        names,
+        look_ahead: l,
+        warnings,
+        description: format!(
+            "a wheeled robot from a URDF ({source}: {} wheels, N = {N}, M = {M}, K = {K})",
+            model.wheels().len()
+        ),
+    }))
+}
+
+impl RobotEntry for UrdfEntry {
+    fn name(&self) -> String {
+        "urdf".into()
+    }
+    fn accepts(&self, name: &str) -> bool {
+        name == "urdf"
+    }
+    fn build(&self, name: &str, table: &RobotTable) -> Result<Box<dyn RobotInstance>, Error> {
+        if !self.accepts(name) {
+            return Err(Error::InvalidArgument {
+                what: "robot".into(),
+                reason: format!("{name:?} is not urdf"),
+            });
+        }
+        check_table_keys(name, table, &KEYS)?;
+        let l = look_ahead(table, LOOK_AHEAD)?;
+        let (model, doc) = wheeled_model(table)?;
+        let source = doc.source_name().to_owned();
+        match (model.n(), model.m(), model.k()) {
+            (5, 3, 2) => build_sized::<5, 3, 2, 7>(&model, l, &source),
+            (7, 5, 2) => build_sized::<7, 5, 2, 9>(&model, l, &source),
+            (9, 7, 2) => build_sized::<9, 7, 2, 11>(&model, l, &source),
+            (9, 3, 6) => build_sized::<9, 3, 6, 15>(&model, l, &source),
+            (10, 3, 7) => build_sized::<10, 3, 7, 17>(&model, l, &source),
+            (n, m, k) => Err(Error::InvalidArgument {
+                what: "robot urdf".into(),
+                reason: format!(
+                    "{source}: N, M, K = {n}, {m}, {k}; this build of pfaff runs wheeled URDF \
+                     robots of the sizes {SIZES:?} (pfaff urdf FILE --json reports the wheels \
+                     and rows of any file up to 24 coordinates)"
+                ),
+            }),
+        }
+    }
+    fn provides_scenario(&self, scenario: &str) -> bool {
+        scenario == "urdf"
+    }
+}
