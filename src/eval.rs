@@ -356,7 +356,7 @@ impl Evaluation {
         self.fields.iter().find(|(k, _)| k == key).map(|(_, v)| v)
     }
 
-    fn push(&mut self, key: &str, v: EvalValue) {
+    pub(crate) fn push(&mut self, key: &str, v: EvalValue) {
         self.fields.push((key.to_owned(), v));
     }
 }

@@ -35,6 +35,7 @@ pub mod registry;
 pub mod runner;
 pub mod scenario;
 pub mod sweep;
+pub mod urdf_report;
 
 pub use error::Error;
 

@@ -83,6 +83,10 @@ def eval_robot(
     theta_hat: Optional[Sequence[float]] = None,
     t: Optional[float] = None,
     reference: Optional[str] = None,
+    wheels: Optional[Sequence[str]] = None,
+    wheel_radius: Optional[Dict[str, float]] = None,
+    locked: Optional[Sequence[str]] = None,
+    actuated: Optional[Sequence[str]] = None,
 ) -> Dict[str, Any]:
     """``pfaff eval --robot R`` for any registered robot (``state`` in its ``state_names``
     order): "paper-wmr" gives the keys of :func:`eval_wmr` (``theta_hat``, ``t``,
@@ -141,7 +145,18 @@ def write_sweep(result: Dict[str, Any], out: _Path) -> Tuple[Path, Path]:
     """Writes ``out/seeds_<a>_<b>.csv``, ``out/aggregate_<a>_<b>.json`` and the manifest
     ``out/shard_<a>_<b>.json`` as ``pfaff sweep``; returns the first two paths."""
 
-def urdf(path: _Path, strict: bool = False) -> Dict[str, Any]:
+def urdf(
+    path: _Path,
+    strict: bool = False,
+    fixed_joints: Optional[Sequence[str]] = None,
+    wheels: Optional[Sequence[str]] = None,
+    wheel_radius: Optional[Dict[str, float]] = None,
+    locked: Optional[Sequence[str]] = None,
+    actuated: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
     """The keys of ``pfaff urdf FILE --json``: ``r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,
     wheel_joints, diagnostics, warnings`` (``FILE:LINE: message`` lines, each also emitted as a
-    ``UserWarning``); ``strict=True`` raises ``ValueError`` on the first warning instead."""
+    ``UserWarning``) where the file is a differential drive, else ``not_a_differential_drive``;
+    and the wheeled reading (``docs/wheels.md``): ``wheels, constraints, N, M, K, state_names,
+    input_names, independent, base_mobility, notes``, or ``wheels_error``. ``strict=True``
+    raises ``ValueError`` on the first warning instead."""

@@ -232,6 +232,56 @@ fn eval_wmr<'py>(
     eval_with(py, "paper-wmr", &state, urdf, None, &request)
 }
 
+/// The wheeled-URDF options of Python's keyword arguments (robot ``urdf``).
+#[derive(Default)]
+struct WheelArgs {
+    wheels: Vec<String>,
+    wheel_radius: Vec<(String, f64)>,
+    locked: Vec<String>,
+    actuated: Vec<String>,
+}
+
+impl WheelArgs {
+    fn new(
+        wheels: Option<Vec<String>>,
+        wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
+        locked: Option<Vec<String>>,
+        actuated: Option<Vec<String>>,
+    ) -> Self {
+        Self {
+            wheels: wheels.unwrap_or_default(),
+            wheel_radius: wheel_radius.unwrap_or_default().into_iter().collect(),
+            locked: locked.unwrap_or_default(),
+            actuated: actuated.unwrap_or_default(),
+        }
+    }
+
+    fn table(
+        &self,
+        urdf: Option<&PathBuf>,
+        look_ahead: Option<f64>,
+    ) -> pfaff::registry::RobotTable {
+        pfaff::registry::with_wheel_options(
+            table_of(urdf, look_ahead),
+            &self.wheels,
+            &self.wheel_radius,
+            &self.locked,
+            &self.actuated,
+        )
+    }
+
+    fn options(&self, base_link: Option<String>) -> pfaff::robots::wheeled::WheelOptions {
+        pfaff::robots::wheeled::WheelOptions {
+            base_link,
+            wheels: self.wheels.clone(),
+            wheel_radius: self.wheel_radius.clone(),
+            locked: self.locked.clone(),
+            actuated: self.actuated.clone(),
+            ..Default::default()
+        }
+    }
+}
+
 fn eval_with<'py>(
     py: Python<'py>,
     robot: &str,
@@ -239,6 +289,26 @@ fn eval_with<'py>(
     urdf: Option<PathBuf>,
     look_ahead: Option<f64>,
     request: &EvalRequest,
+) -> PyResult<Bound<'py, PyDict>> {
+    eval_with_table(
+        py,
+        robot,
+        state,
+        urdf,
+        look_ahead,
+        request,
+        &WheelArgs::default(),
+    )
+}
+
+fn eval_with_table<'py>(
+    py: Python<'py>,
+    robot: &str,
+    state: &[f64],
+    urdf: Option<PathBuf>,
+    look_ahead: Option<f64>,
+    request: &EvalRequest,
+    wheel: &WheelArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
     if let Some(p) = &urdf {
         must_exist("urdf", p)?;
@@ -249,7 +319,7 @@ fn eval_with<'py>(
         return Err(value_err(format!("t = {t} is not finite")));
     }
     let r = registry()
-        .build(robot, &table_of(urdf.as_ref(), look_ahead))
+        .build(robot, &wheel.table(urdf.as_ref(), look_ahead))
         .map_err(py_err)?;
     warn(py, &*r)?;
     let e = r.eval(state, request).map_err(py_err)?;
@@ -267,7 +337,7 @@ fn eval_with<'py>(
 /// ``look_ahead`` are the robot's options of those names. Raises ``ValueError`` on an unknown
 /// robot, an option it does not take, wrong lengths or non-finite input.
 #[pyfunction]
-#[pyo3(signature = (robot, state, urdf=None, look_ahead=None, theta_hat=None, t=None, reference=None))]
+#[pyo3(signature = (robot, state, urdf=None, look_ahead=None, theta_hat=None, t=None, reference=None, wheels=None, wheel_radius=None, locked=None, actuated=None))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn eval_robot<'py>(
     py: Python<'py>,
@@ -278,13 +348,18 @@ fn eval_robot<'py>(
     theta_hat: Option<Vec<f64>>,
     t: Option<f64>,
     reference: Option<&str>,
+    wheels: Option<Vec<String>>,
+    wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
+    locked: Option<Vec<String>>,
+    actuated: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let request = EvalRequest {
         theta_hat,
         t,
         reference: reference.map(self::reference).transpose()?,
     };
-    eval_with(py, robot, &state, urdf, look_ahead, &request)
+    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated);
+    eval_with_table(py, robot, &state, urdf, look_ahead, &request, &wheel)
 }
 
 fn json_value<'py>(
@@ -661,12 +736,17 @@ fn urdf_err(path: &Path, e: pfaff::Error) -> PyErr {
 /// missing file, ``OSError`` for one that cannot be read (a directory, a device, over 64 MiB),
 /// ``ValueError`` for one that is not a usable WMR, each with the command line's message.
 #[pyfunction]
-#[pyo3(signature = (path, strict=false, fixed_joints=None))]
+#[pyo3(signature = (path, strict=false, fixed_joints=None, wheels=None, wheel_radius=None, locked=None, actuated=None))]
+#[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn urdf<'py>(
     py: Python<'py>,
     path: PathBuf,
     strict: bool,
     fixed_joints: Option<Vec<String>>,
+    wheels: Option<Vec<String>>,
+    wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
+    locked: Option<Vec<String>>,
+    actuated: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let doc =
         pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| urdf_err(&path, e.into()))?;
@@ -674,17 +754,14 @@ fn urdf<'py>(
         fixed_joints: fixed_joints.unwrap_or_default(),
         ..Default::default()
     };
-    let wmr = doc.wmr(&opts).map_err(|e| py_err(e.into()))?;
-    if strict {
-        pfaff::robots::urdf::refuse_warnings(&wmr.warnings).map_err(|e| py_err(e.into()))?;
-    }
+    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated).options(None);
+    let report = pfaff::urdf_report::urdf_report(&doc, &opts, &wheel, strict).map_err(py_err)?;
     let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-    for w in &wmr.warnings {
+    for w in &report.warnings {
         let text = std::ffi::CString::new(w.to_string()).map_err(|e| value_err(e.to_string()))?;
         PyErr::warn(py, category.as_any(), &text, 1)?;
     }
-    let v = serde_json::to_value(wmr.summary()).map_err(|e| value_err(e.to_string()))?;
-    json_to_py(py, &v)
+    json_to_py(py, &report.json)
 }
 
 /// Coordinates of `model` from `None` (zeros), a dict ``{joint name: value}`` (others 0) or

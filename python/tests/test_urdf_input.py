@@ -4,6 +4,7 @@ crash of the interpreter); a non-finite result, a duplicated joint's effect, the
 the ``xmlns:xacro`` declaration behave as ``pfaff urdf`` and ``pfaff dynamics`` do.
 """
 
+import json
 import os
 import subprocess
 import sys
@@ -68,11 +69,15 @@ def test_a_non_finite_result_is_value_error_not_nan(root, pfaff_bin):
 
 def test_the_tricycle_is_refused_and_taken_with_fixed_joints(root, pfaff_bin):
     tri = str(root / "tests" / "data" / "tricycle.urdf")
-    with pytest.raises(ValueError) as e:
-        pfaff.urdf(tri)
-    assert "more than a differential drive" in str(e.value)
-    assert "(1.900 kg of 20.300 kg)" in str(e.value)
-    assert str(e.value) == cli_error(pfaff_bin, "urdf", tri)
+    # Not a differential drive: read as a wheeled robot, with the reason (as the CLI).
+    r = pfaff.urdf(tri)
+    why = r["not_a_differential_drive"]
+    assert "more than a differential drive" in why
+    assert "(1.900 kg of 20.300 kg)" in why
+    assert (r["N"], r["M"], r["K"]) == (7, 5, 2)
+    out = subprocess.run([str(pfaff_bin), "urdf", tri, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout) == r
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         r = pfaff.urdf(tri, fixed_joints=["steering_joint", "front_wheel_joint"])

@@ -81,38 +81,13 @@ impl RobotArgs {
     /// `wheel_radius` (a table of radii), `locked`, `actuated` (each only when given, so that a
     /// robot without the option refuses it by name).
     pub fn table(&self) -> Result<crate::registry::RobotTable, Error> {
-        let mut t = table_of(self.urdf.as_ref(), self.look_ahead);
-        let list = |v: &[String]| {
-            toml::Value::Array(v.iter().map(|s| toml::Value::String(s.clone())).collect())
-        };
-        for (key, v) in [
-            ("wheels", &self.wheels),
-            ("locked", &self.locked),
-            ("actuated", &self.actuated),
-        ] {
-            if !v.is_empty() {
-                t.insert(key.into(), list(v));
-            }
-        }
-        if !self.wheel_radius.is_empty() {
-            let mut radii = toml::Table::new();
-            for item in &self.wheel_radius {
-                let bad = |reason: &str| Error::InvalidArgument {
-                    what: "--wheel-radius".into(),
-                    reason: format!("{:?}: {reason}", crate::cli::shorten(item)),
-                };
-                let (name, r) = item.split_once('=').ok_or_else(|| bad("expected NAME=R"))?;
-                let r: f64 = r.trim().parse().map_err(|_| bad("R is not a number"))?;
-                if radii
-                    .insert(name.trim().to_owned(), toml::Value::Float(r))
-                    .is_some()
-                {
-                    return Err(bad("the wheel is given twice"));
-                }
-            }
-            t.insert("wheel_radius".into(), toml::Value::Table(radii));
-        }
-        Ok(t)
+        Ok(crate::registry::with_wheel_options(
+            table_of(self.urdf.as_ref(), self.look_ahead),
+            &self.wheels,
+            &wheel_radii(&self.wheel_radius)?,
+            &self.locked,
+            &self.actuated,
+        ))
     }
 
     /// The robot built from its table (no scenario).
@@ -125,6 +100,26 @@ impl RobotArgs {
         crate::cli::print_warnings(&*robot);
         Ok(robot)
     }
+}
+
+/// `--wheel-radius NAME=R,...` as `(joint, radius)` pairs; a malformed item, a radius that is
+/// not a number, or a joint given twice is an error naming the item.
+pub fn wheel_radii(items: &[String]) -> Result<Vec<(String, f64)>, Error> {
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for item in items {
+        let bad = |reason: &str| Error::InvalidArgument {
+            what: "--wheel-radius".into(),
+            reason: format!("{:?}: {reason}", crate::cli::shorten(item)),
+        };
+        let (name, r) = item.split_once('=').ok_or_else(|| bad("expected NAME=R"))?;
+        let r: f64 = r.trim().parse().map_err(|_| bad("R is not a number"))?;
+        let name = name.trim().to_owned();
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(bad("the wheel is given twice"));
+        }
+        out.push((name, r));
+    }
+    Ok(out)
 }
 
 /// Options shared by `simulate` and `sweep`: the scenario and its overrides.

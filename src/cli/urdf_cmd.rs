@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use pfaff_robots::urdf::{UrdfDocument, UrdfOptions, UrdfWarning, refuse_warnings};
+use pfaff_robots::urdf::{UrdfDocument, UrdfOptions, UrdfWarning};
+use pfaff_robots::wheeled::WheelOptions;
 
 use crate::Error;
 
@@ -33,6 +34,18 @@ pub struct UrdfArgs {
     /// drive is refused otherwise; each one taken is a warning saying what it drops).
     #[arg(long, value_delimiter = ',')]
     pub fixed_joints: Vec<String>,
+    /// The wheel joints, `NAME,...` (the wheeled reading; default: found in the tree).
+    #[arg(long, value_delimiter = ',')]
+    pub wheels: Vec<String>,
+    /// Wheel radii, `NAME=R,...` in m (for wheels with only meshes).
+    #[arg(long, value_delimiter = ',')]
+    pub wheel_radius: Vec<String>,
+    /// Joints held at 0 in the wheeled reading, `NAME,...`.
+    #[arg(long, value_delimiter = ',')]
+    pub locked: Vec<String>,
+    /// The actuated joints of the wheeled reading, `NAME,...`.
+    #[arg(long, value_delimiter = ',')]
+    pub actuated: Vec<String>,
 }
 
 /// Runs `pfaff urdf`.
@@ -44,20 +57,39 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         fixed_joints: args.fixed_joints.clone(),
         ..UrdfOptions::default()
     };
+    let wheel_opts = WheelOptions {
+        base_link: args.base_link.clone(),
+        wheels: args.wheels.clone(),
+        wheel_radius: crate::cli::args::wheel_radii(&args.wheel_radius)?,
+        locked: args.locked.clone(),
+        actuated: args.actuated.clone(),
+        ..WheelOptions::default()
+    };
     let doc = UrdfDocument::load(&args.file)?;
-    let wmr = doc.wmr(&opts)?;
-    if args.strict {
-        refuse_warnings(&wmr.warnings)?;
-    }
-    print_warnings(&wmr.warnings);
-    let summary = wmr.summary();
+    let report = crate::urdf_report::urdf_report(&doc, &opts, &wheel_opts, args.strict)?;
+    print_warnings(&report.warnings);
     if args.json {
-        let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::InvalidArgument {
-            what: "summary".into(),
-            reason: e.to_string(),
-        })?;
+        let text =
+            serde_json::to_string_pretty(&report.json).map_err(|e| Error::InvalidArgument {
+                what: "summary".into(),
+                reason: e.to_string(),
+            })?;
         crate::outln!("{text}");
-    } else {
+        return Ok(());
+    }
+    let Some(wmr) = &report.wmr else {
+        crate::outln!("{}", args.file.display());
+        if let Some(why) = report
+            .json
+            .get("not_a_differential_drive")
+            .and_then(|v| v.as_str())
+        {
+            crate::outln!("  not a differential drive: {why}");
+        }
+        print_wheeled(&report)?;
+        return Ok(());
+    };
+    {
         crate::outln!("{}", args.file.display());
         for (name, unit, v) in [
             ("r (wheel radius)", "m", wmr.r),
@@ -78,6 +110,49 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
             wmr.wheel_joints[0],
             wmr.wheel_joints[1]
         );
+        print_wheeled(&report)?;
+    }
+    Ok(())
+}
+
+/// The wheeled reading, in a few lines.
+fn print_wheeled(report: &crate::urdf_report::UrdfReport) -> Result<(), Error> {
+    match &report.wheeled {
+        Some(m) => {
+            let r = m.report();
+            crate::outln!(
+                "  wheeled: N = {}, M = {}, K = {}, wheels {}",
+                r.n,
+                r.m,
+                r.k,
+                r.wheels
+                    .iter()
+                    .map(|w| format!(
+                        "{} (r = {} m{})",
+                        w.joint,
+                        w.radius,
+                        if w.castor { ", castor" } else { "" }
+                    ))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            for row in &r.constraints.removed {
+                crate::outln!(
+                    "  row removed: {:?} of {}: {}",
+                    row.kind,
+                    row.wheel,
+                    row.reason
+                );
+            }
+            for n in &r.notes {
+                crate::outln!("  note: {n}");
+            }
+        }
+        None => {
+            if let Some(e) = report.json.get("wheels_error").and_then(|v| v.as_str()) {
+                crate::outln!("  wheeled: {e}");
+            }
+        }
     }
     Ok(())
 }

@@ -824,6 +824,38 @@ pub fn table_of(urdf: Option<&PathBuf>, look_ahead: Option<f64>) -> RobotTable {
     t
 }
 
+/// `table` with the wheeled-URDF keys (robot `urdf`): `wheels`, `wheel_radius` (a table of
+/// radii by joint), `locked`, `actuated`, each only when given (so that a robot without the
+/// option refuses it by name).
+pub fn with_wheel_options(
+    mut table: RobotTable,
+    wheels: &[String],
+    wheel_radius: &[(String, f64)],
+    locked: &[String],
+    actuated: &[String],
+) -> RobotTable {
+    let list = |v: &[String]| {
+        toml::Value::Array(v.iter().map(|s| toml::Value::String(s.clone())).collect())
+    };
+    for (key, v) in [
+        ("wheels", wheels),
+        ("locked", locked),
+        ("actuated", actuated),
+    ] {
+        if !v.is_empty() {
+            table.insert(key.into(), list(v));
+        }
+    }
+    if !wheel_radius.is_empty() {
+        let radii: toml::Table = wheel_radius
+            .iter()
+            .map(|(n, r)| (n.clone(), toml::Value::Float(*r)))
+            .collect();
+        table.insert("wheel_radius".into(), toml::Value::Table(radii));
+    }
+    table
+}
+
 /// A positive, finite look-ahead distance from a table (`default` if absent), m.
 pub(crate) fn look_ahead(table: &RobotTable, default: f64) -> Result<f64, Error> {
     let l: f64 = table_value(table, "look_ahead", default)?;

@@ -6,15 +6,18 @@
 
 use std::path::PathBuf;
 
-use pfaff_model::DirectTorque;
+use pfaff_model::{DirectTorque, PfaffianSystem};
 use pfaff_robots::urdf::UrdfDocument;
-use pfaff_robots::wheeled::{WheelOptions, WheeledModel, WheeledOutput, WheeledSystem};
+use pfaff_robots::wheeled::{
+    MAX_COORDINATES, WheelOptions, WheeledModel, WheeledOutput, WheeledSystem,
+};
 
 use super::{
     OptionInfo, Robot, RobotEntry, RobotInstance, RobotTable, check_table_keys, instance,
     look_ahead, table_value,
 };
 use crate::Error;
+use crate::eval::{EvalRequest, EvalValue, Evaluation};
 use crate::runner::{Integrator, Names};
 use crate::scenario::{
     ControllerSpec, ErrorKind, NoiseSpec, PerEntry, ReferenceSpec, RegressorKind, Scenario,
@@ -39,7 +42,10 @@ const LOOK_AHEAD: f64 = 0.1;
 
 /// A wheeled URDF robot at its sizes.
 #[derive(Debug, Clone)]
-pub struct UrdfRobot<const N: usize, const M: usize, const K: usize> {
+///
+/// `PADDED`: run at a larger compiled size ([`WheeledModel::sized`]); such a robot does not
+/// export (its generated code would carry the padding), so its export path is not compiled.
+pub struct UrdfRobot<const N: usize, const M: usize, const K: usize, const PADDED: bool> {
     system: WheeledSystem<N, M, K>,
     output: WheeledOutput<N, K>,
     names: Names,
@@ -48,9 +54,12 @@ pub struct UrdfRobot<const N: usize, const M: usize, const K: usize> {
     description: String,
 }
 
-impl<const N: usize, const M: usize, const K: usize, const NX: usize> Robot<N, M, K, NX>
-    for UrdfRobot<N, M, K>
-{
+/// The robot interface of [`UrdfRobot`]; the padded one refuses export.
+macro_rules! urdf_robot {
+    ($padded:literal, $($export:tt)*) => {
+        impl<const N: usize, const M: usize, const K: usize, const NX: usize> Robot<N, M, K, NX>
+            for UrdfRobot<N, M, K, $padded>
+        {
     type System = WheeledSystem<N, M, K>;
     type Actuator = DirectTorque;
     type Output = WheeledOutput<N, K>;
@@ -88,7 +97,55 @@ impl<const N: usize, const M: usize, const K: usize, const NX: usize> Robot<N, M
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
     }
+    /// The registry's evaluation, then `A(q)` and `S(q)` (so that a checker can map physical
+    /// velocities to `v`).
+    fn eval(&self, state: &[f64], request: &EvalRequest) -> Result<Evaluation, Error> {
+        request.refuse_wmr_options("urdf")?;
+        let names = <Self as Robot<N, M, K, NX>>::names(self);
+        let mut e = crate::eval::eval_reduced::<_, _, _, N, M, K, NX>(
+            "urdf",
+            &self.system,
+            &DirectTorque,
+            &self.output,
+            &names,
+            Some(self.look_ahead),
+            state,
+        )?;
+        let q = nalgebra::SVector::<f64, N>::from_column_slice(&state[..N]);
+        let rows = |m: &dyn Fn(usize, usize) -> f64, r: usize, c: usize| -> Vec<Vec<f64>> {
+            (0..r).map(|i| (0..c).map(|j| m(i, j)).collect()).collect()
+        };
+        let a = self.system.constraint_matrix(&q);
+        let s = self.system.null_space_basis(&q);
+        e.push("A", EvalValue::Matrix(rows(&|i, j| a[(i, j)], M, N)));
+        e.push("S", EvalValue::Matrix(rows(&|i, j| s[(i, j)], N, K)));
+        Ok(e)
+    }
+            $($export)*
+        }
+    };
 }
+
+urdf_robot!(false,);
+#[rustfmt::skip]
+urdf_robot!(
+    true,
+    fn trace(
+        &self,
+        _what: crate::export::ExportWhat,
+        _theta_hat: Option<&[f64]>,
+    ) -> Result<crate::export::RobotTrace, Error> {
+        Err(no_export(self.system.n(), M - (N - self.system.n()), K))
+    }
+    fn direct_values(
+        &self,
+        _what: crate::export::ExportWhat,
+        _theta_hat: Option<&[f64]>,
+        _x: &[f64],
+    ) -> Result<Vec<crate::export::DirectValue>, Error> {
+        Err(no_export(self.system.n(), M - (N - self.system.n()), K))
+    }
+);
 
 /// The table's options.
 fn options() -> Vec<OptionInfo> {
@@ -221,11 +278,12 @@ pub fn wheeled_model(table: &RobotTable) -> Result<(WheeledModel, UrdfDocument),
     Ok((model, doc))
 }
 
-fn build_sized<const N: usize, const M: usize, const K: usize, const NX: usize>(
+/// The robot at sizes `N, M, K` (`N > n()`: padded).
+fn robot<const N: usize, const M: usize, const K: usize, const PADDED: bool>(
     model: &WheeledModel,
     l: f64,
     source: &str,
-) -> Result<Box<dyn RobotInstance>, Error> {
+) -> Result<UrdfRobot<N, M, K, PADDED>, Error> {
     let system = model.sized::<N, M, K>()?;
     let output = WheeledOutput::<N, K>::new(&system, model.default_output(l)?)?;
     let report = model.report();
@@ -235,24 +293,229 @@ fn build_sized<const N: usize, const M: usize, const K: usize, const NX: usize>(
         pfaff_robots::wheeled::OutputPart::Joint(c) => Some(coordinate(*c)),
         _ => None,
     }));
+    // Padding coordinates (N > n) are named after the robot's own, then stripped by
+    // `Padded`.
+    let n = model.n();
+    let mut state = report.state_names.clone();
+    let pads: Vec<String> = (1..=N - n).map(|i| format!("padding_{i}")).collect();
+    state.splice(n..n, pads);
     let names = Names {
-        state: report.state_names.clone(),
+        state,
         input: report.input_names.clone(),
         output: output_names,
     };
     let mut warnings = model.warnings().to_vec();
     warnings.extend(report.notes.iter().cloned());
-    Ok(instance::<UrdfRobot<N, M, K>, N, M, K, NX>(UrdfRobot {
+    Ok(UrdfRobot {
         system,
         output,
         names,
         look_ahead: l,
         warnings,
         description: format!(
-            "a wheeled robot from a URDF ({source}: {} wheels, N = {N}, M = {M}, K = {K})",
-            model.wheels().len()
+            "a wheeled robot from a URDF ({source}: {} wheels, N = {}, M = {}, K = {K})",
+            model.wheels().len(),
+            model.n(),
+            model.m()
         ),
+    })
+}
+
+/// The robot at its exact sizes.
+fn exact<const N: usize, const M: usize, const K: usize, const NX: usize>(
+    model: &WheeledModel,
+    l: f64,
+    source: &str,
+) -> Result<Box<dyn RobotInstance>, Error> {
+    let r = robot::<N, M, K, false>(model, l, source)?;
+    Ok(instance::<UrdfRobot<N, M, K, false>, N, M, K, NX>(r))
+}
+
+/// The robot padded to `N` coordinates.
+fn padded<const N: usize, const M: usize, const K: usize, const NX: usize>(
+    model: &WheeledModel,
+    l: f64,
+    source: &str,
+) -> Result<Box<dyn RobotInstance>, Error> {
+    let r = robot::<N, M, K, true>(model, l, source)?;
+    Ok(Box::new(Padded {
+        inner: instance::<UrdfRobot<N, M, K, true>, N, M, K, NX>(r),
+        n: model.n(),
+        m: model.m(),
+        pad: N - model.n(),
+        k: K,
     }))
+}
+
+/// A wheeled URDF robot run at a larger compiled size: `pad` padding coordinates after its
+/// `n` own, each held by one more row ([`WheeledModel::sized`]). Everything a user gives or
+/// sees has the robot's own sizes: scenarios and states are padded on the way in, runs and
+/// evaluations stripped on the way out.
+struct Padded {
+    inner: Box<dyn RobotInstance>,
+    n: usize,
+    m: usize,
+    pad: usize,
+    k: usize,
+}
+
+impl Padded {
+    /// `x` (robot sizes, `n + k`) with zeros at the padding coordinates.
+    fn pad_state(&self, x: &[f64]) -> Vec<f64> {
+        let mut p = x.to_vec();
+        let at = self.n.min(p.len());
+        p.splice(at..at, std::iter::repeat_n(0.0, self.pad));
+        p
+    }
+
+    /// The padded state indices.
+    fn padding(&self) -> std::ops::Range<usize> {
+        self.n..self.n + self.pad
+    }
+
+    fn check_state(&self, what: &str, x: &[f64]) -> Result<(), Error> {
+        let nx = self.n + self.k;
+        if x.len() != nx {
+            return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
+                field: what.into(),
+                reason: format!(
+                    "has {} entries, the robot needs {nx} (or one number for all)",
+                    x.len()
+                ),
+            }));
+        }
+        Ok(())
+    }
+
+    fn strip_scenario(&self, mut s: Scenario) -> Scenario {
+        let keep = |v: &mut Vec<f64>, n: usize, pad: usize| {
+            if v.len() >= n + pad {
+                v.drain(n..n + pad);
+            }
+        };
+        keep(&mut s.initial_state, self.n, self.pad);
+        if let PerEntry::Each(v) = &mut s.noise.std {
+            keep(v, self.n, self.pad);
+        }
+        s
+    }
+}
+
+impl RobotInstance for Padded {
+    fn info(&self) -> super::RobotInfo {
+        let mut info = self.inner.info();
+        info.n = self.n;
+        info.m = self.m;
+        info.state_names.drain(self.padding());
+        info
+    }
+    fn scenario(&self, name: Option<&str>) -> Result<Scenario, Error> {
+        self.inner.scenario(name).map(|s| self.strip_scenario(s))
+    }
+    fn simulate(
+        &self,
+        scenario: &Scenario,
+        kind: crate::scenario::ControllerKind,
+    ) -> Result<crate::runner::Run, Error> {
+        self.check_state("initial_state", &scenario.initial_state)?;
+        let mut padded = scenario.clone();
+        padded.initial_state = self.pad_state(&scenario.initial_state);
+        if let PerEntry::Each(v) = &scenario.noise.std {
+            self.check_state("noise.std", v)?;
+            padded.noise.std = PerEntry::Each(self.pad_state(v));
+        }
+        let run = self.inner.simulate(&padded, kind)?;
+        let lambdas: Vec<usize> = (self.m..self.m + self.pad).collect();
+        Ok(run.without(&self.padding().collect::<Vec<_>>(), &lambdas))
+    }
+    fn eval(
+        &self,
+        state: &[f64],
+        request: &crate::eval::EvalRequest,
+    ) -> Result<crate::eval::Evaluation, Error> {
+        if state.len() != self.n + self.k {
+            let names = self.info().state_names.join(",");
+            return Err(Error::InvalidArgument {
+                what: "state".into(),
+                reason: format!(
+                    "has {} entries, urdf has {} ({names})",
+                    state.len(),
+                    self.n + self.k
+                ),
+            });
+        }
+        let mut e = self.inner.eval(&self.pad_state(state), request)?;
+        strip_evaluation(&mut e, self.n, self.m, self.pad);
+        Ok(e)
+    }
+    fn trace(
+        &self,
+        _what: crate::export::ExportWhat,
+        _theta_hat: Option<&[f64]>,
+    ) -> Result<crate::export::RobotTrace, Error> {
+        Err(no_export(self.n, self.m, self.k))
+    }
+    fn direct_values(
+        &self,
+        _what: crate::export::ExportWhat,
+        _theta_hat: Option<&[f64]>,
+        _x: &[f64],
+    ) -> Result<Vec<crate::export::DirectValue>, Error> {
+        Err(no_export(self.n, self.m, self.k))
+    }
+    fn warnings(&self) -> Vec<String> {
+        self.inner.warnings()
+    }
+}
+
+/// Export of a padded robot: refused, naming the sizes that export.
+fn no_export(n: usize, m: usize, k: usize) -> Error {
+    Error::InvalidArgument {
+        what: "export".into(),
+        reason: format!(
+            "this wheeled URDF (N = {n}, M = {m}, K = {k}) runs at a padded compiled size; \
+             export needs one of the exact sizes {SIZES:?} (N, M, K)"
+        ),
+    }
+}
+
+/// Removes the padding from an evaluation's state-sized entries: `state_names`, `f_x`, the
+/// rows of `g_x` and `S`, the rows and columns of `A`.
+fn strip_evaluation(e: &mut crate::eval::Evaluation, n: usize, m: usize, pad: usize) {
+    use crate::eval::EvalValue;
+    for (key, v) in &mut e.fields {
+        match (key.as_str(), v) {
+            ("state_names", EvalValue::Names(x)) => {
+                x.drain(n..n + pad);
+            }
+            ("f_x", EvalValue::Vector(x)) => {
+                x.drain(n..n + pad);
+            }
+            ("g_x" | "S", EvalValue::Matrix(rows)) => {
+                rows.drain(n..n + pad);
+            }
+            ("A", EvalValue::Matrix(rows)) => {
+                rows.truncate(m);
+                for r in rows.iter_mut() {
+                    r.drain(n..n + pad);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The largest `K` the padded sizes cover.
+pub(crate) const MAX_INPUTS: usize = 8;
+
+fn too_many_inputs(source: &str, n: usize, k: usize) -> Error {
+    Error::InvalidArgument {
+        what: "robot urdf".into(),
+        reason: format!(
+            "{source}: N = {n}, K = {k}: this build of pfaff runs wheeled URDF robots of up to \
+             {MAX_COORDINATES} coordinates and {MAX_INPUTS} inputs (lock joints with --locked)"
+        ),
+    }
 }
 
 impl RobotEntry for UrdfEntry {
@@ -274,11 +537,22 @@ impl RobotEntry for UrdfEntry {
         let (model, doc) = wheeled_model(table)?;
         let source = doc.source_name().to_owned();
         match (model.n(), model.m(), model.k()) {
-            (5, 3, 2) => build_sized::<5, 3, 2, 7>(&model, l, &source),
-            (7, 5, 2) => build_sized::<7, 5, 2, 9>(&model, l, &source),
-            (9, 7, 2) => build_sized::<9, 7, 2, 11>(&model, l, &source),
-            (9, 3, 6) => build_sized::<9, 3, 6, 15>(&model, l, &source),
-            (10, 3, 7) => build_sized::<10, 3, 7, 17>(&model, l, &source),
+            (5, 3, 2) => exact::<5, 3, 2, 7>(&model, l, &source),
+            (7, 5, 2) => exact::<7, 5, 2, 9>(&model, l, &source),
+            (9, 7, 2) => exact::<9, 7, 2, 11>(&model, l, &source),
+            (9, 3, 6) => exact::<9, 3, 6, 15>(&model, l, &source),
+            (10, 3, 7) => exact::<10, 3, 7, 17>(&model, l, &source),
+            (n, _, k) if n <= MAX_COORDINATES => match k {
+                1 => padded::<24, 23, 1, 25>(&model, l, &source),
+                2 => padded::<24, 22, 2, 26>(&model, l, &source),
+                3 => padded::<24, 21, 3, 27>(&model, l, &source),
+                4 => padded::<24, 20, 4, 28>(&model, l, &source),
+                5 => padded::<24, 19, 5, 29>(&model, l, &source),
+                6 => padded::<24, 18, 6, 30>(&model, l, &source),
+                7 => padded::<24, 17, 7, 31>(&model, l, &source),
+                8 => padded::<24, 16, 8, 32>(&model, l, &source),
+                _ => Err(too_many_inputs(&source, n, k)),
+            },
             (n, m, k) => Err(Error::InvalidArgument {
                 what: "robot urdf".into(),
                 reason: format!(

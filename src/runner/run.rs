@@ -152,6 +152,34 @@ impl Run {
             .map(|j| (self.columns[j].clone(), self.column_at(j)))
             .collect()
     }
+
+    /// The run without the state entries `states` (indices into `x`) and the constraint
+    /// forces `lambdas` (indices into `λ`): what a padded robot strips of its padding.
+    pub(crate) fn without(&self, states: &[usize], lambdas: &[usize]) -> Self {
+        let starts = self.layout.starts();
+        let drop: Vec<usize> = states
+            .iter()
+            .map(|&i| starts[0] + i)
+            .chain(lambdas.iter().map(|&j| starts[6] + j))
+            .collect();
+        let keep: Vec<usize> = (0..self.columns.len())
+            .filter(|j| !drop.contains(j))
+            .collect();
+        let mut data = Vec::with_capacity(self.len() * keep.len());
+        for row in self.rows() {
+            data.extend(keep.iter().map(|&j| row[j]));
+        }
+        let mut layout = self.layout;
+        layout.state -= states.len();
+        layout.lambda -= lambdas.len();
+        Self {
+            columns: keep.iter().map(|&j| self.columns[j].clone()).collect(),
+            data,
+            layout,
+            summary: self.summary.clone(),
+            failure: self.failure.clone(),
+        }
+    }
 }
 
 /// The `failure` text of a run stopped by an interrupt ([`crate::progress::interrupted`]).

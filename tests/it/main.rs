@@ -28,6 +28,7 @@ mod robots_cli;
 mod sim_experiment;
 mod urdf_cli;
 mod urdf_input_cli;
+mod urdf_robot_cli;
 mod urdf_warnings_cli;
 mod wmr_reference_control;
 mod wmr_reference_model;

@@ -429,7 +429,13 @@ fn every_listed_robot_runs_every_command() {
     let names: Vec<&str> = list.iter().map(|r| r["name"].as_str().unwrap()).collect();
     assert_eq!(
         names,
-        ["paper-wmr", "car", "trailers-N", "mobile-manipulator"]
+        [
+            "paper-wmr",
+            "car",
+            "trailers-N",
+            "mobile-manipulator",
+            "urdf"
+        ]
     );
     for r in list {
         for key in [
@@ -448,19 +454,20 @@ fn every_listed_robot_runs_every_command() {
     }
     let entry = |name: &str| list.iter().find(|r| r["name"] == name).unwrap();
     // The family's sizes are trailers-3's; trailers-1 and -10 have N = 3 + 1 and 3 + 10.
-    let robots: Vec<(&str, usize, usize, usize)> = ["paper-wmr", "car", "mobile-manipulator"]
-        .into_iter()
-        .map(|n| {
-            let e = entry(n);
-            let u = |k: &str| e[k].as_u64().unwrap() as usize;
-            (n, u("N"), u("M"), u("K"))
-        })
-        .chain([
-            ("trailers-1", 4, 2, 2),
-            ("trailers-3", 6, 4, 2),
-            ("trailers-10", 13, 11, 2),
-        ])
-        .collect();
+    let robots: Vec<(&str, usize, usize, usize)> =
+        ["paper-wmr", "car", "mobile-manipulator", "urdf"]
+            .into_iter()
+            .map(|n| {
+                let e = entry(n);
+                let u = |k: &str| e[k].as_u64().unwrap() as usize;
+                (n, u("N"), u("M"), u("K"))
+            })
+            .chain([
+                ("trailers-1", 4, 2, 2),
+                ("trailers-3", 6, 4, 2),
+                ("trailers-10", 13, 11, 2),
+            ])
+            .collect();
     assert_eq!(
         (
             entry("trailers-N")["N"].as_u64(),
@@ -546,11 +553,16 @@ fn every_listed_robot_runs_every_command() {
         let bad = pfaff(&["eval", "--robot", name, "--state", &state[..n].join(",")]);
         assert_eq!(bad.status.code(), Some(1), "{name}");
         let err = String::from_utf8_lossy(&bad.stderr);
+        // One error line (after the reader's warnings, for a robot read from a URDF).
+        let lines: Vec<&str> = err
+            .lines()
+            .filter(|l| !l.starts_with("pfaff: warning: "))
+            .collect();
+        assert_eq!(lines.len(), 1, "{err}");
         assert!(
-            err.starts_with("pfaff: error:") && err.contains("state"),
+            lines[0].starts_with("pfaff: error:") && lines[0].contains("state"),
             "{err}"
         );
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         // export
         let py = dir.join("export.py");
         ok(&pfaff(&[

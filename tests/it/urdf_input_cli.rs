@@ -263,11 +263,22 @@ fn row14_a_tricycle_is_refused_as_a_differential_drive() {
     for o in [
         pfaff(&["simulate", "--urdf", &file, "--t-end", "0.1", "--out", &out]),
         pfaff(&["eval", "--urdf", &file, "--state", PAPER_STATE]),
-        pfaff(&["urdf", &file, "--json"]),
     ] {
         let e = error_line(&o);
         assert!(e.starts_with(&want), "{e}");
     }
+    // `pfaff urdf` reads it as a wheeled robot instead, and says why it is not a differential
+    // drive (docs/wheels.md).
+    let o = pfaff(&["urdf", &file, "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let why = v["not_a_differential_drive"].as_str().unwrap();
+    assert!(why.starts_with(&want), "{why}");
+    assert_eq!(
+        (v["N"].as_u64(), v["M"].as_u64(), v["K"].as_u64()),
+        (Some(7), Some(5), Some(2))
+    );
+    assert!(v.get("r").is_none(), "{v}");
     // Asked for: the joints fixed, all 20.3 kg counted, a warning each on stderr.
     let o = pfaff(&[
         "urdf",

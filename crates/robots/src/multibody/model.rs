@@ -189,6 +189,17 @@ impl MultibodyModel {
         super::Multibody { model: self }
     }
 
+    /// The model as a [`super::Multibody`] of `NV ≥ nv()` coordinates: the extra ones move
+    /// nothing (every algorithm reads only the model's own; their rows and columns are zero).
+    /// For the padded wheeled robots, which checked `NV ≥ nv()` at construction.
+    pub(crate) fn with_dof_at_least<const NV: usize>(&self) -> super::Multibody<'_, NV> {
+        debug_assert!(
+            NV >= self.nv(),
+            "size checked by the caller at construction"
+        );
+        super::Multibody { model: self }
+    }
+
     /// The model as a [`super::Multibody`] with `NV` coordinates (the const-generic handle the
     /// algorithms run on); [`MultibodyError::DofMismatch`] unless `NV == self.nv()`.
     pub fn with_dof<const NV: usize>(&self) -> Result<super::Multibody<'_, NV>, MultibodyError> {

@@ -502,11 +502,14 @@ impl WheeledModel {
             let c = pose.pos + pose.rot * w.centre;
             w.spin_axis = [u.x, u.y, u.z];
             w.contact_point = [c.x, c.y, c.z - w.radius];
-            // A castor: a free vertical swivel whose axis misses the contact point (a trail),
-            // so the ground turns it. A swivel through the contact point is a steering hinge.
+            // A castor: a free vertical swivel whose axis is behind or ahead of the contact
+            // point along the rolling direction (a trail), so the ground turns it. A swivel
+            // through the contact point, or offset only along the spin axis (a scrub offset),
+            // is a steering hinge.
+            let forward = Vector3::new(u.y, -u.x, 0.0);
             w.castor = swivels
                 .iter()
-                .any(|p| (p.xy() - c.xy()).norm() > TRAIL_TOLERANCE);
+                .any(|p| forward.dot(&(c - p)).abs() > TRAIL_TOLERANCE);
         }
         // Found automatically, the wheels are the candidates whose lowest points are on the
         // lowest plane (a gear or pulley inside the body is not a wheel).

@@ -20,6 +20,8 @@ use crate::multibody::model::JointCoord;
 ///   velocities as `v` ([`WheeledModel::independent`]).
 #[derive(Debug, Clone)]
 pub struct WheeledSystem<const N: usize, const M: usize, const K: usize> {
+    /// The robot's own coordinates (`N − n` padding ones follow them).
+    n: usize,
     model: MultibodyModel,
     wheels: Vec<Wheel>,
     rows: Vec<(usize, RowKind)>,
@@ -32,12 +34,18 @@ impl WheeledModel {
     /// velocities are independent; otherwise [`WheelError::Sizes`] or
     /// [`WheelError::Inputs`] (naming both counts, or why the velocities are not
     /// independent).
+    ///
+    /// `N` may exceed `n()` (with `M − m() = N − n()`): the robot is padded with `N − n()`
+    /// coordinates of unit mass, each held at rest by a row `e_iᵀ q̇ = 0`, that nothing else
+    /// touches. Its motion, `M₂`, `D` and the Lie derivatives are the robot's exactly; one
+    /// compiled size then serves every robot with the same `K` (`docs/wheels.md`, "Sizes").
     pub fn sized<const N: usize, const M: usize, const K: usize>(
         &self,
     ) -> Result<WheeledSystem<N, M, K>, WheelError> {
-        if (self.n(), self.m(), self.k()) != (N, M, K) {
+        let (n, m) = (self.n(), self.m());
+        if K != self.k() || N < n || M < m || N - n != M - m {
             return Err(WheelError::Sizes {
-                have: [self.n(), self.m(), self.k()],
+                have: [n, m, self.k()],
                 asked: [N, M, K],
             });
         }
@@ -58,6 +66,7 @@ impl WheeledModel {
             });
         };
         Ok(WheeledSystem {
+            n,
             model: self.model.clone(),
             wheels: self.wheels.clone(),
             rows: self.kept.iter().map(|&r| self.rows[r]).collect(),
@@ -72,6 +81,11 @@ impl<const N: usize, const M: usize, const K: usize> WheeledSystem<N, M, K> {
     pub fn multibody(&self) -> &MultibodyModel {
         &self.model
     }
+
+    /// The robot's own coordinates (the first ones of `q`; `N − n` padding ones follow).
+    pub fn n(&self) -> usize {
+        self.n
+    }
 }
 
 impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
@@ -80,7 +94,11 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
     /// `M(q)` (eq. 1) by the CRBA of the whole tree.
     #[inline]
     fn inertia_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N> {
-        self.model.with_dof_unchecked::<N>().mass_matrix(q)
+        let mut m = self.model.with_dof_at_least::<N>().mass_matrix(q);
+        for i in self.n..N {
+            m[(i, i)] = T::one();
+        }
+        m
     }
 
     /// `C(q, q̇)` (eq. 1) in Christoffel form from `M(q)` by AD (`N` dual passes), so that
@@ -110,6 +128,10 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
             let row: SVector<T, N> = wheel_row(&self.model, &poses, &self.wheels[w], kind);
             a.set_row(i, &row.transpose());
         }
+        // Padding: each extra coordinate held at rest.
+        for (i, c) in (self.rows.len()..M).zip(self.n..N) {
+            a[(i, c)] = T::one();
+        }
         a
     }
 
@@ -124,7 +146,7 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
         q: &SVector<T, N>,
         _q_dot: &SVector<T, N>,
     ) -> SVector<T, N> {
-        self.model.with_dof_unchecked::<N>().gravity(q)
+        self.model.with_dof_at_least::<N>().gravity(q)
     }
 }
 

@@ -567,3 +567,57 @@ fn crate_close(file: &str, key: &str, got: &[f64], want: &[f64], rel: f64) {
         );
     }
 }
+
+/// Run-time sizes: one compiled size serves every robot of the same `K`. The Burger padded to
+/// 24 coordinates (19 coordinates of unit mass, each held at rest by one more row) has the
+/// motion, `M₂`, `h`, `L_f h`, `L_f²h` and `D` of the Burger at its own size, and its padding
+/// rows of `S` are zero.
+#[test]
+fn a_robot_padded_to_a_larger_compiled_size_is_the_same_robot() {
+    use nalgebra::SVector;
+    use pfaff_control::{Reduced, lie_derivatives};
+    use pfaff_model::{DirectTorque, OnConfiguration, PfaffianSystem};
+    use pfaff_robots::wheeled::WheeledOutput;
+    let m = load("data/urdf/turtlebot3_burger.urdf", &WheelOptions::default()).unwrap();
+    let exact = m.sized::<5, 3, 2>().unwrap();
+    let padded = m.sized::<24, 22, 2>().unwrap();
+    assert!(m.sized::<24, 21, 2>().is_err(), "M must grow with N");
+    let parts = m.default_output(0.1).unwrap();
+    let out5 = WheeledOutput::<5, 2>::new(&exact, parts.clone()).unwrap();
+    let out24 = WheeledOutput::<24, 2>::new(&padded, parts).unwrap();
+    let r5 = Reduced::<_, _, 5, 3, 2>::new(&exact, &DirectTorque);
+    let r24 = Reduced::<_, _, 24, 22, 2>::new(&padded, &DirectTorque);
+    for x in [
+        [0.3, -0.2, 0.9, 1.0, -2.0, 3.0, -1.5],
+        [-1.0, 2.0, -2.5, 0.0, 0.4, -0.7, 2.2],
+    ] {
+        let x5 = SVector::<f64, 7>::from_column_slice(&x);
+        let x24 = SVector::<f64, 26>::from_fn(|i, _| match i {
+            0..5 => x[i],
+            24 | 25 => x[i - 19],
+            _ => 0.0,
+        });
+        let a = lie_derivatives::<_, _, 7, 2, 2>(&r5, &OnConfiguration(&out5), &x5).unwrap();
+        let b = lie_derivatives::<_, _, 26, 2, 2>(&r24, &OnConfiguration(&out24), &x24).unwrap();
+        for (key, g, w) in [
+            ("h", b.h.as_slice(), a.h.as_slice()),
+            ("Lf_h", b.lie_f_h.as_slice(), a.lie_f_h.as_slice()),
+            ("Lf2_h", b.lie_f2_h.as_slice(), a.lie_f2_h.as_slice()),
+            ("D", b.decoupling.as_slice(), a.decoupling.as_slice()),
+        ] {
+            crate_close("padded", key, g, w, 1e-12);
+        }
+        let q24 = SVector::<f64, 24>::from_fn(|i, _| x24[i]);
+        let s = padded.null_space_basis(&q24);
+        assert!(
+            s.rows(5, 19).amax() == 0.0,
+            "padding rows of S: {}",
+            s.rows(5, 19)
+        );
+        let q5 = SVector::<f64, 5>::from_fn(|i, _| x[i]);
+        let s5 = exact.null_space_basis(&q5);
+        let a2 = s5.transpose() * exact.inertia_matrix(&q5) * s5;
+        let b2 = s.transpose() * padded.inertia_matrix(&q24) * s;
+        crate_close("padded", "M2", b2.as_slice(), a2.as_slice(), 1e-12);
+    }
+}
