@@ -84,6 +84,11 @@ pub struct WheelOptions {
     pub axis_tolerance_rad: f64,
     /// Largest spread of the wheels' lowest points at `q = 0`, m. Default `1e-4`.
     pub ground_tolerance_m: f64,
+    /// Turn the frames of the wheels and their hinges so that their axes are exactly
+    /// horizontal and vertical, in `M(q)` as in `A(q)` (default `true`). `false`: `M(q)` keeps
+    /// the file's axes and only the rows of `A(q)` take them as exact (what
+    /// `MobileManipulator` and the WMR loader do).
+    pub idealise_frames: bool,
 }
 
 impl Default for WheelOptions {
@@ -96,6 +101,7 @@ impl Default for WheelOptions {
             actuated: Vec::new(),
             axis_tolerance_rad: 0.01,
             ground_tolerance_m: 1e-4,
+            idealise_frames: true,
         }
     }
 }
@@ -575,7 +581,7 @@ impl WheeledModel {
         let mut model = model;
         let mut padded = padded;
         let q0 = SVector::<f64, NV>::zeros();
-        for w in &mut wheels {
+        for w in wheels.iter_mut().filter(|_| opts.idealise_frames) {
             for &(c, coaxial) in w.carriers.iter().rev() {
                 let poses = body_poses(&padded, &q0);
                 let JointKind::Revolute(a) = padded.bodies[c].kind else {
@@ -968,22 +974,41 @@ pub(crate) fn wheel_row<T: Scalar, const NV: usize>(
         RowKind::Rolling => (ay, -ax),
     };
     let r = T::from(wheel.radius);
+    let contact = centre - nalgebra::Vector3::new(T::zero(), T::zero(), r);
     let mut row = SVector::<T, NV>::zeros();
     let mut b = Some(wheel.body);
     while let Some(i) = b {
         let body = &model.bodies[i];
         if let Some((k, weight)) = body.coord.rate_column() {
             let s = motion_subspace(body, &poses[i]);
-            // Velocity of the wheel's material point at the contact `c − r ẑ` for a unit
-            // joint rate: v + w × c + w × (−r ẑ), horizontal part.
-            let v = s.v + s.w.cross(&centre);
-            let (vx, vy) = (v.x - s.w.y * r, v.y + s.w.x * r);
-            row[k] += (vx * dx + vy * dy) * weight;
+            // The velocity of the wheel's material point at the contact for a unit joint rate.
+            // A hinge (vertical) or axle (horizontal) is taken with its axis exactly so, as
+            // validated within the axis tolerance: a no-op for the idealised tree, and the
+            // rows' idealisation where the frames keep the file's axes
+            // (`WheelOptions::idealise_frames = false`).
+            let v = match body.kind {
+                JointKind::Revolute(_) => {
+                    let w = s.w;
+                    let ideal = if w.z.re().abs() >= HORIZONTAL_OR_VERTICAL {
+                        nalgebra::Vector3::new(T::zero(), T::zero(), w.z / w.z.abs())
+                    } else {
+                        let n = (w.x * w.x + w.y * w.y).sqrt();
+                        nalgebra::Vector3::new(w.x / n, w.y / n, T::zero())
+                    };
+                    ideal.cross(&(contact - poses[i].pos))
+                }
+                _ => s.v,
+            };
+            row[k] += (v.x * dx + v.y * dy) * weight;
         }
         b = body.parent;
     }
     row
 }
+
+/// `|w_z|` of a unit joint axis above which it is taken as vertical (below: horizontal);
+/// every carrying joint is within the axis tolerance of one or the other.
+const HORIZONTAL_OR_VERTICAL: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 /// Turns body `b`'s frame (at `q = 0`, world poses `poses`) by the smallest rotation taking
 /// the world vector `from` to `to`, in the model and its padded copy: its placement in its

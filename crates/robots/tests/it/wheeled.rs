@@ -621,3 +621,65 @@ fn a_robot_padded_to_a_larger_compiled_size_is_the_same_robot() {
         crate_close("padded", "M2", b2.as_slice(), a2.as_slice(), 1e-12);
     }
 }
+
+/// The TurtleBot3 + OpenMANIPULATOR-X file read as a wheeled robot (the wheels' angles kept,
+/// the gripper locked as `MobileManipulator` locks it) against `MobileManipulator` (wheel
+/// angles eliminated), at the same physical states: `h`, `L_f h`, `L_f²h`, `D` to 1e-12. With
+/// the default idealisation (frames turned so the axes are exact) they differ by 8e-9
+/// relative: the wheels' spin couples to the yaw through the 8e-4 rad tilt.
+#[test]
+fn the_manipulator_file_equals_mobile_manipulator() {
+    use nalgebra::SVector;
+    use pfaff_control::{Reduced, lie_derivatives};
+    use pfaff_model::{DirectTorque, OnConfiguration};
+    use pfaff_robots::mobile_manipulator::{BaseAndJoints, MobileManipulator};
+    use pfaff_robots::wheeled::WheeledOutput;
+    let doc = UrdfDocument::load(&repo("data/urdf/turtlebot3_manipulation.urdf")).unwrap();
+    let mm = MobileManipulator::<7, 6, 9>::from_document(&doc, &Default::default()).unwrap();
+    // Same idealisations: MobileManipulator keeps the file's wheel axes (8e-4 rad off
+    // horizontal) in M and takes them as horizontal in its rolling map.
+    let opts = WheelOptions {
+        locked: mm.locked_joints().to_vec(),
+        idealise_frames: false,
+        ..WheelOptions::default()
+    };
+    let wm = WheeledModel::from_document(&doc, &opts).unwrap();
+    assert_eq!((wm.n(), wm.m(), wm.k()), (9, 3, 6));
+    let sys = wm.sized::<9, 3, 6>().unwrap();
+    let out = WheeledOutput::<9, 6>::new(&sys, wm.default_output(0.1).unwrap()).unwrap();
+    let mm_out = BaseAndJoints::new(0.1).unwrap();
+    let (rw, rm) = (
+        Reduced::<_, _, 9, 3, 6>::new(&sys, &DirectTorque),
+        Reduced::<_, _, 7, 1, 6>::new(&mm, &DirectTorque),
+    );
+    let tree = mm.tree_model();
+    let names = wm.coordinate_names().to_vec();
+    for (q, v) in [
+        ([0.3, -0.2, 0.8, 0.2, -0.4, 0.3, 0.1], [0.2, -0.5, 0.3, -0.2, 0.1, 0.4]),
+        ([-1.0, 0.5, -2.0, -0.6, 0.5, -0.2, 0.7], [-0.1, 0.9, -0.4, 0.6, -0.3, 0.2]),
+    ] {
+        let qm = SVector::<f64, 7>::from_column_slice(&q);
+        let vm = SVector::<f64, 6>::from_column_slice(&v);
+        let qf_dot = mm.full_null_space(&qm) * vm;
+        let qf = mm.full_configuration(&qm);
+        let by_name = |x: &SVector<f64, 9>, name: &str| x[tree.coordinate_index(name).unwrap()];
+        // The wheels' angles do not enter M (both sides average the wheels): any value.
+        let mut qw = SVector::<f64, 9>::from_fn(|i, _| by_name(&qf, &names[i]));
+        qw[3] = 0.7;
+        qw[4] = -1.3;
+        let ind = wm.independent().unwrap();
+        let xw = SVector::<f64, 15>::from_fn(|i, _| {
+            if i < 9 { qw[i] } else { by_name(&qf_dot, &names[ind[i - 9]]) }
+        });
+        let xm = SVector::<f64, 13>::from_fn(|i, _| if i < 7 { q[i] } else { v[i - 7] });
+        let a = lie_derivatives::<_, _, 15, 6, 6>(&rw, &OnConfiguration(&out), &xw).unwrap();
+        let b = lie_derivatives::<_, _, 13, 6, 6>(&rm, &OnConfiguration::<_, 7>(&mm_out), &xm).unwrap();
+        crate_close("mm", "h", a.h.as_slice(), b.h.as_slice(), 1e-12);
+        crate_close("mm", "Lf_h", a.lie_f_h.as_slice(), b.lie_f_h.as_slice(), 1e-12);
+        crate_close("mm", "Lf2_h", a.lie_f2_h.as_slice(), b.lie_f2_h.as_slice(), 1e-12);
+        // Inputs (τ_L, τ_R, arm) here, (τ_R, τ_L, arm) there.
+        let mut dm = b.decoupling;
+        dm.swap_columns(0, 1);
+        crate_close("mm", "D", a.decoupling.as_slice(), dm.as_slice(), 1e-12);
+    }
+}
