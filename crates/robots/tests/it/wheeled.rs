@@ -655,8 +655,14 @@ fn the_manipulator_file_equals_mobile_manipulator() {
     let tree = mm.tree_model();
     let names = wm.coordinate_names().to_vec();
     for (q, v) in [
-        ([0.3, -0.2, 0.8, 0.2, -0.4, 0.3, 0.1], [0.2, -0.5, 0.3, -0.2, 0.1, 0.4]),
-        ([-1.0, 0.5, -2.0, -0.6, 0.5, -0.2, 0.7], [-0.1, 0.9, -0.4, 0.6, -0.3, 0.2]),
+        (
+            [0.3, -0.2, 0.8, 0.2, -0.4, 0.3, 0.1],
+            [0.2, -0.5, 0.3, -0.2, 0.1, 0.4],
+        ),
+        (
+            [-1.0, 0.5, -2.0, -0.6, 0.5, -0.2, 0.7],
+            [-0.1, 0.9, -0.4, 0.6, -0.3, 0.2],
+        ),
     ] {
         let qm = SVector::<f64, 7>::from_column_slice(&q);
         let vm = SVector::<f64, 6>::from_column_slice(&v);
@@ -669,17 +675,133 @@ fn the_manipulator_file_equals_mobile_manipulator() {
         qw[4] = -1.3;
         let ind = wm.independent().unwrap();
         let xw = SVector::<f64, 15>::from_fn(|i, _| {
-            if i < 9 { qw[i] } else { by_name(&qf_dot, &names[ind[i - 9]]) }
+            if i < 9 {
+                qw[i]
+            } else {
+                by_name(&qf_dot, &names[ind[i - 9]])
+            }
         });
         let xm = SVector::<f64, 13>::from_fn(|i, _| if i < 7 { q[i] } else { v[i - 7] });
         let a = lie_derivatives::<_, _, 15, 6, 6>(&rw, &OnConfiguration(&out), &xw).unwrap();
-        let b = lie_derivatives::<_, _, 13, 6, 6>(&rm, &OnConfiguration::<_, 7>(&mm_out), &xm).unwrap();
+        let b =
+            lie_derivatives::<_, _, 13, 6, 6>(&rm, &OnConfiguration::<_, 7>(&mm_out), &xm).unwrap();
         crate_close("mm", "h", a.h.as_slice(), b.h.as_slice(), 1e-12);
-        crate_close("mm", "Lf_h", a.lie_f_h.as_slice(), b.lie_f_h.as_slice(), 1e-12);
-        crate_close("mm", "Lf2_h", a.lie_f2_h.as_slice(), b.lie_f2_h.as_slice(), 1e-12);
+        crate_close(
+            "mm",
+            "Lf_h",
+            a.lie_f_h.as_slice(),
+            b.lie_f_h.as_slice(),
+            1e-12,
+        );
+        crate_close(
+            "mm",
+            "Lf2_h",
+            a.lie_f2_h.as_slice(),
+            b.lie_f2_h.as_slice(),
+            1e-12,
+        );
         // Inputs (τ_L, τ_R, arm) here, (τ_R, τ_L, arm) there.
         let mut dm = b.decoupling;
         dm.swap_columns(0, 1);
         crate_close("mm", "D", a.decoupling.as_slice(), dm.as_slice(), 1e-12);
     }
+}
+
+/// The castor robot (masses on every link, castors passive): `Ṁ − 2C` is skew-symmetric,
+/// kinetic energy is conserved with no input (the rolling constraints do no work), and
+/// `q̈`, `λ` of `pfaff_model::constrained_acceleration` equal a direct solve of eq. (1)
+/// `[M Aᵀ; A 0] [q̈; λ] = [B τ − C q̇ − G; −Ȧ q̇]` written here (Ȧ q̇ by one dual pass), and
+/// `q̈ = S v̇ + Ṡ v` of the reduced model.
+#[test]
+fn the_castor_robot_conserves_energy_and_its_constraint_forces_solve_eq_1() {
+    use nalgebra::{DMatrix, DVector, SVector};
+    use pfaff_control::{Reduced, null_space_basis_dot};
+    use pfaff_model::num_dual::Dual64;
+    use pfaff_model::{ControlAffine, DirectTorque, PfaffianSystem, constrained_acceleration};
+    let m = load(
+        "tests/data/castor_diff_drive.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    let sys = m.sized::<9, 7, 2>().unwrap();
+    let reduced = Reduced::<_, _, 9, 7, 2>::new(&sys, &DirectTorque);
+    let q = SVector::<f64, 9>::from_column_slice(&[0.3, -0.2, 0.5, 0.1, 0.7, 0.4, -0.3, -0.6, 1.1]);
+    let v = SVector::<f64, 2>::new(3.0, -1.0);
+    let s = sys.null_space_basis(&q);
+    let qd = s * v;
+    // Ṁ − 2C skew.
+    let q_dual = SVector::<Dual64, 9>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
+    let m_dot = sys.inertia_matrix(&q_dual).map(|d| d.eps);
+    let n = m_dot - sys.coriolis_matrix(&q, &qd) * 2.0;
+    assert!(
+        (n + n.transpose()).amax() < 1e-12 * m_dot.amax().max(1.0),
+        "{}",
+        n + n.transpose()
+    );
+    // λ and q̈ against the KKT solve.
+    let tau = SVector::<f64, 2>::new(0.05, -0.02);
+    let zero = SVector::<f64, 9>::zeros();
+    let (qdd, lambda) = constrained_acceleration(&sys, &q, &qd, &tau, &zero).unwrap();
+    let mm = sys.inertia_matrix(&q);
+    let a = sys.constraint_matrix(&q);
+    let a_dot_qd = (sys.constraint_matrix(&q_dual) * qd.map(Dual64::from)).map(|d| d.eps);
+    let rhs_top = sys.input_matrix(&q) * tau
+        - sys.coriolis_matrix(&q, &qd) * qd
+        - sys.generalized_forces(&q, &qd);
+    let mut kkt = DMatrix::<f64>::zeros(16, 16);
+    kkt.view_mut((0, 0), (9, 9)).copy_from(&mm);
+    kkt.view_mut((0, 9), (9, 7)).copy_from(&a.transpose());
+    kkt.view_mut((9, 0), (7, 9)).copy_from(&a);
+    let mut rhs = DVector::<f64>::zeros(16);
+    rhs.rows_mut(0, 9).copy_from(&rhs_top);
+    rhs.rows_mut(9, 7).copy_from(&(-a_dot_qd));
+    let sol = kkt.lu().solve(&rhs).unwrap();
+    crate_close(
+        "castor",
+        "qdd",
+        qdd.as_slice(),
+        sol.rows(0, 9).as_slice(),
+        1e-10,
+    );
+    crate_close(
+        "castor",
+        "lambda",
+        lambda.as_slice(),
+        sol.rows(9, 7).as_slice(),
+        1e-10,
+    );
+    let x = SVector::<f64, 11>::from_fn(|i, _| if i < 9 { q[i] } else { v[i - 9] });
+    let xdot = reduced.drift(&x) + ControlAffine::<11, 2>::input_fields(&reduced, &x) * tau;
+    let (_, sdot) = null_space_basis_dot::<f64, _, 9, 7, 2>(&sys, &q, &v);
+    let qdd_reduced = s * SVector::<f64, 2>::new(xdot[9], xdot[10]) + sdot * v;
+    crate_close(
+        "castor",
+        "qdd reduced",
+        qdd_reduced.as_slice(),
+        sol.rows(0, 9).as_slice(),
+        1e-10,
+    );
+    // Energy with no input: RK4 on the reduced model for 2 s.
+    let energy = |x: &SVector<f64, 11>| {
+        let q = SVector::<f64, 9>::from_fn(|i, _| x[i]);
+        let qd = sys.null_space_basis(&q) * SVector::<f64, 2>::new(x[9], x[10]);
+        0.5 * (qd.transpose() * sys.inertia_matrix(&q) * qd)[(0, 0)]
+    };
+    let f = |x: &SVector<f64, 11>| reduced.drift(x);
+    let (mut x, dt) = (x, 1e-3);
+    let e0 = energy(&x);
+    for _ in 0..2000 {
+        let k1 = f(&x);
+        let k2 = f(&(x + k1 * (dt / 2.0)));
+        let k3 = f(&(x + k2 * (dt / 2.0)));
+        let k4 = f(&(x + k3 * dt));
+        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+    }
+    let e1 = energy(&x);
+    assert!((e1 - e0).abs() < 1e-9 * e0, "energy {e0} → {e1}");
+    // The castors turned while the robot drove (a real test of the swivel dynamics).
+    assert!(
+        (x[5] - q[5]).abs() > 1e-3 && (x[7] - q[7]).abs() > 1e-3,
+        "{x}"
+    );
 }
