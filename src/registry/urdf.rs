@@ -242,8 +242,7 @@ pub fn urdf_scenario(n: usize, k: usize) -> Scenario {
 pub struct UrdfEntry;
 
 /// The sizes `(N, M, K)` the registry compiles the `urdf` robot for.
-pub const SIZES: [(usize, usize, usize); 5] =
-    [(5, 3, 2), (7, 5, 2), (9, 7, 2), (9, 3, 6), (10, 3, 7)];
+pub const SIZES: [(usize, usize, usize); 3] = [(5, 3, 2), (9, 7, 2), (10, 3, 7)];
 
 /// The wheel options of a table.
 fn wheel_options(table: &RobotTable) -> Result<WheelOptions, Error> {
@@ -538,12 +537,9 @@ impl RobotEntry for UrdfEntry {
         let source = doc.source_name().to_owned();
         match (model.n(), model.m(), model.k()) {
             (5, 3, 2) => exact::<5, 3, 2, 7>(&model, l, &source),
-            (7, 5, 2) => exact::<7, 5, 2, 9>(&model, l, &source),
             (9, 7, 2) => exact::<9, 7, 2, 11>(&model, l, &source),
-            (9, 3, 6) => exact::<9, 3, 6, 15>(&model, l, &source),
             (10, 3, 7) => exact::<10, 3, 7, 17>(&model, l, &source),
             (n, _, k) if n <= MAX_COORDINATES => match k {
-                1 => padded::<24, 23, 1, 25>(&model, l, &source),
                 2 => padded::<24, 22, 2, 26>(&model, l, &source),
                 3 => padded::<24, 21, 3, 27>(&model, l, &source),
                 4 => padded::<24, 20, 4, 28>(&model, l, &source),

@@ -805,3 +805,185 @@ fn the_castor_robot_conserves_energy_and_its_constraint_forces_solve_eq_1() {
         "{x}"
     );
 }
+
+/// `data/urdf/car_typical.urdf` (the car of `CarParams::TYPICAL`, massless wheels) against
+/// `Car` with `SteeredLookAhead`: the same physical state (`v_r = r φ̇_rear`), inputs
+/// `(τ_rear, τ_s)` here and `(F = τ_rear / r, τ_s)` there, so `D` here is `D_car diag(1/r, 1)`
+/// and `M₂` here `Gᵀ M₂,car G` with `G = diag(r, 1)`.
+#[test]
+fn the_car_urdf_equals_the_car() {
+    use nalgebra::{Matrix2, SVector};
+    use pfaff_control::{Reduced, lie_derivatives};
+    use pfaff_model::{DirectTorque, OnConfiguration, PfaffianSystem};
+    use pfaff_robots::car::{Car, SteeredLookAhead};
+    use pfaff_robots::wheeled::WheeledOutput;
+    let opts = WheelOptions {
+        actuated: vec!["rear_wheel_joint".into(), "steering_joint".into()],
+        ..WheelOptions::default()
+    };
+    let m = load("data/urdf/car_typical.urdf", &opts).unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (6, 4, 2));
+    assert_eq!(
+        m.coordinate_names(),
+        [
+            "root_x",
+            "root_y",
+            "root_yaw",
+            "rear_wheel_joint",
+            "steering_joint",
+            "front_wheel_joint"
+        ]
+    );
+    let sys = m.sized::<6, 4, 2>().unwrap();
+    let l = 0.3;
+    let out = WheeledOutput::<6, 2>::new(&sys, m.default_output(l).unwrap()).unwrap();
+    let car = Car::typical();
+    let look = SteeredLookAhead::new(&car, l).unwrap();
+    let r = 0.1;
+    let g = Matrix2::new(r, 0.0, 0.0, 1.0);
+    let (ru, rc) = (
+        Reduced::<_, _, 6, 4, 2>::new(&sys, &DirectTorque),
+        Reduced::<_, _, 4, 2, 2>::new(&car, &DirectTorque),
+    );
+    for (q, v) in [
+        ([0.2, -0.1, 0.4, 0.3], [1.5, -0.4]),
+        ([-1.0, 2.0, -2.2, -0.5], [-0.7, 0.8]),
+    ] {
+        let qc = SVector::<f64, 4>::from_column_slice(&q);
+        let qu = SVector::<f64, 6>::from_column_slice(&[q[0], q[1], q[2], 0.9, q[3], -0.4]);
+        let xc = SVector::<f64, 6>::from_column_slice(&[q[0], q[1], q[2], q[3], v[0], v[1]]);
+        let xu = SVector::<f64, 8>::from_column_slice(&[
+            q[0],
+            q[1],
+            q[2],
+            0.9,
+            q[3],
+            -0.4,
+            v[0] / r,
+            v[1],
+        ]);
+        let su = sys.null_space_basis(&qu);
+        let m2u = su.transpose() * sys.inertia_matrix(&qu) * su;
+        let sc = car.null_space_basis(&qc);
+        let m2c = g.transpose() * (sc.transpose() * car.inertia_matrix(&qc) * sc) * g;
+        crate_close("car", "M2", m2u.as_slice(), m2c.as_slice(), 1e-12);
+        let a = lie_derivatives::<_, _, 8, 2, 2>(&ru, &OnConfiguration(&out), &xu).unwrap();
+        let b = lie_derivatives::<_, _, 6, 2, 2>(&rc, &OnConfiguration(&look), &xc).unwrap();
+        crate_close("car", "h", a.h.as_slice(), b.h.as_slice(), 1e-12);
+        crate_close(
+            "car",
+            "Lf_h",
+            a.lie_f_h.as_slice(),
+            b.lie_f_h.as_slice(),
+            1e-12,
+        );
+        crate_close(
+            "car",
+            "Lf2_h",
+            a.lie_f2_h.as_slice(),
+            b.lie_f2_h.as_slice(),
+            1e-12,
+        );
+        let dc = b.decoupling * Matrix2::new(1.0 / r, 0.0, 0.0, 1.0);
+        crate_close("car", "D", a.decoupling.as_slice(), dc.as_slice(), 1e-12);
+    }
+}
+
+/// `data/urdf/tractor_3_trailers.urdf` (`NTrailer<3>` typical, massless wheels) against
+/// `NTrailer<3>`: hitch angles relative here (`θ_i − θ_{i−1}`), absolute there; `ν` the
+/// tractor's wheel rates `(v₀ ∓ b ω₀)/r`; inputs `(τ_L, τ_R)` here, `(F, τ) = P (τ_L, τ_R)`
+/// there with `P = [[1/r, 1/r], [−b/r, b/r]]`, so `D` here is `D_tr P`. The trailers' wheels are
+/// castors by geometry (a free vertical hitch ahead of each), so they are not actuated.
+#[test]
+fn the_trailers_urdf_equals_ntrailer_3() {
+    use nalgebra::{Matrix2, SVector};
+    use pfaff_control::{Reduced, lie_derivatives};
+    use pfaff_model::{DirectTorque, OnConfiguration};
+    use pfaff_robots::trailers::NTrailer;
+    use pfaff_robots::wheeled::WheeledOutput;
+    let m = load(
+        "data/urdf/tractor_3_trailers.urdf",
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (11, 9, 2));
+    let names: Vec<&str> = m.coordinate_names().iter().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "root_x",
+            "root_y",
+            "root_yaw",
+            "tractor_left_wheel_joint",
+            "tractor_right_wheel_joint",
+            "hitch1",
+            "trailer1_wheel_joint",
+            "hitch2",
+            "trailer2_wheel_joint",
+            "hitch3",
+            "trailer3_wheel_joint"
+        ]
+    );
+    assert!(m.wheels()[2..].iter().all(|w| w.castor));
+    let sys = m.sized::<11, 9, 2>().unwrap();
+    let l = 0.4;
+    let out = WheeledOutput::<11, 2>::new(&sys, m.default_output(l).unwrap()).unwrap();
+    let tr = NTrailer::<3, 6, 4>::typical();
+    let look = tr.look_ahead(l);
+    let (r, b) = (0.1, 0.2);
+    let p = Matrix2::new(1.0 / r, 1.0 / r, -b / r, b / r);
+    let (ru, rt) = (
+        Reduced::<_, _, 11, 9, 2>::new(&sys, &DirectTorque),
+        Reduced::<_, _, 6, 4, 2>::new(&tr, &DirectTorque),
+    );
+    for (q, v) in [
+        ([0.2, 0.1, 0.3, 0.1, -0.2, 0.25], [0.7, 0.2]),
+        ([-0.5, 1.5, -1.1, -0.8, -1.3, -0.9], [-0.4, -0.6]),
+    ] {
+        let xt = SVector::<f64, 8>::from_fn(|i, _| if i < 6 { q[i] } else { v[i - 6] });
+        let qu = [
+            q[0],
+            q[1],
+            q[2],
+            0.4,
+            -0.6,
+            q[3] - q[2],
+            1.1,
+            q[4] - q[3],
+            -0.2,
+            q[5] - q[4],
+            0.8,
+        ];
+        let (v0, w0) = (v[0], v[1]);
+        let xu = SVector::<f64, 13>::from_fn(|i, _| match i {
+            0..11 => qu[i],
+            11 => (v0 - b * w0) / r,
+            _ => (v0 + b * w0) / r,
+        });
+        let a = lie_derivatives::<_, _, 13, 2, 2>(&ru, &OnConfiguration(&out), &xu).unwrap();
+        let t = lie_derivatives::<_, _, 8, 2, 2>(&rt, &OnConfiguration(&look), &xt).unwrap();
+        crate_close("trailers", "h", a.h.as_slice(), t.h.as_slice(), 1e-12);
+        crate_close(
+            "trailers",
+            "Lf_h",
+            a.lie_f_h.as_slice(),
+            t.lie_f_h.as_slice(),
+            1e-12,
+        );
+        crate_close(
+            "trailers",
+            "Lf2_h",
+            a.lie_f2_h.as_slice(),
+            t.lie_f2_h.as_slice(),
+            1e-12,
+        );
+        let dt = t.decoupling * p;
+        crate_close(
+            "trailers",
+            "D",
+            a.decoupling.as_slice(),
+            dt.as_slice(),
+            1e-12,
+        );
+    }
+}
