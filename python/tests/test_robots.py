@@ -85,7 +85,7 @@ def test_robots_lists_the_registry_as_the_cli_does(run_cli):
     cli = json.loads(run_cli("robots", "--json"))
     assert listed == cli
     names = [r["name"] for r in listed]
-    assert names == ["paper-wmr", "car", "trailers-N", "mobile-manipulator"]
+    assert names == ["paper-wmr", "car", "trailers-N", "mobile-manipulator", "urdf"]
     for r in listed:
         for key in ["N", "M", "K", "state_names", "input_names", "output_names", "options",
                     "default_scenario"]:  # fmt: skip
@@ -142,3 +142,23 @@ def test_dynamics_bad_joint_and_length(root):
         pfaff.dynamics(urdf, q={"elbow": 1.0})
     with pytest.raises(ValueError, match="coordinates"):
         pfaff.dynamics(urdf, q=[0.0, 1.0])
+
+
+def test_a_wheeled_urdf_evaluates_as_the_cli_does(root, run_cli):
+    """``eval_robot("urdf", …)`` with the wheel options (issue 19): the CLI's keys and values,
+    ``A`` and ``S`` included, and ``A S = 0``."""
+    tri = root / "tests" / "data" / "tricycle.urdf"
+    state = [0.1, -0.2, 0.3, 0.0, 0.0, 0.2, 0.0, 1.0, 0.5]
+    r = pfaff.eval_robot("urdf", state, urdf=tri, actuated=["rear_left_wheel_joint", "steering_joint"])
+    cli = json.loads(run_cli("eval", "--robot", "urdf", "--urdf", tri, "--actuated",
+                             "rear_left_wheel_joint,steering_joint", "--state",
+                             ",".join(map(str, state))))  # fmt: skip
+    assert set(r) == set(cli)
+    for key in ("h", "Lf_h", "Lf2_h", "D", "M2", "A", "S"):
+        assert np.allclose(np.array(r[key]), np.array(cli[key]), rtol=1e-12, atol=1e-14), key
+    assert np.abs(np.array(r["A"]) @ np.array(r["S"])).max() < 1e-12
+    with pytest.raises(ValueError, match="inputs: 4 actuated joints for K = 2"):
+        pfaff.eval_robot("urdf", state, urdf=tri)
+    u = pfaff.urdf(root / "tests" / "data" / "castor_diff_drive.urdf", wheel_radius={"left_castor_joint": 0.025})
+    assert (u["N"], u["M"], u["K"]) == (9, 7, 2)
+    assert [w["radius_from"] for w in u["wheels"]] == ["cylinder", "cylinder", "given", "cylinder"]
