@@ -297,6 +297,51 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     #[cfg(debug_assertions)]
     let mm_gen: Option<(f64, f64, f64, f64)> = None;
+    // The same robot read as a wheeled URDF (docs/wheels.md: wheel angles kept, S by
+    // elimination, C by Christoffel symbols of the tree's M; gripper locked as
+    // MobileManipulator locks it), the same engine and quantities, at the same physical state,
+    // paired with MobileManipulator's: the ratio of issue 19 (target <= 1.5).
+    let wm_doc = pfaff::robots::urdf::UrdfDocument::parse(
+        pfaff::registry::TURTLEBOT3_MANIPULATION_URDF,
+        "turtlebot3_manipulation.urdf",
+    )?;
+    let wm = pfaff::robots::wheeled::WheeledModel::from_document(
+        &wm_doc,
+        &pfaff::robots::wheeled::WheelOptions {
+            locked: mm.locked_joints().to_vec(),
+            ..Default::default()
+        },
+    )?;
+    let wm_sys = wm.sized::<9, 3, 6>()?;
+    let wm_out =
+        pfaff::robots::wheeled::WheeledOutput::<9, 6>::new(&wm_sys, wm.default_output(0.1)?)?;
+    let wm_model = pfaff::control::UnknownInputGains::<_, _, 9, 3, 6>::new(&wm_sys, &DirectTorque);
+    let (wq, wv) = {
+        let qf_dot = mm.full_null_space(&mq) * mv;
+        let qf = mm.full_configuration(&mq);
+        let tree = mm.tree_model();
+        let names = wm.coordinate_names().to_vec();
+        let at = |x: &SVector<f64, 9>, n: &str| x[tree.coordinate_index(n).unwrap_or(0)];
+        let ind = wm.independent().unwrap_or(&[]).to_vec();
+        (
+            SVector::<f64, 9>::from_fn(|i, _| at(&qf, &names[i])),
+            SVector::<f64, 6>::from_fn(|i, _| at(&qf_dot, &names[ind[i]])),
+        )
+    };
+    let (wm_ns, mm_ns2, wm_ratio) = paired(
+        || {
+            black_box(lie_derivatives_mechanical::<f64, _, _, 9, 6, 6, 6>(
+                &wm_model,
+                black_box(&ones),
+                &wm_out,
+                black_box(&wq),
+                black_box(&wv),
+            ));
+        },
+        mm_lie_ad,
+        pairs,
+        ms,
+    );
     // The registry's mobile-manipulator scenario, resolved for the 4-joint arm.
     let mm_scenario = registry
         .build("mobile-manipulator", &RobotTable::new())?
@@ -376,6 +421,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{:<46} {:>12.1} {:>12} {:>8}",
         "control step, mobile manipulator [ns]", mm_step, "<= 20000", ""
     );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "  read as a wheeled URDF vs MobileManipulator", wm_ns, mm_ns2, wm_ratio
+    );
     match mm_gen {
         Some((g, a, r, diff)) => {
             println!(
@@ -401,6 +450,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");
+        println!("ratio_wheeled_urdf_mm_lie_over_mobile_manipulator={wm_ratio:.2}");
     }
     Ok(())
 }

@@ -52,8 +52,8 @@ impl WheeledModel {
         if self.actuated.len() != K {
             return Err(WheelError::Inputs {
                 reason: format!(
-                    "{} actuated joints for K = {K} pseudo-velocities (N = {N} coordinates, M = \
-                     {M} rows); the controller needs K inputs: name them with --actuated",
+                    "{} actuated joints for K = {K} pseudo-velocities (N = {n} coordinates, M = \
+                     {m} rows); the controller needs K inputs: name them with --actuated",
                     self.actuated.len()
                 ),
             });
