@@ -52,8 +52,12 @@ pub const PIVOT_RATIO_TOLERANCE: f64 = 1e-14;
 ///
 /// [`ModelError::NonFinite`] naming the input (`q`, `q_dot`, `tau`, `d`) or the model matrix
 /// (`M(q)`, `C(q, q_dot)`, `B(q)`, `A(q)`, `G(q, q_dot)`, `dA/dt`) with a non-finite entry;
-/// [`ModelError::NotPositiveDefinite`] if `M(q)` or `A M⁻¹ Aᵀ` (i.e. `A(q)` rank deficient)
-/// is singular (see [`PIVOT_RATIO_TOLERANCE`]).
+/// [`ModelError::NotPositiveDefinite`] if `A M⁻¹ Aᵀ` (i.e. `A(q)` rank deficient) is singular
+/// (see [`PIVOT_RATIO_TOLERANCE`]). A singular `M(q)` (massless wheels or links) is no error
+/// by itself: `q̈` and `λ` then come from the null-space form (`M₂ = Sᵀ M S` and `A Aᵀ`, the
+/// same values wherever both forms exist), and the error names `S^T M S` when a motion the
+/// constraints allow has no mass, `A A^T` when `A` is rank deficient, or `M(q)` when `S(q)`
+/// is not finite.
 pub fn constraint_forces<Sys, const N: usize, const M: usize, const K: usize>(
     sys: &Sys,
     q: &SVector<f64, N>,
@@ -142,15 +146,58 @@ where
     finite("dA/dt", &a_dot)?;
 
     let force = b * tau - c * q_dot - g - d;
-    let chol_m = spd("M(q)", m)?;
+    let rhs_a = -(a_dot * q_dot) - a * q_dot * (2.0 * alpha);
+    let chol_m = match spd("M(q)", m) {
+        Ok(chol) => chol,
+        // M(q) singular (massless wheels or links) but positive definite on the motions the
+        // constraints allow: the null-space route.
+        Err(singular_m) => {
+            return null_space_acceleration(sys, q, &m, &a, &force, &rhs_a, singular_m);
+        }
+    };
     let m_inv_force = chol_m.solve(&force);
     let m_inv_at = chol_m.solve(&a.transpose());
     let schur = a * m_inv_at;
     // Symmetrize against round-off before factorizing: A M⁻¹ Aᵀ is symmetric in exact arithmetic.
     let schur = (schur + schur.transpose()) * 0.5;
-    let rhs = a * m_inv_force + a_dot * q_dot + a * q_dot * (2.0 * alpha);
+    let rhs = a * m_inv_force - rhs_a;
     let lambda = spd("A M^-1 A^T", schur)?.solve(&rhs);
     let q_ddot = m_inv_force - m_inv_at * lambda;
+    finite("lambda", &lambda)?;
+    finite("q_ddot", &q_ddot)?;
+    Ok((q_ddot, lambda))
+}
+
+/// `q̈` and `λ` of eq. (1) with `A q̈ = rhs_a` where `M(q)` is singular: `q̈ = S a + q̈_p`
+/// with the particular `q̈_p = Aᵀ (A Aᵀ)⁻¹ rhs_a`, `M₂ a = Sᵀ (F − M q̈_p)` (eq. 5's
+/// reduction, `M₂ = Sᵀ M S`), and `λ = (A Aᵀ)⁻¹ A (F − M q̈)` from `M q̈ = F − Aᵀ λ`. The same
+/// `q̈` and `λ` as the Schur-complement route wherever both exist; this one needs only `M₂`
+/// positive definite, i.e. every motion the constraints allow has mass. If `M₂` is not,
+/// the error names it; if `S` is not finite, `M(q)`'s own error is returned.
+fn null_space_acceleration<Sys, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    m: &SMatrix<f64, N, N>,
+    a: &SMatrix<f64, M, N>,
+    force: &SVector<f64, N>,
+    rhs_a: &SVector<f64, M>,
+    singular_m: ModelError,
+) -> Result<(SVector<f64, N>, SVector<f64, M>), ModelError>
+where
+    Sys: PfaffianSystem<N, M, K>,
+{
+    let s = sys.null_space_basis(q);
+    if !s.iter().all(|v| v.is_finite()) {
+        return Err(singular_m);
+    }
+    let aat = a * a.transpose();
+    let chol_aat = spd("A A^T", (aat + aat.transpose()) * 0.5)?;
+    let q_ddot_p = a.transpose() * chol_aat.solve(rhs_a);
+    let m2 = s.transpose() * m * s;
+    let acc = spd("S^T M S", (m2 + m2.transpose()) * 0.5)?
+        .solve(&(s.transpose() * (force - m * q_ddot_p)));
+    let q_ddot = s * acc + q_ddot_p;
+    let lambda = chol_aat.solve(&(a * (force - m * q_ddot)));
     finite("lambda", &lambda)?;
     finite("q_ddot", &q_ddot)?;
     Ok((q_ddot, lambda))
@@ -184,7 +231,22 @@ where
     finite("M(q)", &m)?;
     let a = sys.constraint_matrix(q);
     finite("A(q)", &a)?;
-    let m_inv_at = spd("M(q)", m)?.solve(&a.transpose());
+    let chol_m = match spd("M(q)", m) {
+        Ok(chol) => chol,
+        Err(singular_m) => {
+            // M(q) singular: the same projection in the null-space form,
+            // q̇⁺ = S (Sᵀ M S)⁻¹ Sᵀ M q̇, which needs only Sᵀ M S positive definite.
+            let s = sys.null_space_basis(q);
+            if !s.iter().all(|v| v.is_finite()) {
+                return Err(singular_m);
+            }
+            let m2 = s.transpose() * m * s;
+            let coef =
+                spd("S^T M S", (m2 + m2.transpose()) * 0.5)?.solve(&(s.transpose() * (m * q_dot)));
+            return Ok(s * coef);
+        }
+    };
+    let m_inv_at = chol_m.solve(&a.transpose());
     let schur = a * m_inv_at;
     let schur = (schur + schur.transpose()) * 0.5;
     let impulse = spd("A M^-1 A^T", schur)?.solve(&(a * q_dot));

@@ -6,7 +6,8 @@
 //!   trailer chains: `q̈ = S v̇ + Ṡ v` with `v̇ = f_v + g_v τ − M₂⁻¹ Sᵀ d`, and `λ` recovered
 //!   from eq. (1) with that `q̈`, `λ = −(A Aᵀ)⁻¹ A (M q̈ + C q̇ + d − B τ)`;
 //! * the differentiated constraint `A q̈ + Ȧ q̇ = 0`, with `Ȧ` by central differences;
-//! * typed errors for non-finite inputs and singular `M` / `A M⁻¹ Aᵀ`.
+//! * typed errors for non-finite inputs, a massless allowed motion (`Sᵀ M S`) and a singular
+//!   `A M⁻¹ Aᵀ`; a singular `M` that is definite on the allowed motions against a KKT solve.
 //!
 //! # λ for the WMR by hand (spec S-4, eqs. 47, 52; `kappa = 0`)
 //!
@@ -369,32 +370,46 @@ fn errors_name_what_is_wrong() {
         non_finite("M(q)")
     );
 
+    // Massless along the only motion the constraints allow: S^T M S = 0.
     let massless = Toy { mass: 0.0, ..good };
     match constraint_forces(&massless, &q, &qd, &tau, &d) {
         Err(ModelError::NotPositiveDefinite {
-            matrix: "M(q)",
+            matrix: "S^T M S",
             pivot_ratio,
             ..
         }) => assert_eq!(pivot_ratio, 0.0),
-        other => panic!("expected a singular M(q), got {other:?}"),
+        other => panic!("expected a singular S^T M S, got {other:?}"),
     }
-    // Nearly singular: pivot ratio 1e-16 < 1e-14.
+    // M(q) nearly singular (pivot ratio 1e-16 < 1e-14), but only along the yaw, which the
+    // constraints hold at rest: M₂ = m is fine, and q̈, λ solve eq. (1) with A q̈ + Ȧ q̇ = 0.
     let tiny = Toy {
         inertia: 1e-16,
         mass: 1.0,
         ..good
     };
-    match constraint_forces(&tiny, &q, &qd, &tau, &d) {
-        Err(ModelError::NotPositiveDefinite {
-            matrix: "M(q)",
-            pivot_ratio,
-            tolerance,
-        }) => {
-            assert!((pivot_ratio - 1e-16).abs() < 1e-20);
-            assert_eq!(tolerance, pfaff_model::PIVOT_RATIO_TOLERANCE);
-        }
-        other => panic!("expected a nearly singular M(q), got {other:?}"),
-    }
+    let (q_ddot, lambda) = constrained_acceleration(&tiny, &q, &qd, &tau, &d).unwrap();
+    let residual = tiny.inertia_matrix(&q) * q_ddot + d - tiny.input_matrix(&q) * tau
+        + tiny.constraint_matrix(&q).transpose() * lambda;
+    assert!(residual.amax() < 1e-12, "eq. (1) residual {residual}");
+    use pfaff_model::num_dual::Dual64;
+    let qe = SVector::<Dual64, 3>::from_fn(|i, _| Dual64::new(q[i], qd[i]));
+    let a_dot = tiny.constraint_matrix(&qe).map(|x| x.eps);
+    let drift = tiny.constraint_matrix(&q) * q_ddot + a_dot * qd;
+    assert!(drift.amax() < 1e-12, "A q'' + A' q' = {drift}");
+    // The same as a direct solve of the 5 x 5 KKT system [M A^T; A 0] (λ on the right side).
+    let mut kkt = nalgebra::SMatrix::<f64, 5, 5>::zeros();
+    kkt.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&tiny.inertia_matrix(&q));
+    let at = tiny.constraint_matrix(&q).transpose();
+    kkt.fixed_view_mut::<3, 2>(0, 3).copy_from(&at);
+    kkt.fixed_view_mut::<2, 3>(3, 0).copy_from(&at.transpose());
+    let mut rhs = nalgebra::SVector::<f64, 5>::zeros();
+    rhs.fixed_rows_mut::<3>(0)
+        .copy_from(&(tiny.input_matrix(&q) * tau - d));
+    rhs.fixed_rows_mut::<2>(3).copy_from(&(-(a_dot * qd)));
+    let sol = kkt.lu().solve(&rhs).unwrap();
+    assert!((sol.fixed_rows::<3>(0) - q_ddot).amax() < 1e-10);
+    assert!((sol.fixed_rows::<2>(3) - lambda).amax() < 1e-10);
     let rank_deficient = Toy {
         duplicate_row: true,
         ..good
