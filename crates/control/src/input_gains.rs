@@ -4,7 +4,7 @@
 use nalgebra::{SMatrix, SVector};
 use pfaff_model::{Actuator, ParameterizedModel, PfaffianSystem, Scalar, linalg};
 
-use crate::reduced_matrices;
+use crate::{reduced_inertia_and_bias, reduced_input_acceleration};
 
 /// The reduced dynamics (eqs. 5–8) of a [`PfaffianSystem`] with an [`Actuator`], with the
 /// effectiveness of each input channel unknown: `v̇ = −M₂⁻¹ (C₂ v + G₂) + diag(θ) M₂⁻¹ B₂ u`,
@@ -48,8 +48,10 @@ where
         q: &SVector<T, N>,
         v: &SVector<T, K>,
     ) -> SVector<T, K> {
-        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
-        rm.drift_acceleration(v)
+        let (m2, bias) =
+            reduced_inertia_and_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
+        linalg::solve(&m2, &bias)
+            .map(|a| -a)
             .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)))
     }
 
@@ -58,10 +60,8 @@ where
         theta: &SVector<T, K>,
         q: &SVector<T, N>,
     ) -> SMatrix<T, K, K> {
-        // M₂ and B₂ do not depend on v; evaluate the reduction at v = 0 (Ṡ then vanishes).
-        let v = SVector::<T, K>::zeros();
-        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, &v);
-        let g = linalg::solve(&rm.m2, &rm.b2)
+        // M₂ and B₂ only: no Ṡ, C or G.
+        let g = reduced_input_acceleration::<T, Sys, Act, N, M, K>(self.system, self.actuator, q)
             .unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
         SMatrix::from_fn(|i, j| theta[i] * g[(i, j)])
     }

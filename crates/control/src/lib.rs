@@ -56,7 +56,10 @@ pub use lie::{
     invert_decoupling, lie_derivatives, lie_derivatives_generic, lie_f_h_generic, lie_g_h,
     relative_degree,
 };
-pub use mechanical::{Reduced, null_space_basis_dot, reduced_matrices};
+pub use mechanical::{
+    Reduced, null_space_basis_dot, reduced_inertia_and_bias, reduced_input_acceleration,
+    reduced_matrices,
+};
 pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};
 pub use reference::{Circle, FromFn, Lissajous, Reference, ReferenceSample, StraightLine};
 pub use regressor::{

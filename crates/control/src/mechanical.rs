@@ -50,6 +50,55 @@ where
     reduce(&m, &c, &b, &s, &s_dot, &g, actuator)
 }
 
+/// `M₂` (eq. 7) and the reduced bias `C₂ v + G₂` (eq. 8's drift is `−M₂⁻¹` times it) at
+/// `(q, v)`, from the product `C(q, q̇) q̇ + G` ([`PfaffianSystem::bias_forces`]) rather than
+/// the matrix: `C₂ v = Sᵀ (M Ṡ v + C(q, q̇) q̇) + B̄₁ K_v v` with `q̇ = S v`. The same values
+/// as [`reduced_matrices`] (up to rounding), for one `C q̇` instead of `C`.
+#[inline(always)]
+pub fn reduced_inertia_and_bias<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    actuator: &Act,
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> (SMatrix<T, K, K>, SVector<T, K>)
+where
+    T: Scalar,
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    const { assert!(N == M + K, "K = N - M") };
+    let (s, s_dot) = null_space_basis_dot::<T, Sys, N, M, K>(sys, q, v);
+    let q_dot = s * v;
+    let m = sys.inertia_matrix(q);
+    let m2 = pfaff_model::reduction::reduced_inertia(&m, &s);
+    let b1 = pfaff_model::reduction::reduced_input(&s, &sys.input_matrix(q));
+    let forces =
+        m * (s_dot * v) + sys.coriolis_forces(q, &q_dot) + sys.generalized_forces(q, &q_dot);
+    let bias =
+        s.transpose() * forces + b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v);
+    (m2, bias)
+}
+
+/// `M₂⁻¹ B₂` (eqs. 7, 8: the input fields' lower block) at `q`, from `M`, `B` and `S` only;
+/// `None` if `M₂` is singular.
+#[inline(always)]
+pub fn reduced_input_acceleration<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    actuator: &Act,
+    q: &SVector<T, N>,
+) -> Option<SMatrix<T, K, K>>
+where
+    T: Scalar,
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    let s = sys.null_space_basis(q);
+    let m2 = pfaff_model::reduction::reduced_inertia(&sys.inertia_matrix(q), &s);
+    let b2 = pfaff_model::reduction::reduced_input(&s, &sys.input_matrix(q))
+        * pfaff_model::lift::<T, K, K>(&actuator.input_gain());
+    linalg::solve(&m2, &b2)
+}
+
 /// A mechanical system reduced to the companion form (8):
 /// `f(x) = [S v; −M₂⁻¹ (C₂ v + G₂)]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]` (`G₂ = Sᵀ G`, zero
 /// in the paper's form).

@@ -31,6 +31,31 @@ pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
         q_dot: &SVector<T, N>,
     ) -> SMatrix<T, N, N>;
 
+    /// The Coriolis/centripetal forces `C(q, q̇) q̇` (eq. 1), `N`-vector.
+    ///
+    /// The default is [`Self::coriolis_matrix`] times `q̇`. A robot that can compute the
+    /// product directly (recursive Newton–Euler, one pass instead of the `N` passes of the
+    /// Christoffel form) overrides it; the drift of eq. (8) needs only this product
+    /// (`C₂ v = Sᵀ (M Ṡ v + C q̇)`, `q̇ = S v`), the matrix is needed only where `C₂` itself
+    /// is asked for.
+    #[inline(always)]
+    fn coriolis_forces<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        q_dot: &SVector<T, N>,
+    ) -> SVector<T, N> {
+        self.coriolis_matrix(q, q_dot) * q_dot
+    }
+
+    /// The velocity-dependent and known forces together, `C(q, q̇) q̇ + G(q, q̇)` (eq. 1
+    /// extended), `N`-vector: the default is [`Self::coriolis_forces`] plus
+    /// [`Self::generalized_forces`]; a robot whose inverse dynamics gives both in one pass
+    /// (RNEA with `q̈ = 0` and gravity) overrides it.
+    #[inline(always)]
+    fn bias_forces<T: Scalar>(&self, q: &SVector<T, N>, q_dot: &SVector<T, N>) -> SVector<T, N> {
+        self.coriolis_forces(q, q_dot) + self.generalized_forces(q, q_dot)
+    }
+
     /// Input matrix `B(q)` (eq. 1), `N × K`, mapping actuator torques `τ` to generalized forces.
     fn input_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
 
