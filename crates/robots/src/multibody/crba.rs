@@ -57,13 +57,13 @@ impl<const NV: usize> Multibody<'_, NV> {
             .collect();
         let mut m = SMatrix::<T, NV, NV>::zeros();
         for i in 0..bodies.len() {
-            let Some((ki, wi)) = bodies[i].coord.rate_column() else {
+            let Some((ki, wi)) = bodies[i].coord.rate_column(q) else {
                 continue;
             };
             let f = composite[i].apply(&subspace[i]);
             let mut j = Some(i);
             while let Some(jj) = j {
-                if let Some((kj, wj)) = bodies[jj].coord.rate_column() {
+                if let Some((kj, wj)) = bodies[jj].coord.rate_column(q) {
                     let v = subspace[jj].dot(&f) * (wi * wj);
                     m[(ki, kj)] += v;
                     if jj != i {

@@ -18,7 +18,7 @@ impl<const NV: usize> Multibody<'_, NV> {
             arrayvec::ArrayVec::new();
         let mut twice = T::zero();
         for (i, body) in bodies.iter().enumerate() {
-            let vj = motion_subspace(body, &poses[i]).scale(joint_rate(body, q_dot));
+            let vj = motion_subspace(body, &poses[i]).scale(joint_rate(body, q, q_dot));
             let v = match body.parent {
                 Some(p) => vel[p].add(&vj),
                 None => vj,

@@ -30,12 +30,18 @@ pub(crate) fn joint_value<T: Scalar, const NV: usize>(body: &Body, q: &SVector<T
             offset,
         } => q[leader] * multiplier + offset,
         JointCoord::Locked(v) => T::from(v),
+        JointCoord::Ackermann { leader, law } => law.eval(q[leader]).0,
     }
 }
 
-/// The body's joint rate from `q̇` (or `q̈`): `q̇_f = multiplier · q̇_leader` for a mimic follower.
-pub(crate) fn joint_rate<T: Scalar, const NV: usize>(body: &Body, q_dot: &SVector<T, NV>) -> T {
-    match body.coord.rate_column() {
+/// The body's joint rate from `q̇` at `q`: `q̇_f = multiplier · q̇_leader` for a mimic
+/// follower, `φ'(q_l) q̇_l` for an Ackermann one.
+pub(crate) fn joint_rate<T: Scalar, const NV: usize>(
+    body: &Body,
+    q: &SVector<T, NV>,
+    q_dot: &SVector<T, NV>,
+) -> T {
+    match body.coord.rate_column(q) {
         Some((k, w)) => q_dot[k] * w,
         None => T::zero(),
     }
@@ -55,28 +61,35 @@ pub(crate) fn body_poses<T: Scalar, const NV: usize>(
 ) -> Poses<T> {
     let mut poses = Poses::new();
     for body in &model.bodies {
-        let q_j = joint_value(body, q);
-        let place_rot = lift3::<T>(&body.placement_rot);
-        let place_pos = lift_v::<T>(&body.placement.translation.vector);
-        // Joint frame in the parent body, then the joint motion.
-        let (rot, pos) = match body.kind {
-            JointKind::Rigid => (place_rot, place_pos),
-            JointKind::Revolute(a) => (place_rot * axis_rotation(&a, q_j), place_pos),
-            JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
-        };
-        let world = match body.parent {
-            Some(p) => {
-                let parent: &BodyPose<T> = &poses[p];
-                BodyPose {
-                    rot: parent.rot * rot,
-                    pos: parent.pos + parent.rot * pos,
-                }
-            }
-            None => BodyPose { rot, pos },
-        };
-        poses.push(world);
+        let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+        poses.push(pose);
     }
     poses
+}
+
+/// One body's world pose at `q`, from its parent's (`None` for the root).
+#[inline(always)]
+pub(crate) fn body_pose<T: Scalar, const NV: usize>(
+    body: &Body,
+    q: &SVector<T, NV>,
+    parent: Option<&BodyPose<T>>,
+) -> BodyPose<T> {
+    let q_j = joint_value(body, q);
+    let place_rot = lift3::<T>(&body.placement_rot);
+    let place_pos = lift_v::<T>(&body.placement.translation.vector);
+    // Joint frame in the parent body, then the joint motion.
+    let (rot, pos) = match body.kind {
+        JointKind::Rigid => (place_rot, place_pos),
+        JointKind::Revolute(a) => (place_rot * axis_rotation(&a, q_j), place_pos),
+        JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
+    };
+    match parent {
+        Some(parent) => BodyPose {
+            rot: parent.rot * rot,
+            pos: parent.pos + parent.rot * pos,
+        },
+        None => BodyPose { rot, pos },
+    }
 }
 
 /// The joint's motion subspace `S` in world coordinates (Featherstone §3.5, ground

@@ -2,6 +2,7 @@
 //! spatial inertias. Per-call buffers live on the stack inside each algorithm.
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
+use pfaff_model::Scalar;
 
 use super::{MultibodyError, RootJoint};
 
@@ -35,17 +36,106 @@ pub(crate) enum JointCoord {
     },
     /// A locked joint, held at this value.
     Locked(f64),
+    /// A steering hinge that follows another through the exact Ackermann relation:
+    /// `q_f = φ(q[leader])` ([`AckermannLaw`]), `q̇_f = φ'(q_l) q̇_l`.
+    Ackermann {
+        /// The leader's coordinate.
+        leader: usize,
+        /// The relation.
+        law: AckermannLaw,
+    },
+}
+
+/// The exact Ackermann relation between two steering hinges (vertical axes at `p_l`, `p_f` in
+/// the root frame, straight ahead at 0, the root's `x` forward), for a rear axle (the wheels
+/// fixed to the root) at `x = x_r`: every wheel's axle line meets the rear axle's line at one
+/// point. With the hinges' world steering angles `β = σ q` (`σ = ±1`, the sign of the hinge
+/// axis' `z`), `L_l = p_l.x − x_r`, `L_f = p_f.x − x_r` and `Δy = p_l.y − p_f.y`:
+///
+/// ```text
+/// β_f = atan2(L_f sin β_l, L_l cos β_l + Δy sin β_l)
+/// ```
+///
+/// (for a symmetric front axle, `cot β_f − cot β_l = Δy / L`), smooth in `β_l`, with
+/// `dβ_f/dβ_l = L_f L_l / D`, `D = (L_f sin β_l)² + (L_l cos β_l + Δy sin β_l)²`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AckermannLaw {
+    /// `L_l`, m.
+    pub(crate) leader_wheelbase: f64,
+    /// `L_f`, m.
+    pub(crate) follower_wheelbase: f64,
+    /// `Δy = p_l.y − p_f.y`, m.
+    pub(crate) track: f64,
+    /// `σ_l`.
+    pub(crate) leader_sign: f64,
+    /// `σ_f`.
+    pub(crate) follower_sign: f64,
+}
+
+impl AckermannLaw {
+    /// `(q_f, dq_f/dq_l, d²q_f/dq_l²)` at the leader's angle `q_l`.
+    #[inline]
+    pub(crate) fn eval<T: Scalar>(&self, q_l: T) -> (T, T, T) {
+        let beta = q_l * self.leader_sign;
+        let (s, c) = beta.sin_cos();
+        let (lf, ll, dy) = (self.follower_wheelbase, self.leader_wheelbase, self.track);
+        let u = s * lf;
+        let w = c * ll + s * dy;
+        let d = u * u + w * w;
+        let d1 = u * c * (2.0 * lf) + w * (c * dy - s * ll) * 2.0;
+        let g1 = T::from(lf * ll) / d;
+        let g2 = -(T::from(lf * ll) * d1) / (d * d);
+        let sf = self.follower_sign;
+        (u.atan2(w) * sf, g1 * (sf * self.leader_sign), g2 * sf)
+    }
 }
 
 impl JointCoord {
-    /// `(coordinate, weight)` for the body's joint rate `q̇_body = weight · q̇[coordinate]`.
-    pub(crate) fn rate_column(&self) -> Option<(usize, f64)> {
+    /// The coordinate the body's joint value is made from.
+    pub(crate) fn coordinate(&self) -> Option<usize> {
         match *self {
-            Self::Free(k) => Some((k, 1.0)),
+            Self::Free(k) => Some(k),
+            Self::Mimic { leader, .. } | Self::Ackermann { leader, .. } => Some(leader),
+            Self::None | Self::Locked(_) => None,
+        }
+    }
+
+    /// `(coordinate, weight)` for the body's joint rate `q̇_body = weight · q̇[coordinate]` at
+    /// `q` (constant but for an Ackermann follower).
+    #[inline]
+    pub(crate) fn rate_column<T: Scalar, const NV: usize>(
+        &self,
+        q: &nalgebra::SVector<T, NV>,
+    ) -> Option<(usize, T)> {
+        match *self {
+            Self::Free(k) => Some((k, T::one())),
             Self::Mimic {
                 leader, multiplier, ..
-            } => Some((leader, multiplier)),
+            } => Some((leader, T::from(multiplier))),
+            Self::Ackermann { leader, law } => Some((leader, law.eval(q[leader]).1)),
             Self::None | Self::Locked(_) => None,
+        }
+    }
+
+    /// The body's joint acceleration `q̈_body = weight · q̈[k] + weight' · q̇[k]²` (the second
+    /// term only for an Ackermann follower).
+    #[inline]
+    pub(crate) fn joint_acceleration<T: Scalar, const NV: usize>(
+        &self,
+        q: &nalgebra::SVector<T, NV>,
+        q_dot: &nalgebra::SVector<T, NV>,
+        q_ddot: &nalgebra::SVector<T, NV>,
+    ) -> T {
+        match *self {
+            Self::Free(k) => q_ddot[k],
+            Self::Mimic {
+                leader, multiplier, ..
+            } => q_ddot[leader] * multiplier,
+            Self::Ackermann { leader, law } => {
+                let (_, w, w1) = law.eval(q[leader]);
+                w * q_ddot[leader] + w1 * q_dot[leader] * q_dot[leader]
+            }
+            Self::None | Self::Locked(_) => T::zero(),
         }
     }
 }
@@ -180,6 +270,66 @@ impl MultibodyModel {
         b.com = com;
         b.inertia = inertia;
         change
+    }
+
+    /// Makes the joint of coordinate `follower` follow coordinate `leader`: its body's joint
+    /// value becomes `make(leader')` (`leader'` the leader's index after the removal) and
+    /// `follower`'s coordinate is removed, the later ones moving down by one. `Err` with the
+    /// reason if `follower` is not a body's own coordinate, or a mimic joint follows it.
+    pub(crate) fn couple(
+        &mut self,
+        follower: usize,
+        leader: usize,
+        make: impl Fn(usize) -> JointCoord,
+    ) -> Result<(), String> {
+        if follower == leader
+            || follower >= self.coordinates.len()
+            || leader >= self.coordinates.len()
+        {
+            return Err("the two joints must be two different coordinates".into());
+        }
+        if !self
+            .bodies
+            .iter()
+            .any(|b| b.coord == JointCoord::Free(follower))
+        {
+            return Err(format!(
+                "'{}' is not a joint of its own",
+                self.coordinates[follower]
+            ));
+        }
+        if self.bodies.iter().any(|b| {
+            matches!(b.coord, JointCoord::Mimic { leader: l, .. } | JointCoord::Ackermann { leader: l, .. } if l == follower)
+        }) {
+            return Err(format!(
+                "another joint already follows '{}' (a mimic joint of the file)",
+                self.coordinates[follower]
+            ));
+        }
+        let shift = |k: usize| if k > follower { k - 1 } else { k };
+        let new_leader = shift(leader);
+        for b in &mut self.bodies {
+            b.coord = match b.coord {
+                JointCoord::Free(k) if k == follower => make(new_leader),
+                JointCoord::Free(k) => JointCoord::Free(shift(k)),
+                JointCoord::Mimic {
+                    leader,
+                    multiplier,
+                    offset,
+                } => JointCoord::Mimic {
+                    leader: shift(leader),
+                    multiplier,
+                    offset,
+                },
+                JointCoord::Ackermann { leader, law } => JointCoord::Ackermann {
+                    leader: shift(leader),
+                    law,
+                },
+                other => other,
+            };
+        }
+        self.coordinates.remove(follower);
+        Ok(())
     }
 
     /// [`Self::with_dof`] without the size check, for a caller that checked `NV == nv()` once

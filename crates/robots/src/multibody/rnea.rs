@@ -45,10 +45,10 @@ impl<const NV: usize> Multibody<'_, NV> {
                 Some(p) => (vel[p], acc[p]),
                 None => (Motion::zero(), base_acc),
             };
-            let vj = s.scale(joint_rate(body, q_dot));
+            let vj = s.scale(joint_rate(body, q, q_dot));
             let v = v_parent.add(&vj);
             let a = a_parent
-                .add(&s.scale(joint_rate(body, q_ddot)))
+                .add(&s.scale(body.coord.joint_acceleration(q, q_dot, q_ddot)))
                 .add(&v.cross_motion(&vj));
             let h = inertias[i].apply(&v);
             force.push(inertias[i].apply(&a).add(&v.cross_force(&h)));
@@ -58,7 +58,7 @@ impl<const NV: usize> Multibody<'_, NV> {
         }
         let mut tau = zeros::<T, NV>();
         for i in (0..bodies.len()).rev() {
-            if let Some((k, w)) = bodies[i].coord.rate_column() {
+            if let Some((k, w)) = bodies[i].coord.rate_column(q) {
                 tau[k] += subspace[i].dot(&force[i]) * w;
             }
             if let Some(p) = bodies[i].parent {

@@ -147,6 +147,19 @@ pub enum WheelError {
         /// `[N, M, K]` asked for.
         asked: [usize; 3],
     },
+    /// A linkage (`--ackermann`, `--parallel`) that cannot be made: the hinges do not steer
+    /// wheels, there is no rear axle, a hinge is on it.
+    #[error("{option} {leader},{follower}: {reason}")]
+    Linkage {
+        /// `--ackermann` or `--parallel`.
+        option: &'static str,
+        /// The leading hinge.
+        leader: String,
+        /// The following hinge.
+        follower: String,
+        /// Why the linkage cannot be made.
+        reason: String,
+    },
     /// The inputs do not make a controllable model: their count is not `K`, or their
     /// velocities are not independent.
     #[error("inputs: {reason}")]

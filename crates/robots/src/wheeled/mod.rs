@@ -78,6 +78,9 @@ pub struct WheelOptions {
     pub locked: Vec<String>,
     /// The actuated joints (default: the rule of [`WheeledModel::actuated`]).
     pub actuated: Vec<String>,
+    /// Steering linkages the file does not have: each makes a follower hinge a function of a
+    /// leader hinge, and removes the follower's coordinate ([`Linkage`]).
+    pub linkages: Vec<Linkage>,
     /// Largest angle (rad) between a wheel's spin axis and the horizontal plane, or a
     /// carrying joint's axis and the vertical, taken as exact. Default `0.01` rad, as the WMR
     /// loader's (real files write `rpy="-1.57 0 0"`, 8·10⁻⁴ rad short of a quarter turn).
@@ -99,9 +102,44 @@ impl Default for WheelOptions {
             wheel_radius: Vec::new(),
             locked: Vec::new(),
             actuated: Vec::new(),
+            linkages: Vec::new(),
             axis_tolerance_rad: 0.01,
             ground_tolerance_m: 1e-4,
             idealise_frames: true,
+        }
+    }
+}
+
+/// A steering linkage between two hinges that each steer a wheel (`--ackermann LEADER,FOLLOWER`,
+/// `--parallel LEADER,FOLLOWER`): the follower's angle becomes a function of the leader's,
+/// and only the leader keeps a coordinate (`docs/wheels.md`, "Linkages").
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Linkage {
+    /// The relation.
+    pub kind: LinkageKind,
+    /// The hinge that keeps its coordinate.
+    pub leader: String,
+    /// The hinge that follows it.
+    pub follower: String,
+}
+
+/// The relation of a [`Linkage`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LinkageKind {
+    /// The exact Ackermann relation for the file's wheelbase and track: every steered
+    /// wheel's axle line meets the rear axle's line at one point (the turning centre).
+    Ackermann,
+    /// The two hinges turn by the same angle (a parallel, 1:1 linkage).
+    Parallel,
+}
+
+impl LinkageKind {
+    /// The CLI option that names it.
+    pub fn option(self) -> &'static str {
+        match self {
+            Self::Ackermann => "--ackermann",
+            Self::Parallel => "--parallel",
         }
     }
 }
@@ -262,10 +300,168 @@ impl WheeledModel {
     /// Reads `doc` as a wheeled robot ([module docs](self)). Read by [`UrdfDocument::load`],
     /// errors name the file and the line of the joint at fault.
     pub fn from_document(doc: &UrdfDocument, opts: &WheelOptions) -> Result<Self, WheelError> {
-        Self::build(doc, opts).map_err(|e| locate(doc, e))
+        let couplings = if opts.linkages.is_empty() {
+            Vec::new()
+        } else {
+            // The linkages' geometry from the robot without them.
+            let free = WheelOptions {
+                linkages: Vec::new(),
+                actuated: Vec::new(),
+                ..opts.clone()
+            };
+            let first = Self::build(doc, &free, &[]).map_err(|e| locate(doc, e))?;
+            first.couplings(&opts.linkages)?
+        };
+        let mut this = Self::build(doc, opts, &couplings).map_err(|e| locate(doc, e))?;
+        for (l, (_, _, law)) in opts.linkages.iter().zip(&couplings) {
+            this.notes.insert(
+                0,
+                match (l.kind, law) {
+                    (LinkageKind::Ackermann, JointCoord::Ackermann { law, .. }) => format!(
+                        "'{}' follows '{}' by the exact Ackermann relation (--ackermann): \
+                     wheelbases {:.6} m and {:.6} m from the rear axle, track {:.6} m",
+                        l.follower,
+                        l.leader,
+                        law.leader_wheelbase.abs(),
+                        law.follower_wheelbase.abs(),
+                        law.track.abs()
+                    ),
+                    _ if this.base_mobility == 0 && this.rank_at_zero < this.m() => format!(
+                        "'{}' turns with '{}' by the same angle (--parallel): the steered wheels' \
+                     axles stay parallel, so they meet the rear axle's line at one point only \
+                     when straight; only straight motion is left (at zero steering the rows \
+                     have rank {} and the root moves straight; at any other steering angle \
+                     rank {} of {} coordinates, and the root cannot move)",
+                        l.follower,
+                        l.leader,
+                        this.rank_at_zero,
+                        this.m(),
+                        this.n()
+                    ),
+                    _ => format!(
+                        "'{}' turns with '{}' by the same angle (--parallel)",
+                        l.follower, l.leader
+                    ),
+                },
+            );
+        }
+        Ok(this)
     }
 
-    fn build(doc: &UrdfDocument, opts: &WheelOptions) -> Result<Self, WheelError> {
+    /// `(follower, leader, the follower's joint value)` of each linkage, from this robot read
+    /// without them (its wheels, hinges and rear axle at `q = 0`).
+    fn couplings(
+        &self,
+        linkages: &[Linkage],
+    ) -> Result<Vec<(String, String, JointCoord)>, WheelError> {
+        let names = self.coordinate_names();
+        let q0 = SVector::<f64, NV>::zeros();
+        let poses = body_poses(&self.padded, &q0);
+        let mut out = Vec::new();
+        let mut used: Vec<String> = Vec::new();
+        for l in linkages {
+            let err = |reason: String| WheelError::Linkage {
+                option: l.kind.option(),
+                leader: l.leader.clone(),
+                follower: l.follower.clone(),
+                reason,
+            };
+            let mut hinge = |name: &str| -> Result<(f64, Vector3<f64>), WheelError> {
+                let k = names
+                    .iter()
+                    .position(|n| n == name)
+                    .filter(|&k| k >= 3)
+                    .ok_or_else(|| WheelError::UnknownJoint {
+                        option: l.kind.option(),
+                        joint: name.to_owned(),
+                        movable: names[3..].to_vec(),
+                    })?;
+                if used.iter().any(|u| u == name) {
+                    return Err(err(format!("'{name}' is in another linkage already")));
+                }
+                used.push(name.to_owned());
+                let steers = self
+                    .wheels
+                    .iter()
+                    .any(|w| !w.castor && w.carried_by.iter().any(|c| c == name));
+                let b = self
+                    .padded
+                    .bodies
+                    .iter()
+                    .position(|b| b.coord == JointCoord::Free(k))
+                    .ok_or_else(|| err(format!("'{name}' is not a joint of its own")))?;
+                let axis = match self.padded.bodies[b].kind {
+                    JointKind::Revolute(a) => poses[b].rot * a,
+                    _ => Vector3::zeros(),
+                };
+                if !steers || axis.z.abs() < 0.5 {
+                    return Err(err(format!(
+                        "'{name}' is not a steering hinge: it is no vertical joint carrying a \
+                         wheel that is not a castor"
+                    )));
+                }
+                Ok((axis.z.signum(), poses[b].pos))
+            };
+            let (sl, pl) = hinge(&l.leader)?;
+            let (sf, pf) = hinge(&l.follower)?;
+            let coord = match l.kind {
+                LinkageKind::Parallel => JointCoord::Mimic {
+                    leader: usize::MAX,
+                    multiplier: sl * sf,
+                    offset: 0.0,
+                },
+                LinkageKind::Ackermann => {
+                    let rear: Vec<&Wheel> = self
+                        .wheels
+                        .iter()
+                        .filter(|w| !w.castor && w.carried_by.is_empty())
+                        .collect();
+                    if rear.is_empty() {
+                        return Err(err(
+                            "no wheel is fixed to the root: there is no rear axle for the \
+                             turning centre to lie on"
+                                .into(),
+                        ));
+                    }
+                    if rear.iter().any(|w| w.spin_axis[0].abs() > 1e-9) {
+                        return Err(err(
+                            "the wheels fixed to the root are not on one axle across the \
+                             root's x axis"
+                                .into(),
+                        ));
+                    }
+                    let x_r =
+                        rear.iter().map(|w| w.contact_point[0]).sum::<f64>() / rear.len() as f64;
+                    let (ll, lf) = (pl.x - x_r, pf.x - x_r);
+                    if ll.abs() < 1e-9 || lf.abs() < 1e-9 {
+                        return Err(err(format!(
+                            "a hinge is on the rear axle (x = {x_r:.6} m): no wheelbase"
+                        )));
+                    }
+                    // Oriented so the leader's wheelbase is positive: β_f(0) = 0.
+                    let o = ll.signum();
+                    JointCoord::Ackermann {
+                        leader: usize::MAX,
+                        law: crate::multibody::model::AckermannLaw {
+                            leader_wheelbase: o * ll,
+                            follower_wheelbase: o * lf,
+                            track: o * (pl.y - pf.y),
+                            leader_sign: sl,
+                            follower_sign: sf,
+                        },
+                    }
+                }
+            };
+            out.push((l.follower.clone(), l.leader.clone(), coord));
+        }
+        Ok(out)
+    }
+
+    fn build(
+        doc: &UrdfDocument,
+        opts: &WheelOptions,
+        couplings: &[(String, String, JointCoord)],
+    ) -> Result<Self, WheelError> {
         check_unique("--wheels", &opts.wheels)?;
         check_unique("--locked", &opts.locked)?;
         check_unique("--actuated", &opts.actuated)?;
@@ -278,7 +474,37 @@ impl WheeledModel {
             },
             locked_joints: opts.locked.iter().map(|n| (n.clone(), 0.0)).collect(),
         };
-        let model = doc.multibody(&mb_opts)?;
+        let mut model = doc.multibody(&mb_opts)?;
+        for (follower, leader, coord) in couplings {
+            let (Some(f), Some(l)) = (
+                model.coordinate_index(follower),
+                model.coordinate_index(leader),
+            ) else {
+                continue;
+            };
+            let coord = *coord;
+            model
+                .couple(f, l, |leader| match coord {
+                    JointCoord::Mimic {
+                        multiplier, offset, ..
+                    } => JointCoord::Mimic {
+                        leader,
+                        multiplier,
+                        offset,
+                    },
+                    JointCoord::Ackermann { law, .. } => JointCoord::Ackermann { leader, law },
+                    other => other,
+                })
+                .map_err(|reason| WheelError::Linkage {
+                    option: match coord {
+                        JointCoord::Ackermann { .. } => "--ackermann",
+                        _ => "--parallel",
+                    },
+                    leader: leader.clone(),
+                    follower: follower.clone(),
+                    reason,
+                })?;
+        }
         let n = model.nv();
         if n > MAX_COORDINATES {
             return Err(WheelError::TooManyCoordinates {
@@ -445,13 +671,8 @@ impl WheeledModel {
             let mut b = padded.bodies[w.body].parent;
             while let Some(p) = b {
                 let body = &padded.bodies[p];
-                if let (JointKind::Revolute(axis), Some(_)) = (body.kind, body.coord.rate_column())
-                {
-                    let k = match body.coord {
-                        JointCoord::Free(k) => k,
-                        JointCoord::Mimic { leader, .. } => leader,
-                        _ => usize::MAX,
-                    };
+                if let (JointKind::Revolute(axis), Some(_)) = (body.kind, body.coord.coordinate()) {
+                    let k = body.coord.coordinate().unwrap_or(usize::MAX);
                     if k >= 3 && k < n {
                         let u = poses[p].rot * axis;
                         let tilt = u.z.abs().min(1.0).acos();
@@ -484,8 +705,8 @@ impl WheeledModel {
                         w.carriers.push((p, false));
                         chain.push(body.joint_name.clone());
                     }
-                } else if let (JointKind::Prismatic(axis), Some((k, _))) =
-                    (body.kind, body.coord.rate_column())
+                } else if let (JointKind::Prismatic(axis), Some(k)) =
+                    (body.kind, body.coord.coordinate())
                     && k >= 3
                     && k < n
                 {
@@ -578,7 +799,6 @@ impl WheeledModel {
         // `rpy="-1.57 0 0"` read as the quarter turn it stands for. The bodies turn with their
         // frames (inertia and centre of mass are given in them), in the tree used for A(q) and
         // for M(q) alike.
-        let mut model = model;
         let mut padded = padded;
         let q0 = SVector::<f64, NV>::zeros();
         for w in wheels.iter_mut().filter(|_| opts.idealise_frames) {
@@ -698,7 +918,7 @@ impl WheeledModel {
             self.notes.push(format!(
                 "at q = 0 the rows have rank {} < M = {m}: the constraints are singular there, \
                  so more motion is possible at q = 0 than at a generic configuration (e.g. \
-                 steering hinges with no linkage in the file)",
+                 steering hinges with no linkage in the file, or a parallel one)",
                 self.rank_at_zero
             ));
         }
@@ -839,7 +1059,7 @@ impl WheeledModel {
     /// One no-slip row (module docs) of wheel `w` at `q` (padded size).
     fn row(&self, q: &SVector<f64, NV>, w: usize, kind: RowKind) -> SVector<f64, NV> {
         let poses = body_poses(&self.padded, q);
-        wheel_row(&self.padded, &poses, &self.wheels[w], kind)
+        wheel_row(&self.padded, q, |i| poses[i], &self.wheels[w], kind)
     }
 
     /// The wheels.
@@ -957,11 +1177,12 @@ impl WheeledModel {
 /// `Σ_k d · (v_k + w_k × c − r w_k × ẑ) q̇_k` with `d = a` (lateral) or `f = a × ẑ` (rolling).
 pub(crate) fn wheel_row<T: Scalar, const NV: usize>(
     model: &MultibodyModel,
-    poses: &crate::multibody::kinematics::Poses<T>,
+    q: &SVector<T, NV>,
+    pose_of: impl Fn(usize) -> crate::multibody::kinematics::BodyPose<T>,
     wheel: &Wheel,
     kind: RowKind,
 ) -> SVector<T, NV> {
-    let pose = &poses[wheel.body];
+    let pose = &pose_of(wheel.body);
     let centre = pose.pos + pose.rot * wheel.centre.map(T::from);
     let axis = pose.rot * wheel.axis.map(T::from);
     // Horizontal at q = 0 by construction (the idealisation), and so at every q, since every
@@ -979,8 +1200,9 @@ pub(crate) fn wheel_row<T: Scalar, const NV: usize>(
     let mut b = Some(wheel.body);
     while let Some(i) = b {
         let body = &model.bodies[i];
-        if let Some((k, weight)) = body.coord.rate_column() {
-            let s = motion_subspace(body, &poses[i]);
+        if let Some((k, weight)) = body.coord.rate_column(q) {
+            let pose_i = pose_of(i);
+            let s = motion_subspace(body, &pose_i);
             // The velocity of the wheel's material point at the contact for a unit joint rate.
             // A hinge (vertical) or axle (horizontal) is taken with its axis exactly so, as
             // validated within the axis tolerance: a no-op for the idealised tree, and the
@@ -995,7 +1217,7 @@ pub(crate) fn wheel_row<T: Scalar, const NV: usize>(
                         let n = (w.x * w.x + w.y * w.y).sqrt();
                         nalgebra::Vector3::new(w.x / n, w.y / n, T::zero())
                     };
-                    ideal.cross(&(contact - poses[i].pos))
+                    ideal.cross(&(contact - pose_i.pos))
                 }
                 _ => s.v,
             };

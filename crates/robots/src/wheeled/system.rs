@@ -6,14 +6,20 @@ use pfaff_model::{OutputMap, PfaffianSystem, Scalar, christoffel_coriolis};
 
 use super::{RowKind, Wheel, WheelError, WheeledModel, wheel_row};
 use crate::multibody::MultibodyModel;
-use crate::multibody::kinematics::body_poses;
+use arrayvec::ArrayVec;
+
+use crate::multibody::kinematics::{BodyPose, body_pose, body_poses};
 use crate::multibody::model::JointCoord;
+
+/// The most bodies carrying rolling rows whose poses [`WheeledSystem`] keeps on the stack (more
+/// take the whole tree's poses).
+const CHAIN: usize = 16;
 
 /// A wheeled URDF robot with `N` coordinates, `M` rows and `K` inputs fixed at compile time
 /// ([`WheeledModel::sized`]):
 ///
 /// * `M(q)` (eq. 1): the tree's CRBA (every link, wheels spinning); `C(q, q̇)`: Christoffel
-///   form of `M` by AD; `G(q)`: gravity by RNEA (`generalized_forces`);
+///   form of `M` by AD, and the product `C(q, q̇) q̇` by RNEA; `G(q)`: gravity by RNEA (`generalized_forces`);
 /// * `B(q)`: the actuated joints' torques about their own axes, `B = [e_{a₁} … e_{a_K}]`;
 /// * `A(q)` (eq. 2): the rows kept ([`WheeledModel::rows`]);
 /// * `S(q)` (eqs. 3–4): by elimination (the trait's default) with the actuated joints'
@@ -27,6 +33,33 @@ pub struct WheeledSystem<const N: usize, const M: usize, const K: usize> {
     rows: Vec<(usize, RowKind)>,
     actuated: [usize; K],
     independent: [usize; K],
+    /// The bodies whose poses the rows read (the row wheels' bodies and their ancestors), in
+    /// tree order, and each body's place in that list (`usize::MAX` if not in it).
+    chain: Vec<usize>,
+    slot: Vec<usize>,
+    /// How `S(q)` is computed ([`NullSpace`]).
+    null_space: NullSpace<N, K>,
+}
+
+/// How a [`WheeledSystem`] computes `S(q)`.
+///
+/// The rows are invariant under the root's planar motion: with `T(q) = diag(R(ψ)ᵀ, 1, I)` (the
+/// root's world velocity `(ẋ, ẏ)` turned into its own frame), `A(q) = A_b(q) T(q)`, where
+/// `A_b(q)` is `A` at `q` with the root coordinates `x = y = ψ = 0`. When neither `ẋ` nor `ẏ`
+/// is a pseudo-velocity, `T` leaves the independent velocities alone, and the elimination of
+/// `A` equals `T⁻¹` times the elimination of `A_b` exactly (`A_d = A_{b,d} T_d`): `S(q) =
+/// T(q)⁻¹ S_b(q)`.
+#[derive(Debug, Clone)]
+enum NullSpace<const N: usize, const K: usize> {
+    /// No joint but the root's and the wheels' own spins moves a wheel: `S_b` is constant,
+    /// computed once, and `S(q)` costs one `sin_cos` (what a hand-written differential drive
+    /// does).
+    Constant(SMatrix<f64, N, K>),
+    /// Hinges (steering, castor swivels, hitches) move wheels: `S_b(q)` by elimination of
+    /// `A_b(q)`, then turned.
+    BodyFrame,
+    /// `ẋ` or `ẏ` is a pseudo-velocity: the trait's default, elimination of `A(q)`.
+    Elimination,
 }
 
 impl WheeledModel {
@@ -65,14 +98,49 @@ impl WheeledModel {
                     .into(),
             });
         };
-        Ok(WheeledSystem {
+        let rows: Vec<(usize, RowKind)> = self.kept.iter().map(|&r| self.rows[r]).collect();
+        let mut wanted = vec![false; self.model.bodies.len()];
+        for &(w, _) in &rows {
+            let mut b = Some(self.wheels[w].body);
+            while let Some(i) = b {
+                wanted[i] = true;
+                b = self.model.bodies[i].parent;
+            }
+        }
+        let chain: Vec<usize> = (0..wanted.len()).filter(|&i| wanted[i]).collect();
+        let mut slot = vec![usize::MAX; wanted.len()];
+        for (k, &b) in chain.iter().enumerate() {
+            slot[b] = k;
+        }
+        let chain_moves = chain.iter().any(|&b| {
+            b > 2
+                && self.model.bodies[b].coord.coordinate().is_some()
+                && !rows.iter().any(|&(w, _)| self.wheels[w].body == b)
+        });
+        let mut system = WheeledSystem {
             n,
             model: self.model.clone(),
             wheels: self.wheels.clone(),
-            rows: self.kept.iter().map(|&r| self.rows[r]).collect(),
+            rows,
+            chain,
+            slot,
+            null_space: NullSpace::Elimination,
             actuated: core::array::from_fn(|k| self.actuated[k]),
             independent: core::array::from_fn(|k| ind[k]),
-        })
+        };
+        if !system.independent.iter().any(|&i| i < 2) {
+            system.null_space = if chain_moves {
+                NullSpace::BodyFrame
+            } else {
+                let a_b = system.constraint_matrix(&SVector::<f64, N>::zeros());
+                match pfaff_model::null_space_by_elimination(&a_b, &system.independent) {
+                    Ok(s_b) => NullSpace::Constant(s_b),
+                    // Left to the default, which reports it where it is used.
+                    Err(_) => NullSpace::Elimination,
+                }
+            };
+        }
+        Ok(system)
     }
 }
 
@@ -111,6 +179,26 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
         christoffel_coriolis(|qd| self.inertia_matrix(qd), q, q_dot)
     }
 
+    /// `C(q, q̇) q̇` (eq. 1) by one recursive Newton–Euler pass (`q̈ = 0`, no gravity): the
+    /// product the drift of eq. (8) needs, without the `N` passes of the Christoffel form.
+    #[inline]
+    fn coriolis_forces<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        q_dot: &SVector<T, N>,
+    ) -> SVector<T, N> {
+        self.model.with_dof_at_least::<N>().coriolis(q, q_dot)
+    }
+
+    /// `C(q, q̇) q̇ + G(q)` in one recursive Newton–Euler pass (`q̈ = 0`, gravity on).
+    #[inline]
+    fn bias_forces<T: Scalar>(&self, q: &SVector<T, N>, q_dot: &SVector<T, N>) -> SVector<T, N> {
+        let z = SVector::<T, N>::zeros();
+        self.model
+            .with_dof_at_least::<N>()
+            .inverse_dynamics(q, q_dot, &z, true)
+    }
+
     /// `B = [e_{a₁} … e_{a_K}]`: each input is the torque (or force) of one actuated joint.
     fn input_matrix<T: Scalar>(&self, _q: &SVector<T, N>) -> SMatrix<T, N, K> {
         let mut b = SMatrix::<T, N, K>::zeros();
@@ -122,17 +210,78 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
 
     /// `A(q)` (eq. 2): the rolling rows kept, in order.
     fn constraint_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, M, N> {
-        let poses = body_poses(&self.model, q);
         let mut a = SMatrix::<T, M, N>::zeros();
-        for (i, &(w, kind)) in self.rows.iter().enumerate().take(M) {
-            let row: SVector<T, N> = wheel_row(&self.model, &poses, &self.wheels[w], kind);
-            a.set_row(i, &row.transpose());
+        if self.chain.len() <= CHAIN {
+            // Only the wheels' bodies and their ancestors, on the stack: the rows read no
+            // other pose.
+            let mut poses: ArrayVec<BodyPose<T>, CHAIN> = ArrayVec::new();
+            for &b in &self.chain {
+                let body = &self.model.bodies[b];
+                let pose = body_pose(body, q, body.parent.map(|p| &poses[self.slot[p]]));
+                poses.push(pose);
+            }
+            for (i, &(w, kind)) in self.rows.iter().enumerate().take(M) {
+                let row: SVector<T, N> = wheel_row(
+                    &self.model,
+                    q,
+                    |b| poses[self.slot[b]],
+                    &self.wheels[w],
+                    kind,
+                );
+                a.set_row(i, &row.transpose());
+            }
+        } else {
+            let poses = body_poses(&self.model, q);
+            for (i, &(w, kind)) in self.rows.iter().enumerate().take(M) {
+                let row: SVector<T, N> =
+                    wheel_row(&self.model, q, |b| poses[b], &self.wheels[w], kind);
+                a.set_row(i, &row.transpose());
+            }
         }
         // Padding: each extra coordinate held at rest.
         for (i, c) in (self.rows.len()..M).zip(self.n..N) {
             a[(i, c)] = T::one();
         }
         a
+    }
+
+    /// `S(q)` (eqs. 3–4) by elimination with the actuated joints' velocities as `v`: the
+    /// trait's default form, computed in the root's frame and turned (see [`NullSpace`]); a
+    /// singular `A_d` gives NaN, as the default does.
+    #[inline]
+    fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K> {
+        let s_b = match &self.null_space {
+            NullSpace::Constant(s_b) => s_b.map(T::from),
+            NullSpace::BodyFrame => {
+                let mut q_b = *q;
+                for c in 0..3 {
+                    q_b[c] = T::zero();
+                }
+                match pfaff_model::null_space_by_elimination(
+                    &self.constraint_matrix(&q_b),
+                    &self.independent,
+                ) {
+                    Ok(s_b) => s_b,
+                    Err(_) => return SMatrix::repeat(T::from(f64::NAN)),
+                }
+            }
+            NullSpace::Elimination => {
+                return pfaff_model::null_space_by_elimination(
+                    &self.constraint_matrix(q),
+                    &self.independent,
+                )
+                .unwrap_or_else(|_| SMatrix::repeat(T::from(f64::NAN)));
+            }
+        };
+        // [ẋ; ẏ] = R(ψ) [u; w].
+        let (sn, cs) = q[2].sin_cos();
+        let mut s = s_b;
+        for k in 0..K {
+            let (u, w) = (s_b[(0, k)], s_b[(1, k)]);
+            s[(0, k)] = cs * u - sn * w;
+            s[(1, k)] = sn * u + cs * w;
+        }
+        s
     }
 
     /// The actuated joints (the default `S` eliminates the others).
@@ -239,6 +388,83 @@ impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
 }
 
 impl WheeledModel {
+    /// An output (eq. 9) from a spec: parts separated by `,`, each either `LINK@X:Y:Z` (or
+    /// `LINK@X:Y`, `Z = 0`): the world `x`, `y` of the point `(X, Y, Z)` m of the URDF link
+    /// `LINK`'s frame (any link, fixed ones included), two outputs; or `JOINT`: that joint's
+    /// coordinate, one output. `K` values in all, else [`WheelError::Output`] naming the
+    /// part at fault.
+    pub fn output_from_spec(&self, spec: &str) -> Result<Vec<OutputPart>, WheelError> {
+        let bad = |reason: String| WheelError::Output { reason };
+        let names = self.coordinate_names();
+        let mut parts = Vec::new();
+        for part in spec.split(',').map(str::trim) {
+            if let Some((link, point)) = part.split_once('@') {
+                let l = self
+                    .model
+                    .links
+                    .iter()
+                    .find(|l| l.name == link.trim())
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "'{part}': no link '{}' in the file (links: {})",
+                            link.trim(),
+                            self.model.link_names().join(", ")
+                        ))
+                    })?;
+                let xyz: Vec<f64> = point
+                    .split(':')
+                    .map(|v| v.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .ok()
+                    .filter(|v: &Vec<f64>| {
+                        (2..=3).contains(&v.len()) && v.iter().all(|x| x.is_finite())
+                    })
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "'{part}': the point must be X:Y or X:Y:Z, finite numbers in m in \
+                             the link's frame"
+                        ))
+                    })?;
+                let p = nalgebra::Point3::new(xyz[0], xyz[1], xyz.get(2).copied().unwrap_or(0.0));
+                parts.push(OutputPart::BodyPoint {
+                    body: l.body,
+                    offset: (l.pose * p).coords,
+                });
+            } else {
+                let c = names
+                    .iter()
+                    .position(|n| n == part)
+                    .filter(|&c| c >= 3)
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "'{part}': not a joint coordinate (joints: {}); a point is \
+                             LINK@X:Y:Z",
+                            names[3..].join(", ")
+                        ))
+                    })?;
+                parts.push(OutputPart::Joint(c));
+            }
+        }
+        let count: usize = parts
+            .iter()
+            .map(|p| {
+                if matches!(p, OutputPart::Joint(_)) {
+                    1
+                } else {
+                    2
+                }
+            })
+            .sum();
+        if count != self.k() {
+            return Err(bad(format!(
+                "'{spec}' has {count} values for K = {} inputs (a point gives two, its x and \
+                 y; a joint one)",
+                self.k()
+            )));
+        }
+        Ok(parts)
+    }
+
     /// The default output (eq. 9):
     ///
     /// * with a steering hinge among the independent coordinates (a joint carrying a wheel

@@ -987,3 +987,235 @@ fn the_trailers_urdf_equals_ntrailer_3() {
         );
     }
 }
+
+/// `WheeledSystem::null_space_basis` computes `S` in the root's frame and turns it (constant
+/// `S_b` where no hinge moves a wheel, `S_b(q)` by elimination where hinges do); it must equal
+/// the plain elimination of `A(q)` with the same independent velocities
+/// (`pfaff_model::null_space_basis_by_elimination`, the trait's default form), in value and in
+/// its derivative along a direction (one dual pass), for every kind of robot.
+#[test]
+fn the_turned_body_frame_null_space_equals_the_elimination_of_a() {
+    use nalgebra::SVector;
+    use pfaff_model::num_dual::Dual64;
+    use pfaff_model::{PfaffianSystem, null_space_basis_by_elimination};
+    fn check<const N: usize, const M: usize, const K: usize>(file: &str, opts: &WheelOptions) {
+        let m = load(file, opts).unwrap();
+        let sys = m.sized::<N, M, K>().unwrap();
+        let ind: [usize; K] = sys.independent_velocities();
+        for seed in 0..4 {
+            let q = SVector::<f64, N>::from_fn(|i, _| {
+                (0.7 * (i + 1) as f64 + 1.3 * seed as f64).sin() * 2.0
+            });
+            let dq = SVector::<f64, N>::from_fn(|i, _| (0.4 * i as f64 - seed as f64).cos());
+            let fast = sys.null_space_basis(&q);
+            let slow = null_space_basis_by_elimination(&sys, &q, &ind).unwrap();
+            assert!(
+                (fast - slow).amax() <= 1e-12 * slow.amax().max(1.0),
+                "{file}: S at q = {q}: {fast} vs {slow}"
+            );
+            assert!(
+                (sys.constraint_matrix(&q) * fast).amax() < 1e-12,
+                "{file}: A S = 0"
+            );
+            let qd = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(q[i], dq[i]));
+            let fast_d = sys.null_space_basis(&qd).map(|d| d.eps);
+            let slow_d = null_space_basis_by_elimination(&sys, &qd, &ind)
+                .unwrap()
+                .map(|d| d.eps);
+            assert!(
+                (fast_d - slow_d).amax() <= 1e-12 * slow_d.amax().max(1.0),
+                "{file}: dS at q = {q}: {fast_d} vs {slow_d}"
+            );
+        }
+    }
+    let d = WheelOptions::default();
+    check::<5, 3, 2>("data/urdf/turtlebot3_burger.urdf", &d);
+    check::<5, 3, 2>("data/urdf/turtlebot3_waffle_pi.urdf", &d);
+    check::<9, 3, 6>(
+        "data/urdf/turtlebot3_manipulation.urdf",
+        &WheelOptions {
+            locked: vec!["gripper_left_joint".into()],
+            ..WheelOptions::default()
+        },
+    );
+    check::<9, 7, 2>("tests/data/castor_diff_drive.urdf", &d);
+    check::<11, 9, 2>("data/urdf/tractor_3_trailers.urdf", &d);
+    check::<6, 4, 2>(
+        "data/urdf/car_typical.urdf",
+        &WheelOptions {
+            actuated: vec!["rear_wheel_joint".into(), "steering_joint".into()],
+            ..WheelOptions::default()
+        },
+    );
+}
+
+/// The MIT racecar (`urdf-corpus/pybullet_data/racecar/racecar.urdf`) with
+/// `--ackermann left_steering_hinge_joint,right_steering_hinge_joint`. From the file: rear
+/// wheels at x = 0 (y = ±0.1), steering hinges at (0.325, ±0.1), vertical (axis +z). The exact
+/// Ackermann relation, by hand: the turning centre is on the rear axle's line at
+/// `y_c = 0.1 + 0.325 cot β_l`, and the right hinge turns to `cot β_r = (y_c + 0.1) / 0.325`.
+/// A rigid turn about that centre (hinges at rest, any wheel spins) has no sideways velocity at
+/// any wheel: every lateral row annihilates it; one lateral row is now redundant (M = 6 of 8
+/// coordinates, K = 2). Without the linkage, the same turn violates the right wheel's lateral
+/// row once its hinge is not at the Ackermann angle.
+#[test]
+fn the_racecar_with_an_ackermann_linkage_turns_about_one_centre() {
+    use pfaff_robots::wheeled::{Linkage, LinkageKind};
+    let file = "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf";
+    let linkage = |kind| WheelOptions {
+        linkages: vec![Linkage {
+            kind,
+            leader: "left_steering_hinge_joint".into(),
+            follower: "right_steering_hinge_joint".into(),
+        }],
+        actuated: vec![
+            "left_rear_wheel_joint".into(),
+            "left_steering_hinge_joint".into(),
+        ],
+        ..WheelOptions::default()
+    };
+    let m = load(file, &linkage(LinkageKind::Ackermann)).unwrap();
+    assert_eq!((m.n(), m.m(), m.k()), (8, 6, 2), "{:?}", m.report().notes);
+    assert!(
+        !m.coordinate_names()
+            .iter()
+            .any(|c| c == "right_steering_hinge_joint")
+    );
+    assert!(m.independent().is_some(), "{:?}", m.report().notes);
+    assert!(
+        m.report().notes[0].contains("exact Ackermann relation"),
+        "{:?}",
+        m.report().notes
+    );
+    let names = m.coordinate_names().to_vec();
+    let at = |n: &str| names.iter().position(|c| c == n).unwrap();
+    for (beta, psi, omega) in [(0.3, 0.4, 0.7), (-0.5, -1.2, 0.3)] {
+        let y_c: f64 = 0.1 + 0.325 / f64::tan(beta);
+        // The root (the rear axle's midpoint) turning about (0, y_c) in its own frame.
+        let (vx_b, vy_b) = (omega * y_c, 0.0);
+        let (s, c) = f64::sin_cos(psi);
+        let mut q = vec![0.3, -0.2, psi, 0.0, 0.0, 0.0, 0.0, 0.0];
+        q[at("left_steering_hinge_joint")] = beta;
+        let mut qd = [0.0; 8];
+        qd[0] = c * vx_b - s * vy_b;
+        qd[1] = s * vx_b + c * vy_b;
+        qd[2] = omega;
+        let a = m.constraint_matrix(&q).unwrap();
+        let rows = m.rows();
+        for (i, row) in rows.iter().enumerate() {
+            if row.kind == RowKind::Lateral {
+                let r: f64 = (0..8).map(|j| a[(i, j)] * qd[j]).sum();
+                // 1e-9, not 1e-12: the file writes π/2 as 1.5708, which moves its wheels'
+                // contact points by up to 1e-7 m off the hand geometry.
+                assert!(r.abs() < 1e-9, "lateral row of {}: {r}", row.wheel);
+            }
+        }
+        // The follower's angle: the right front wheel's lateral row (dropped as redundant
+        // here) holds for the hand-computed β_r in the model without the linkage.
+        let free = load(
+            file,
+            &WheelOptions {
+                actuated: vec![],
+                ..WheelOptions::default()
+            },
+        )
+        .unwrap();
+        let fnames = free.coordinate_names().to_vec();
+        let fat = |n: &str| fnames.iter().position(|c| c == n).unwrap();
+        let beta_r = f64::atan(0.325 / (y_c + 0.1));
+        for (right, want_zero) in [(beta_r, true), (beta, false)] {
+            let mut qf = vec![0.3, -0.2, psi, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            qf[fat("left_steering_hinge_joint")] = beta;
+            qf[fat("right_steering_hinge_joint")] = right;
+            let mut qdf = [0.0; 9];
+            qdf[..3].copy_from_slice(&qd[..3]);
+            let af = free.constraint_matrix(&qf).unwrap();
+            let worst = free
+                .rows()
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.kind == RowKind::Lateral)
+                .map(|(i, _)| (0..9).map(|j| af[(i, j)] * qdf[j]).sum::<f64>().abs())
+                .fold(0.0, f64::max);
+            assert_eq!(
+                worst < 1e-9,
+                want_zero,
+                "β_r = {right}: worst lateral {worst}"
+            );
+        }
+    }
+    // Parallel: the steered wheels' axles never meet the rear axle's line at one point but
+    // when straight; the notes say so with the ranks.
+    let p = load(file, &linkage(LinkageKind::Parallel)).unwrap();
+    let notes = p.report().notes.join(" | ");
+    assert!(notes.contains("only straight motion"), "{notes}");
+    assert_eq!(p.report().base_mobility, 0, "{notes}");
+}
+
+/// The Ackermann follower in the tree's dynamics: `M(q)` of the linked racecar equals
+/// `Jᵀ M_free(φ(q)) J` of the racecar without the linkage (`J` the Jacobian of the hand
+/// relation `β_r(β_l)` of the test above, by central differences), and `C(q, q̇) q̇ + G` by
+/// RNEA (with the follower's `φ'' q̇²` acceleration) equals the Christoffel form of that `M(q)`
+/// by AD plus gravity: two independent routes to the same forces.
+#[test]
+fn an_ackermann_follower_moves_the_dynamics_as_its_relation_says() {
+    use nalgebra::{SMatrix, SVector};
+    use pfaff_model::{PfaffianSystem, christoffel_coriolis};
+    use pfaff_robots::wheeled::{Linkage, LinkageKind};
+    let file = "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf";
+    let opts = WheelOptions {
+        linkages: vec![Linkage {
+            kind: LinkageKind::Ackermann,
+            leader: "left_steering_hinge_joint".into(),
+            follower: "right_steering_hinge_joint".into(),
+        }],
+        actuated: vec![
+            "left_rear_wheel_joint".into(),
+            "left_steering_hinge_joint".into(),
+        ],
+        ..WheelOptions::default()
+    };
+    let linked = load(file, &opts).unwrap();
+    let sys = linked.sized::<8, 6, 2>().unwrap();
+    let free = load(file, &WheelOptions::default()).unwrap();
+    let ftree = free.multibody().with_dof::<9>().unwrap();
+    let names = linked.coordinate_names().to_vec();
+    let fnames = free.coordinate_names().to_vec();
+    let beta_r = |b: f64| f64::atan2(0.325 * b.sin(), 0.325 * b.cos() + 0.2 * b.sin());
+    let kl = names
+        .iter()
+        .position(|c| c == "left_steering_hinge_joint")
+        .unwrap();
+    let full = |q: &SVector<f64, 8>| {
+        SVector::<f64, 9>::from_fn(|i, _| {
+            let n = &fnames[i];
+            match names.iter().position(|c| c == n) {
+                Some(j) => q[j],
+                None => beta_r(q[kl]),
+            }
+        })
+    };
+    for seed in 0..3 {
+        let q = SVector::<f64, 8>::from_fn(|i, _| ((i + 2 * seed) as f64 * 0.9).sin() * 0.6);
+        let qd = SVector::<f64, 8>::from_fn(|i, _| ((i + seed) as f64 * 1.7).cos());
+        let h = 1e-6;
+        let j = SMatrix::<f64, 9, 8>::from_fn(|r, c| {
+            let mut e = SVector::<f64, 8>::zeros();
+            e[c] = h;
+            (full(&(q + e))[r] - full(&(q - e))[r]) / (2.0 * h)
+        });
+        let m_want = j.transpose() * ftree.mass_matrix(&full(&q)) * j;
+        let m = sys.inertia_matrix(&q);
+        assert!(
+            (m - m_want).amax() < 1e-8 * m_want.amax(),
+            "M: {m} vs {m_want}"
+        );
+        let bias = sys.bias_forces(&q, &qd);
+        let want = christoffel_coriolis(|x| sys.inertia_matrix(x), &q, &qd) * qd
+            + sys.generalized_forces(&q, &qd);
+        assert!(
+            (bias - want).amax() < 1e-12 * want.amax().max(1.0),
+            "C q' + G: {bias} vs {want}"
+        );
+    }
+}
