@@ -259,6 +259,19 @@ impl SweepSettings {
         Ok(self)
     }
 
+    /// Adds the robot table's other options as given (`wheels`, `wheel_radius`, `locked`,
+    /// `actuated`, `ackermann`, `parallel`, `output`: every key but `urdf` and `look_ahead`,
+    /// which [`Self::with_inputs`] records), as their TOML text, so that shards run with
+    /// different options do not merge.
+    pub fn with_table(mut self, table: &crate::registry::RobotTable) -> Self {
+        for (k, v) in table {
+            if k != "urdf" && k != "look_ahead" {
+                self.robot_options.insert(k.clone(), v.to_string());
+            }
+        }
+        self
+    }
+
     /// The first setting in which `self` and `other` differ: (field, value here, value there).
     pub fn difference(&self, other: &Self) -> Option<(String, String, String)> {
         let pair = |f: &str, a: &str, b: &str| Some((f.to_string(), a.to_string(), b.to_string()));

@@ -26,7 +26,8 @@ pub struct UrdfReport {
 }
 
 /// Reads `doc` both ways ([`UrdfReport`]). An error only where neither reading succeeds (the
-/// WMR loader's error, as before), or, with `strict`, for the first warning.
+/// wheeled reading's error when wheel options were given, else the WMR loader's), or, with
+/// `strict`, for the first warning.
 pub fn urdf_report(
     doc: &UrdfDocument,
     wmr_opts: &UrdfOptions,
@@ -52,7 +53,20 @@ pub fn urdf_report(
             );
             (Value::Object(m), doc.warnings().to_vec())
         }
-        (Err(e), Err(_)) => return Err(e.clone().into()),
+        // Neither: the wheeled reading's error where wheel options were given (it is about
+        // them), else the WMR loader's.
+        (Err(e), Err(we)) => {
+            let asked = !(wheel_opts.wheels.is_empty()
+                && wheel_opts.wheel_radius.is_empty()
+                && wheel_opts.locked.is_empty()
+                && wheel_opts.actuated.is_empty()
+                && wheel_opts.linkages.is_empty());
+            return Err(if asked {
+                Error::Wheel(Box::new(we.clone()))
+            } else {
+                e.clone().into()
+            });
+        }
     };
     if strict {
         refuse_warnings(&warnings)?;

@@ -74,6 +74,18 @@ pub struct RobotArgs {
     /// and every other movable joint but castor swivels).
     #[arg(long, value_delimiter = ',')]
     pub actuated: Vec<String>,
+    /// Steering hinges linked by the exact Ackermann relation, `LEADER,FOLLOWER` (robot urdf;
+    /// the follower loses its coordinate).
+    #[arg(long, value_delimiter = ',')]
+    pub ackermann: Vec<String>,
+    /// Steering hinges turning by the same angle, `LEADER,FOLLOWER` (robot urdf).
+    #[arg(long, value_delimiter = ',')]
+    pub parallel: Vec<String>,
+    /// The tracked output, `LINK@X:Y:Z,JOINT,...` (robot urdf): the x, y of a point fixed to a
+    /// link, and joint angles; K values in all [default: a point L ahead of the drive axle or
+    /// the steered wheel, then the arm joints].
+    #[arg(long)]
+    pub output: Option<String>,
 }
 
 impl RobotArgs {
@@ -81,12 +93,17 @@ impl RobotArgs {
     /// `wheel_radius` (a table of radii), `locked`, `actuated` (each only when given, so that a
     /// robot without the option refuses it by name).
     pub fn table(&self) -> Result<crate::registry::RobotTable, Error> {
-        Ok(crate::registry::with_wheel_options(
-            table_of(self.urdf.as_ref(), self.look_ahead),
-            &self.wheels,
-            &wheel_radii(&self.wheel_radius)?,
-            &self.locked,
-            &self.actuated,
+        Ok(crate::registry::with_steering_options(
+            crate::registry::with_wheel_options(
+                table_of(self.urdf.as_ref(), self.look_ahead),
+                &self.wheels,
+                &wheel_radii(&self.wheel_radius)?,
+                &self.locked,
+                &self.actuated,
+            ),
+            &self.ackermann,
+            &self.parallel,
+            self.output.as_deref(),
         ))
     }
 
@@ -184,4 +201,36 @@ impl ScenarioArgs {
         crate::cli::print_warnings(&*instance);
         Ok((instance, scenario))
     }
+}
+
+/// The linkages of `--ackermann LEADER,FOLLOWER` and `--parallel LEADER,FOLLOWER` (`pfaff urdf`).
+pub fn linkages(
+    ackermann: &[String],
+    parallel: &[String],
+) -> Result<Vec<pfaff_robots::wheeled::Linkage>, Error> {
+    use pfaff_robots::wheeled::{Linkage, LinkageKind};
+    let mut out = Vec::new();
+    for (v, kind) in [
+        (ackermann, LinkageKind::Ackermann),
+        (parallel, LinkageKind::Parallel),
+    ] {
+        match v {
+            [] => {}
+            [leader, follower] => out.push(Linkage {
+                kind,
+                leader: leader.clone(),
+                follower: follower.clone(),
+            }),
+            _ => {
+                return Err(Error::InvalidArgument {
+                    what: kind.option().trim_start_matches('-').into(),
+                    reason: format!(
+                        "names {} joints; it takes two, LEADER,FOLLOWER (the steering hinges)",
+                        v.len()
+                    ),
+                });
+            }
+        }
+    }
+    Ok(out)
 }

@@ -120,11 +120,14 @@ pub fn run(args: &SweepArgs, registry: &Registry) -> Result<(), Error> {
     }
     let mut result = result?;
     if let Some(s) = result.settings.take() {
-        result.settings = Some(s.with_inputs(
-            args.scenario.scenario.as_deref(),
-            args.robot.urdf.as_deref(),
-            args.robot.look_ahead,
-        )?);
+        result.settings = Some(
+            s.with_inputs(
+                args.scenario.scenario.as_deref(),
+                args.robot.urdf.as_deref(),
+                args.robot.look_ahead,
+            )?
+            .with_table(&args.robot.table()?),
+        );
     }
     let wall = started.elapsed().as_secs_f64();
     let (csv_path, agg_path) = result.write(&dir)?;

@@ -46,6 +46,12 @@ pub struct UrdfArgs {
     /// The actuated joints of the wheeled reading, `NAME,...`.
     #[arg(long, value_delimiter = ',')]
     pub actuated: Vec<String>,
+    /// Steering hinges linked by the exact Ackermann relation, `LEADER,FOLLOWER`.
+    #[arg(long, value_delimiter = ',')]
+    pub ackermann: Vec<String>,
+    /// Steering hinges turning by the same angle, `LEADER,FOLLOWER`.
+    #[arg(long, value_delimiter = ',')]
+    pub parallel: Vec<String>,
 }
 
 /// Runs `pfaff urdf`.
@@ -63,6 +69,7 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         wheel_radius: crate::cli::args::wheel_radii(&args.wheel_radius)?,
         locked: args.locked.clone(),
         actuated: args.actuated.clone(),
+        linkages: crate::cli::args::linkages(&args.ackermann, &args.parallel)?,
         ..WheelOptions::default()
     };
     let doc = UrdfDocument::load(&args.file)?;

@@ -856,6 +856,29 @@ pub fn with_wheel_options(
     table
 }
 
+/// `table` with the steering linkages and the output of robot `urdf`: `ackermann`,
+/// `parallel` (`[LEADER, FOLLOWER]`) and `output` (a spec, [`pfaff_robots::wheeled::WheeledModel::output_from_spec`]),
+/// each only when given (so that a robot without the option refuses it by name).
+pub fn with_steering_options(
+    mut table: RobotTable,
+    ackermann: &[String],
+    parallel: &[String],
+    output: Option<&str>,
+) -> RobotTable {
+    for (key, v) in [("ackermann", ackermann), ("parallel", parallel)] {
+        if !v.is_empty() {
+            table.insert(
+                key.into(),
+                toml::Value::Array(v.iter().map(|s| toml::Value::String(s.clone())).collect()),
+            );
+        }
+    }
+    if let Some(o) = output {
+        table.insert("output".into(), toml::Value::String(o.to_owned()));
+    }
+    table
+}
+
 /// A positive, finite look-ahead distance from a table (`default` if absent), m.
 pub(crate) fn look_ahead(table: &RobotTable, default: f64) -> Result<f64, Error> {
     let l: f64 = table_value(table, "look_ahead", default)?;

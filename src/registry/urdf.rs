@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use pfaff_model::{DirectTorque, PfaffianSystem};
 use pfaff_robots::urdf::UrdfDocument;
 use pfaff_robots::wheeled::{
-    MAX_COORDINATES, WheelOptions, WheeledModel, WheeledOutput, WheeledSystem,
+    Linkage, LinkageKind, MAX_COORDINATES, WheelOptions, WheeledModel, WheeledOutput, WheeledSystem,
 };
 
 use super::{
@@ -28,12 +28,15 @@ use crate::scenario::{
 pub const TURTLEBOT3_BURGER_URDF: &str = include_str!("../../data/urdf/turtlebot3_burger.urdf");
 
 /// The table keys of `urdf`.
-const KEYS: [&str; 6] = [
+const KEYS: [&str; 9] = [
     "urdf",
     "wheels",
     "wheel_radius",
     "locked",
     "actuated",
+    "ackermann",
+    "parallel",
+    "output",
     "look_ahead",
 ];
 
@@ -71,7 +74,10 @@ macro_rules! urdf_robot {
         self.description.clone()
     }
     fn singular_set(&self) -> String {
-        "L = 0, or where the actuated joints' velocities stop being independent".into()
+        "L = 0, or where the actuated joints' velocities stop being independent; pick another \
+         output with --output (robot.output: LINK@X:Y:Z points and JOINT names), e.g. a point \
+         ahead of a steered wheel, or other joints"
+            .into()
     }
     fn system(&self) -> &Self::System {
         &self.system
@@ -173,9 +179,27 @@ fn options() -> Vec<OptionInfo> {
              movable joint but castor swivels)",
         ),
         OptionInfo::new(
+            "ackermann",
+            serde_json::json!([]),
+            "[LEADER, FOLLOWER] steering hinges: the follower turns by the exact Ackermann \
+             relation for the file's wheelbase and track (no coordinate of its own)",
+        ),
+        OptionInfo::new(
+            "parallel",
+            serde_json::json!([]),
+            "[LEADER, FOLLOWER] steering hinges turning by the same angle",
+        ),
+        OptionInfo::new(
+            "output",
+            serde_json::json!(null),
+            "the tracked output, K values: LINK@X:Y:Z points (x, y of a point of a link) and \
+             JOINT names, comma-separated (default: the point L ahead of the drive axle or the \
+             steered wheel, then the arm joints)",
+        ),
+        OptionInfo::new(
             "look_ahead",
             serde_json::json!(LOOK_AHEAD),
-            "distance L of the tracked point ahead of the drive axle, m",
+            "distance L of the tracked point ahead of the drive axle, m (default output only)",
         ),
     ]
 }
@@ -257,11 +281,36 @@ fn wheel_options(table: &RobotTable) -> Result<WheelOptions, Error> {
         })?;
         wheel_radius.push((joint, r));
     }
+    let mut linkages = Vec::new();
+    for (key, kind) in [
+        ("ackermann", LinkageKind::Ackermann),
+        ("parallel", LinkageKind::Parallel),
+    ] {
+        let pair: Vec<String> = table_value(table, key, Vec::new())?;
+        match pair.as_slice() {
+            [] => {}
+            [leader, follower] => linkages.push(Linkage {
+                kind,
+                leader: leader.clone(),
+                follower: follower.clone(),
+            }),
+            _ => {
+                return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
+                    field: format!("robot.{key}"),
+                    reason: format!(
+                        "names {} joints; it takes two, LEADER,FOLLOWER (the steering hinges)",
+                        pair.len()
+                    ),
+                }));
+            }
+        }
+    }
     Ok(WheelOptions {
         wheels: table_value(table, "wheels", Vec::new())?,
         wheel_radius,
         locked: table_value(table, "locked", Vec::new())?,
         actuated: table_value(table, "actuated", Vec::new())?,
+        linkages,
         ..WheelOptions::default()
     })
 }
@@ -281,17 +330,48 @@ pub fn wheeled_model(table: &RobotTable) -> Result<(WheeledModel, UrdfDocument),
 fn robot<const N: usize, const M: usize, const K: usize, const PADDED: bool>(
     model: &WheeledModel,
     l: f64,
+    spec: Option<&str>,
     source: &str,
 ) -> Result<UrdfRobot<N, M, K, PADDED>, Error> {
     let system = model.sized::<N, M, K>()?;
-    let output = WheeledOutput::<N, K>::new(&system, model.default_output(l)?)?;
+    let parts = match spec {
+        Some(s) => model.output_from_spec(s)?,
+        None => model.default_output(l)?,
+    };
+    let output = WheeledOutput::<N, K>::new(&system, parts)?;
     let report = model.report();
     let coordinate = |c: usize| model.coordinate_names()[c].clone();
-    let mut output_names = vec!["px".to_owned(), "py".to_owned()];
-    output_names.extend(output.parts().iter().filter_map(|p| match p {
-        pfaff_robots::wheeled::OutputPart::Joint(c) => Some(coordinate(*c)),
-        _ => None,
-    }));
+    // The default output: `px`, `py`, then the joints; a given one: `<link>_x`, `<link>_y` per
+    // point (numbered when a link has more than one), and the joints.
+    let mut output_names = Vec::new();
+    let links = model.multibody().link_names();
+    let spec_parts: Vec<&str> = spec
+        .map(|s| s.split(',').map(str::trim).collect())
+        .unwrap_or_default();
+    for (i, p) in output.parts().iter().enumerate() {
+        match p {
+            pfaff_robots::wheeled::OutputPart::Joint(c) => output_names.push(coordinate(*c)),
+            _ if spec.is_none() => {
+                output_names.push("px".to_owned());
+                output_names.push("py".to_owned());
+            }
+            _ => {
+                let link = spec_parts
+                    .get(i)
+                    .and_then(|s| s.split_once('@'))
+                    .map_or("p", |(l, _)| l.trim());
+                let link = if links.contains(&link) { link } else { "p" };
+                let mut stem = link.to_owned();
+                let mut k = 2;
+                while output_names.iter().any(|n| *n == format!("{stem}_x")) {
+                    stem = format!("{link}{k}");
+                    k += 1;
+                }
+                output_names.push(format!("{stem}_x"));
+                output_names.push(format!("{stem}_y"));
+            }
+        }
+    }
     // Padding coordinates (N > n) are named after the robot's own, then stripped by
     // `Padded`.
     let n = model.n();
@@ -324,9 +404,10 @@ fn robot<const N: usize, const M: usize, const K: usize, const PADDED: bool>(
 fn exact<const N: usize, const M: usize, const K: usize, const NX: usize>(
     model: &WheeledModel,
     l: f64,
+    spec: Option<&str>,
     source: &str,
 ) -> Result<Box<dyn RobotInstance>, Error> {
-    let r = robot::<N, M, K, false>(model, l, source)?;
+    let r = robot::<N, M, K, false>(model, l, spec, source)?;
     Ok(instance::<UrdfRobot<N, M, K, false>, N, M, K, NX>(r))
 }
 
@@ -334,9 +415,10 @@ fn exact<const N: usize, const M: usize, const K: usize, const NX: usize>(
 fn padded<const N: usize, const M: usize, const K: usize, const NX: usize>(
     model: &WheeledModel,
     l: f64,
+    spec: Option<&str>,
     source: &str,
 ) -> Result<Box<dyn RobotInstance>, Error> {
-    let r = robot::<N, M, K, true>(model, l, source)?;
+    let r = robot::<N, M, K, true>(model, l, spec, source)?;
     Ok(Box::new(Padded {
         inner: instance::<UrdfRobot<N, M, K, true>, N, M, K, NX>(r),
         n: model.n(),
@@ -533,20 +615,31 @@ impl RobotEntry for UrdfEntry {
         }
         check_table_keys(name, table, &KEYS)?;
         let l = look_ahead(table, LOOK_AHEAD)?;
+        let spec: Option<String> = table_value(table, "output", None)?;
+        if spec.is_some() && table.contains_key("look_ahead") {
+            return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
+                field: "robot.look_ahead".into(),
+                reason: "sets the distance of the default output, and robot.output (--output) \
+                         is given: the look-ahead would have no effect; give the point in the \
+                         output instead"
+                    .into(),
+            }));
+        }
+        let spec = spec.as_deref();
         let (model, doc) = wheeled_model(table)?;
         let source = doc.source_name().to_owned();
         match (model.n(), model.m(), model.k()) {
-            (5, 3, 2) => exact::<5, 3, 2, 7>(&model, l, &source),
-            (9, 7, 2) => exact::<9, 7, 2, 11>(&model, l, &source),
-            (10, 3, 7) => exact::<10, 3, 7, 17>(&model, l, &source),
+            (5, 3, 2) => exact::<5, 3, 2, 7>(&model, l, spec, &source),
+            (9, 7, 2) => exact::<9, 7, 2, 11>(&model, l, spec, &source),
+            (10, 3, 7) => exact::<10, 3, 7, 17>(&model, l, spec, &source),
             (n, _, k) if n <= MAX_COORDINATES => match k {
-                2 => padded::<24, 22, 2, 26>(&model, l, &source),
-                3 => padded::<24, 21, 3, 27>(&model, l, &source),
-                4 => padded::<24, 20, 4, 28>(&model, l, &source),
-                5 => padded::<24, 19, 5, 29>(&model, l, &source),
-                6 => padded::<24, 18, 6, 30>(&model, l, &source),
-                7 => padded::<24, 17, 7, 31>(&model, l, &source),
-                8 => padded::<24, 16, 8, 32>(&model, l, &source),
+                2 => padded::<24, 22, 2, 26>(&model, l, spec, &source),
+                3 => padded::<24, 21, 3, 27>(&model, l, spec, &source),
+                4 => padded::<24, 20, 4, 28>(&model, l, spec, &source),
+                5 => padded::<24, 19, 5, 29>(&model, l, spec, &source),
+                6 => padded::<24, 18, 6, 30>(&model, l, spec, &source),
+                7 => padded::<24, 17, 7, 31>(&model, l, spec, &source),
+                8 => padded::<24, 16, 8, 32>(&model, l, spec, &source),
                 _ => Err(too_many_inputs(&source, n, k)),
             },
             (n, m, k) => Err(Error::InvalidArgument {

@@ -325,3 +325,165 @@ fn pfaff_urdf_json_reports_the_wheels_and_rows_of_any_wheeled_file() {
         (Some(5), Some(3), Some(2))
     );
 }
+
+/// Item 7 on the robots that need more than the default reading: the single-track car and the
+/// tractor with three trailers (massless wheels: `M(q)` singular, `λ` by the null-space form)
+/// and the MIT racecar with `--ackermann`. Runs of 30 s (rms over t ≥ 20 s); docs/wheels.md
+/// has the 60-s table.
+#[test]
+fn the_car_the_trailers_and_the_ackermann_racecar_track_the_figure_eight() {
+    let racecar = repo("tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf");
+    let car = repo("data/urdf/car_typical.urdf");
+    let trailers = repo("data/urdf/tractor_3_trailers.urdf");
+    let runs: [(&str, Vec<&str>); 3] = [
+        (
+            "car",
+            vec![
+                "--urdf",
+                &car,
+                "--actuated",
+                "rear_wheel_joint,steering_joint",
+            ],
+        ),
+        ("trailers", vec!["--urdf", &trailers]),
+        (
+            "racecar",
+            vec![
+                "--urdf",
+                &racecar,
+                "--ackermann",
+                "left_steering_hinge_joint,right_steering_hinge_joint",
+                "--actuated",
+                "left_rear_wheel_joint,left_steering_hinge_joint",
+            ],
+        ),
+    ];
+    for (name, flags) in runs {
+        let out = dir(name);
+        let out_s = out.display().to_string();
+        let mut args = vec![
+            "simulate", "--robot", "urdf", "--t-end", "30", "--out", &out_s,
+        ];
+        args.extend(flags);
+        let o = pfaff(&args);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        for e in vector(&s["rms_e"]) {
+            assert!(e <= 0.05, "{name}: rms over t ≥ 20 s: {s}");
+        }
+    }
+}
+
+#[test]
+fn ackermann_and_parallel_linkages_are_reported_by_pfaff_urdf() {
+    let racecar = repo("tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf");
+    let hinges = "left_steering_hinge_joint,right_steering_hinge_joint";
+    let v = json(&pfaff(&["urdf", &racecar, "--json", "--ackermann", hinges]));
+    assert_eq!(
+        (v["N"].as_u64(), v["M"].as_u64(), v["K"].as_u64()),
+        (Some(8), Some(6), Some(2)),
+        "{v}"
+    );
+    let notes = v["notes"].to_string();
+    assert!(notes.contains("exact Ackermann relation"), "{notes}");
+    assert!(
+        !v["state_names"]
+            .to_string()
+            .contains("right_steering_hinge_joint"),
+        "{v}"
+    );
+    let v = json(&pfaff(&["urdf", &racecar, "--json", "--parallel", hinges]));
+    assert_eq!(v["base_mobility"].as_u64(), Some(0), "{v}");
+    assert!(
+        v["notes"].to_string().contains("only straight motion"),
+        "{v}"
+    );
+    let e = error(&pfaff(&[
+        "urdf",
+        &racecar,
+        "--json",
+        "--ackermann",
+        "left_steering_hinge_joint",
+    ]));
+    assert!(e.contains("it takes two, LEADER,FOLLOWER"), "{e}");
+    // Neither reading succeeds: the error is the wheeled one, which the options are about.
+    let e = error(&pfaff(&[
+        "urdf",
+        &racecar,
+        "--json",
+        "--ackermann",
+        "left_rear_wheel_joint,right_steering_hinge_joint",
+    ]));
+    assert!(
+        e.contains("'left_rear_wheel_joint' is not a steering hinge"),
+        "{e}"
+    );
+    let e = error(&pfaff(&[
+        "eval",
+        "--robot",
+        "urdf",
+        "--urdf",
+        &racecar,
+        "--ackermann",
+        "left_rear_wheel_joint,right_steering_hinge_joint",
+        "--state",
+        "0",
+    ]));
+    assert!(e.contains("--ackermann left_rear_wheel_joint,right_steering_hinge_joint: 'left_rear_wheel_joint' is not a steering hinge"), "{e}");
+}
+
+/// `--output`: a point of a link and joint angles. For the Burger, the point 0.2 m ahead of
+/// `base_link` (at the root's origin, heading ψ) is `(x + 0.2 cos ψ, y + 0.2 sin ψ)`, by hand.
+#[test]
+fn a_given_output_tracks_a_point_of_a_named_link() {
+    let state = "0.3,-0.2,0.7,0.1,0.4,0.5,-0.3";
+    let v = json(&pfaff(&[
+        "eval",
+        "--robot",
+        "urdf",
+        "--output",
+        "base_link@0.2:0:0",
+        "--state",
+        state,
+    ]));
+    let h = vector(&v["h"]);
+    let (x, y, psi) = (0.3_f64, -0.2_f64, 0.7_f64);
+    assert!((h[0] - (x + 0.2 * psi.cos())).abs() < 1e-12, "{h:?}");
+    assert!((h[1] - (y + 0.2 * psi.sin())).abs() < 1e-12, "{h:?}");
+    assert_eq!(
+        v["output_names"],
+        serde_json::json!(["base_link_x", "base_link_y"])
+    );
+    for (spec, want) in [
+        ("nowhere@0:0:0", "no link 'nowhere'"),
+        (
+            "base_link@0.2:0:0,wheel_left_joint",
+            "has 3 values for K = 2",
+        ),
+        ("base_link@a:b", "the point must be X:Y or X:Y:Z"),
+        ("no_joint", "'no_joint': not a joint coordinate"),
+    ] {
+        let e = error(&pfaff(&[
+            "eval", "--robot", "urdf", "--output", spec, "--state", state,
+        ]));
+        assert!(e.contains(want), "{spec}: {e}");
+    }
+    let e = error(&pfaff(&[
+        "eval",
+        "--robot",
+        "urdf",
+        "--output",
+        "base_link@0.2:0:0",
+        "--look-ahead",
+        "0.3",
+        "--state",
+        state,
+    ]));
+    assert!(e.contains("the look-ahead would have no effect"), "{e}");
+}
