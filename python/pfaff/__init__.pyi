@@ -55,6 +55,13 @@ def simulate(
     robot: Optional[str] = None,
     integrator: Optional[str] = None,
     look_ahead: Optional[float] = None,
+    wheels: Optional[Sequence[str]] = None,
+    wheel_radius: Optional[Dict[str, float]] = None,
+    locked: Optional[Sequence[str]] = None,
+    actuated: Optional[Sequence[str]] = None,
+    ackermann: Optional[Sequence[str]] = None,
+    parallel: Optional[Sequence[str]] = None,
+    output: Optional[str] = None,
 ) -> Dict[str, Any]:
     """One closed-loop run of a registered robot (``pfaff simulate``).
 
@@ -64,7 +71,13 @@ def simulate(
     "recommended" (leakage towards theta_hat(0)); ``error`` None (the scenario's), "paper"
     (eq. 22) or "sat-aware" (spec S-7.2); ``noise=False`` / ``projection=False`` as
     ``--no-noise`` / ``--no-projection``; ``urdf``, ``look_ahead``: the robot's options; None
-    keeps the scenario's value.
+    keeps the scenario's value. ``wheels`` (joint names), ``wheel_radius`` ({joint: radius in
+    m}), ``locked`` (joints held at 0), ``actuated`` (the input joints): robot "urdf"'s
+    options, as ``--wheels A,B``, ``--wheel-radius A=R``, ``--locked X``, ``--actuated Y,Z``;
+    ``ackermann`` / ``parallel`` ([LEADER, FOLLOWER] steering hinges) and ``output`` (a spec
+    ``LINK@X:Y:Z,JOINT,...``) as ``--ackermann``, ``--parallel``, ``--output``;
+    a robot without them refuses any that is not None (an empty list too) with the CLI's
+    ``ValueError``, and a joint the file does not have is a ``ValueError`` naming it.
 
     Keys: one float64 array per ``trajectory.csv`` column (``t``, the state names,
     ``yr_<output>``, ``e_<output>``, the inputs, ``theta_hat1..P``, the robot's extra columns
@@ -87,13 +100,17 @@ def eval_robot(
     wheel_radius: Optional[Dict[str, float]] = None,
     locked: Optional[Sequence[str]] = None,
     actuated: Optional[Sequence[str]] = None,
+    ackermann: Optional[Sequence[str]] = None,
+    parallel: Optional[Sequence[str]] = None,
+    output: Optional[str] = None,
 ) -> Dict[str, Any]:
     """``pfaff eval --robot R`` for any registered robot (``state`` in its ``state_names``
     order): "paper-wmr" gives the keys of :func:`eval_wmr` (``theta_hat``, ``t``,
     ``reference`` as there); every other robot ``robot``, ``state_names``, ``input_names``,
     ``output_names``, ``look_ahead``, ``h`` (eq. 9), ``Lf_h``, ``Lf2_h`` (eq. 11), ``D``
-    (eq. 12), ``det_D``, ``M2``, ``C2``, ``B2`` (eq. 7), ``G2``, ``f_x``, ``g_x`` (eq. 8); a
-    singular state is a ``ValueError``."""
+    (eq. 12), ``det_D``, ``M2``, ``C2``, ``B2`` (eq. 7), ``G2``, ``f_x``, ``g_x`` (eq. 8), and
+    for robot "urdf" ``A`` and ``S``; a singular state is a ``ValueError``. The wheel,
+    linkage and output options as for :func:`simulate`."""
 
 def dynamics(
     urdf: _Path,
@@ -120,6 +137,13 @@ def sweep(
     robot: Optional[str] = None,
     integrator: Optional[str] = None,
     look_ahead: Optional[float] = None,
+    wheels: Optional[Sequence[str]] = None,
+    wheel_radius: Optional[Dict[str, float]] = None,
+    locked: Optional[Sequence[str]] = None,
+    actuated: Optional[Sequence[str]] = None,
+    ackermann: Optional[Sequence[str]] = None,
+    parallel: Optional[Sequence[str]] = None,
+    output: Optional[str] = None,
 ) -> Dict[str, Any]:
     """Monte Carlo over seeds ``seed_start .. seed_start + seed_count - 1`` of a registered
     robot (``pfaff sweep``; arguments as :func:`simulate`).
@@ -130,8 +154,9 @@ def sweep(
     ``max_abs_lambda``, ``min_slip_margin``), and ``aggregate``: ``{metric: {mean, std, min, max, count, sum,
     sum_sq, m2}}`` with ``mean = sum / count``, ``std = sqrt(m2 / (count - 1))``,
     ``m2 = sum (v - mean)^2`` over the finite values, and ``settings``: what the sweep was run
-    with (pfaff version, robot, controller, scenario and its digest, robot options), which
-    :func:`merge_sweeps` compares. ``seed_count`` is at most 1000000; a metric no seed has a
+    with (pfaff version, robot, controller, scenario and its digest, robot options: the URDF's
+    and scenario file's digests, ``look_ahead`` and the wheel options given, as ``pfaff sweep``
+    records them), which :func:`merge_sweeps` compares. ``seed_count`` is at most 1000000; a metric no seed has a
     value for (``t_end`` < 20 s) is NaN and emits a ``UserWarning``.
     """
 
@@ -153,10 +178,13 @@ def urdf(
     wheel_radius: Optional[Dict[str, float]] = None,
     locked: Optional[Sequence[str]] = None,
     actuated: Optional[Sequence[str]] = None,
+    ackermann: Optional[Sequence[str]] = None,
+    parallel: Optional[Sequence[str]] = None,
 ) -> Dict[str, Any]:
     """The keys of ``pfaff urdf FILE --json``: ``r, b, d, m_c, m_w, i_c, i_w, i_m, m, i,
     wheel_joints, diagnostics, warnings`` (``FILE:LINE: message`` lines, each also emitted as a
     ``UserWarning``) where the file is a differential drive, else ``not_a_differential_drive``;
     and the wheeled reading (``docs/wheels.md``): ``wheels, constraints, N, M, K, state_names,
-    input_names, independent, base_mobility, notes``, or ``wheels_error``. ``strict=True``
+    input_names, independent, base_mobility, notes``, or ``wheels_error`` (the wheel options,
+    ``ackermann`` and ``parallel`` as for :func:`simulate`). ``strict=True``
     raises ``ValueError`` on the first warning instead."""

@@ -107,6 +107,8 @@ struct ScenarioOpts<'a> {
     projection: bool,
     urdf: Option<PathBuf>,
     look_ahead: Option<f64>,
+    /// `wheels`, `wheel_radius`, `locked`, `actuated` (robot `urdf`).
+    wheel: WheelArgs,
 }
 
 impl ScenarioOpts<'_> {
@@ -143,6 +145,12 @@ impl ScenarioOpts<'_> {
         })
     }
 
+    /// The robot's table, as the CLI's `RobotArgs::table`: `urdf`, `look_ahead` and the wheel
+    /// options.
+    fn table(&self) -> pfaff::registry::RobotTable {
+        self.wheel.table(self.urdf.as_ref(), self.look_ahead)
+    }
+
     fn load(
         &self,
         py: Python<'_>,
@@ -157,12 +165,7 @@ impl ScenarioOpts<'_> {
             must_exist("urdf", u)?;
         }
         let (robot, s) = registry()
-            .load(
-                self.scenario,
-                self.robot,
-                &table_of(self.urdf.as_ref(), self.look_ahead),
-                &o,
-            )
+            .load(self.scenario, self.robot, &self.table(), &o)
             .map_err(py_err)?;
         warn(py, &*robot)?;
         Ok((robot, s))
@@ -232,13 +235,18 @@ fn eval_wmr<'py>(
     eval_with(py, "paper-wmr", &state, urdf, None, &request)
 }
 
-/// The wheeled-URDF options of Python's keyword arguments (robot ``urdf``).
+/// The wheeled-URDF options of Python's keyword arguments (robot ``urdf``): ``None`` is not
+/// given; anything else, an empty list or dict included, is given.
 #[derive(Default)]
 struct WheelArgs {
-    wheels: Vec<String>,
-    wheel_radius: Vec<(String, f64)>,
-    locked: Vec<String>,
-    actuated: Vec<String>,
+    wheels: Option<Vec<String>>,
+    wheel_radius: Option<Vec<(String, f64)>>,
+    locked: Option<Vec<String>>,
+    actuated: Option<Vec<String>>,
+    /// `ackermann`, `parallel` (`[LEADER, FOLLOWER]`) and `output` (a spec).
+    ackermann: Option<Vec<String>>,
+    parallel: Option<Vec<String>>,
+    output: Option<String>,
 }
 
 impl WheelArgs {
@@ -249,36 +257,95 @@ impl WheelArgs {
         actuated: Option<Vec<String>>,
     ) -> Self {
         Self {
-            wheels: wheels.unwrap_or_default(),
-            wheel_radius: wheel_radius.unwrap_or_default().into_iter().collect(),
-            locked: locked.unwrap_or_default(),
-            actuated: actuated.unwrap_or_default(),
+            wheels,
+            wheel_radius: wheel_radius.map(|m| m.into_iter().collect()),
+            locked,
+            actuated,
+            ackermann: None,
+            parallel: None,
+            output: None,
         }
     }
 
+    /// With the steering linkages and the output (robot ``urdf``), as the CLI's
+    /// `--ackermann`, `--parallel`, `--output`.
+    fn steering(
+        mut self,
+        ackermann: Option<Vec<String>>,
+        parallel: Option<Vec<String>>,
+        output: Option<String>,
+    ) -> Self {
+        self.ackermann = ackermann;
+        self.parallel = parallel;
+        self.output = output;
+        self
+    }
+
+    /// The robot's table: `table_of(urdf, look_ahead)` with the wheel options as the CLI's
+    /// `--wheels`, `--wheel-radius`, `--locked`, `--actuated` add them
+    /// ([`pfaff::registry::with_wheel_options`]). That function leaves out an empty option (a
+    /// flag the command line did not give); an empty list or dict given here is added as such,
+    /// so that it is never dropped: a robot without the option refuses it by name, and robot
+    /// `urdf` reads it as its default (as a scenario file's `[robot]` table would).
     fn table(
         &self,
         urdf: Option<&PathBuf>,
         look_ahead: Option<f64>,
     ) -> pfaff::registry::RobotTable {
-        pfaff::registry::with_wheel_options(
+        fn list(v: &Option<Vec<String>>) -> &[String] {
+            v.as_deref().unwrap_or_default()
+        }
+        let mut table = pfaff::registry::with_wheel_options(
             table_of(urdf, look_ahead),
-            &self.wheels,
-            &self.wheel_radius,
-            &self.locked,
-            &self.actuated,
-        )
+            list(&self.wheels),
+            self.wheel_radius.as_deref().unwrap_or_default(),
+            list(&self.locked),
+            list(&self.actuated),
+        );
+        for (key, v) in [
+            ("wheels", &self.wheels),
+            ("locked", &self.locked),
+            ("actuated", &self.actuated),
+        ] {
+            if v.as_ref().is_some_and(Vec::is_empty) {
+                table.insert(key.into(), Vec::<String>::new().into());
+            }
+        }
+        if self.wheel_radius.as_ref().is_some_and(Vec::is_empty) {
+            table.insert(
+                "wheel_radius".into(),
+                pfaff::registry::RobotTable::new().into(),
+            );
+        }
+        let mut table = pfaff::registry::with_steering_options(
+            table,
+            list(&self.ackermann),
+            list(&self.parallel),
+            self.output.as_deref(),
+        );
+        for (key, v) in [("ackermann", &self.ackermann), ("parallel", &self.parallel)] {
+            if v.as_ref().is_some_and(Vec::is_empty) {
+                table.insert(key.into(), Vec::<String>::new().into());
+            }
+        }
+        table
     }
 
-    fn options(&self, base_link: Option<String>) -> pfaff::robots::wheeled::WheelOptions {
-        pfaff::robots::wheeled::WheelOptions {
+    fn options(&self, base_link: Option<String>) -> PyResult<pfaff::robots::wheeled::WheelOptions> {
+        let linkages = pfaff::cli::args::linkages(
+            self.ackermann.as_deref().unwrap_or_default(),
+            self.parallel.as_deref().unwrap_or_default(),
+        )
+        .map_err(py_err)?;
+        Ok(pfaff::robots::wheeled::WheelOptions {
             base_link,
-            wheels: self.wheels.clone(),
-            wheel_radius: self.wheel_radius.clone(),
-            locked: self.locked.clone(),
-            actuated: self.actuated.clone(),
+            wheels: self.wheels.clone().unwrap_or_default(),
+            wheel_radius: self.wheel_radius.clone().unwrap_or_default(),
+            locked: self.locked.clone().unwrap_or_default(),
+            actuated: self.actuated.clone().unwrap_or_default(),
+            linkages,
             ..Default::default()
-        }
+        })
     }
 }
 
@@ -337,7 +404,7 @@ fn eval_with_table<'py>(
 /// ``look_ahead`` are the robot's options of those names. Raises ``ValueError`` on an unknown
 /// robot, an option it does not take, wrong lengths or non-finite input.
 #[pyfunction]
-#[pyo3(signature = (robot, state, urdf=None, look_ahead=None, theta_hat=None, t=None, reference=None, wheels=None, wheel_radius=None, locked=None, actuated=None))]
+#[pyo3(signature = (robot, state, urdf=None, look_ahead=None, theta_hat=None, t=None, reference=None, wheels=None, wheel_radius=None, locked=None, actuated=None, ackermann=None, parallel=None, output=None))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn eval_robot<'py>(
     py: Python<'py>,
@@ -352,13 +419,17 @@ fn eval_robot<'py>(
     wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
     locked: Option<Vec<String>>,
     actuated: Option<Vec<String>>,
+    ackermann: Option<Vec<String>>,
+    parallel: Option<Vec<String>>,
+    output: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let request = EvalRequest {
         theta_hat,
         t,
         reference: reference.map(self::reference).transpose()?,
     };
-    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated);
+    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated)
+        .steering(ackermann, parallel, output);
     eval_with_table(py, robot, &state, urdf, look_ahead, &request, &wheel)
 }
 
@@ -428,7 +499,12 @@ fn run_dict<'py>(py: Python<'py>, run: &Run) -> PyResult<Bound<'py, PyDict>> {
 /// or "sat-aware". ``noise=False`` and ``projection=False`` turn those off (as
 /// ``--no-noise``, ``--no-projection``; True keeps the scenario's setting). ``seed``,
 /// ``t_end``, ``dt``, ``integrator`` ("euler", "rk4"): None keeps the scenario's. ``urdf``,
-/// ``look_ahead``: the robot's options of those names.
+/// ``look_ahead``: the robot's options of those names. ``wheels`` (joint names),
+/// ``wheel_radius`` ({joint name: radius in m}), ``locked`` (joints held at 0), ``actuated``
+/// (the input joints): robot "urdf"'s options, as ``--wheels A,B``, ``--wheel-radius A=R``,
+/// ``--locked X``, ``--actuated Y,Z`` (a robot without them refuses any that is not None,
+/// an empty list included, with the CLI's ``ValueError``; a joint the file does not have is a
+/// ``ValueError`` naming it).
 ///
 /// Returns a dict with one float64 array per ``trajectory.csv`` column (``t``, the state,
 /// ``yr_<output>``, ``e_<output>``, the inputs, ``theta_hat<i>``, the robot's extra columns,
@@ -439,7 +515,8 @@ fn run_dict<'py>(py: Python<'py>, run: &Run) -> PyResult<Bound<'py, PyDict>> {
 #[pyo3(signature = (
     scenario=None, controller="robust-afl", error=None, noise=true, seed=None,
     t_end=None, dt=None, projection=true, urdf=None, robot=None, integrator=None,
-    look_ahead=None
+    look_ahead=None, wheels=None, wheel_radius=None, locked=None, actuated=None,
+    ackermann=None, parallel=None, output=None
 ))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn simulate<'py>(
@@ -456,6 +533,13 @@ fn simulate<'py>(
     robot: Option<&str>,
     integrator: Option<&str>,
     look_ahead: Option<f64>,
+    wheels: Option<Vec<String>>,
+    wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
+    locked: Option<Vec<String>>,
+    actuated: Option<Vec<String>>,
+    ackermann: Option<Vec<String>>,
+    parallel: Option<Vec<String>>,
+    output: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = self::controller(controller)?;
     let (robot, s) = ScenarioOpts {
@@ -470,6 +554,8 @@ fn simulate<'py>(
         projection,
         urdf,
         look_ahead,
+        wheel: WheelArgs::new(wheels, wheel_radius, locked, actuated)
+            .steering(ackermann, parallel, output),
     }
     .load(py)?;
     let run = py.detach(|| robot.simulate(&s, kind)).map_err(py_err)?;
@@ -598,7 +684,11 @@ fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
 /// Monte Carlo over noise seeds ``seed_start .. seed_start + seed_count - 1`` of a registered
 /// robot (what ``pfaff sweep`` writes), run in parallel in Rust.
 ///
-/// Scenario and robot arguments as for :func:`simulate` (noise must be on). Returns a dict:
+/// Scenario and robot arguments as for :func:`simulate` (noise must be on; the wheel options
+/// ``wheels``, ``wheel_radius``, ``locked``, ``actuated`` included). ``"settings"`` records
+/// them as ``pfaff sweep``'s shard manifest does (``robot_options``: the URDF's and scenario
+/// file's digests, ``look_ahead``, each wheel option given as its TOML text), so that
+/// :func:`merge_sweeps` refuses parts run with different ones. Returns a dict:
 /// ``"seed"`` (uint64 array), one float64 array per metric of ``seeds_<a>_<b>.csv``
 /// (``rms_e_<output>``, ``max_e_<output>``, ``rms_e_last40``, ``theta_hat_final<i>``,
 /// ``theta_hat_norm_final``, ``saturation_fraction``, ``diverged``, ``max_abs_lambda``,
@@ -610,7 +700,8 @@ fn sweep_from_dict(d: &Bound<'_, PyDict>) -> PyResult<SweepResult> {
 #[pyo3(signature = (
     scenario=None, controller="robust-afl", seed_start=0, seed_count=100, error=None,
     t_end=None, dt=None, projection=true, urdf=None, robot=None, integrator=None,
-    look_ahead=None
+    look_ahead=None, wheels=None, wheel_radius=None, locked=None, actuated=None,
+    ackermann=None, parallel=None, output=None
 ))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn sweep<'py>(
@@ -627,9 +718,16 @@ fn sweep<'py>(
     robot: Option<&str>,
     integrator: Option<&str>,
     look_ahead: Option<f64>,
+    wheels: Option<Vec<String>>,
+    wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
+    locked: Option<Vec<String>>,
+    actuated: Option<Vec<String>>,
+    ackermann: Option<Vec<String>>,
+    parallel: Option<Vec<String>>,
+    output: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = self::controller(controller)?;
-    let (robot, s) = ScenarioOpts {
+    let opts = ScenarioOpts {
         scenario,
         robot,
         error,
@@ -639,17 +737,22 @@ fn sweep<'py>(
         dt,
         integrator,
         projection,
-        urdf: urdf.clone(),
+        urdf,
         look_ahead,
-    }
-    .load(py)?;
+        wheel: WheelArgs::new(wheels, wheel_radius, locked, actuated)
+            .steering(ackermann, parallel, output),
+    };
+    let (robot, s) = opts.load(py)?;
     let mut r = py
         .detach(|| pfaff::sweep::sweep(&*robot, &s, kind, seed_start, seed_count, false))
         .map_err(py_err)?;
+    // As `pfaff sweep`: the scenario file's and the URDF's digests, the look-ahead, and the
+    // table's other options (the wheel options) as their TOML text.
     if let Some(st) = r.settings.take() {
         r.settings = Some(
-            st.with_inputs(scenario, urdf.as_deref(), look_ahead)
-                .map_err(py_err)?,
+            st.with_inputs(scenario, opts.urdf.as_deref(), look_ahead)
+                .map_err(py_err)?
+                .with_table(&opts.table()),
         );
     }
     let warnings = py.import("warnings")?;
@@ -736,7 +839,7 @@ fn urdf_err(path: &Path, e: pfaff::Error) -> PyErr {
 /// missing file, ``OSError`` for one that cannot be read (a directory, a device, over 64 MiB),
 /// ``ValueError`` for one that is not a usable WMR, each with the command line's message.
 #[pyfunction]
-#[pyo3(signature = (path, strict=false, fixed_joints=None, wheels=None, wheel_radius=None, locked=None, actuated=None))]
+#[pyo3(signature = (path, strict=false, fixed_joints=None, wheels=None, wheel_radius=None, locked=None, actuated=None, ackermann=None, parallel=None))]
 #[expect(clippy::too_many_arguments, reason = "Python keyword arguments")]
 fn urdf<'py>(
     py: Python<'py>,
@@ -747,6 +850,8 @@ fn urdf<'py>(
     wheel_radius: Option<std::collections::BTreeMap<String, f64>>,
     locked: Option<Vec<String>>,
     actuated: Option<Vec<String>>,
+    ackermann: Option<Vec<String>>,
+    parallel: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let doc =
         pfaff::robots::urdf::UrdfDocument::load(&path).map_err(|e| urdf_err(&path, e.into()))?;
@@ -754,7 +859,9 @@ fn urdf<'py>(
         fixed_joints: fixed_joints.unwrap_or_default(),
         ..Default::default()
     };
-    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated).options(None);
+    let wheel = WheelArgs::new(wheels, wheel_radius, locked, actuated)
+        .steering(ackermann, parallel, None)
+        .options(None)?;
     let report = pfaff::urdf_report::urdf_report(&doc, &opts, &wheel, strict).map_err(py_err)?;
     let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
     for w in &report.warnings {

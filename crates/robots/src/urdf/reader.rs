@@ -41,6 +41,9 @@ pub(crate) struct XmlFacts {
     pub(crate) joint_line: Vec<usize>,
     /// The line of each link's `<inertial>` (0 without one), by link index.
     pub(crate) inertial_line: Vec<usize>,
+    /// The joints a `<transmission>` names (`<joint name="…">`), or a `<ros2_control>` block
+    /// commands (`<joint name="…">` with a `<command_interface>`): the file's actuated joints.
+    pub(crate) actuated_joints: Vec<String>,
 }
 
 /// The reader's result.
@@ -1078,7 +1081,22 @@ impl Walk<'_> {
                     facts.joint_line.push(c.line);
                     joints.push(joint);
                 }
-                n if OPAQUE.contains(&n) => self.opaque(c)?,
+                n if OPAQUE.contains(&n) => {
+                    // Read nothing else, but which joints the file says are driven.
+                    if n == "transmission" || n == "ros2_control" {
+                        for j in c.elements().filter(|j| j.name == "joint") {
+                            let commanded = n == "transmission"
+                                || j.elements().any(|i| i.name == "command_interface");
+                            if let Some(a) = j.attr("name")
+                                && commanded
+                                && !facts.actuated_joints.contains(&a.value)
+                            {
+                                facts.actuated_joints.push(a.value.clone());
+                            }
+                        }
+                    }
+                    self.opaque(c)?
+                }
                 _ => self.unknown(c, r, "")?,
             }
         }

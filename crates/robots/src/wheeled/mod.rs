@@ -414,7 +414,9 @@ impl WheeledModel {
                     let rear: Vec<&Wheel> = self
                         .wheels
                         .iter()
-                        .filter(|w| !w.castor && w.carried_by.is_empty())
+                        // On the root, or on axles of their own axis (a differential's side
+                        // gears): the axle line does not move.
+                        .filter(|w| !w.castor && w.carriers.iter().all(|&(_, coaxial)| coaxial))
                         .collect();
                     if rear.is_empty() {
                         return Err(err(
@@ -866,7 +868,7 @@ impl WheeledModel {
         this.warnings = this.model.warnings().to_vec();
         this.notes = dropped;
         this.select_rows()?;
-        this.choose_inputs(opts)?;
+        this.choose_inputs(opts, &doc.facts.actuated_joints)?;
         Ok(this)
     }
 
@@ -978,10 +980,31 @@ impl WheeledModel {
     }
 
     /// Inputs: the actuated joints and the independent velocities.
-    fn choose_inputs(&mut self, opts: &WheelOptions) -> Result<(), WheelError> {
+    fn choose_inputs(
+        &mut self,
+        opts: &WheelOptions,
+        declared: &[String],
+    ) -> Result<(), WheelError> {
         let n = self.model.nv();
         let names = self.model.coordinate_names().to_vec();
         let movable: Vec<String> = names[3..].to_vec();
+        // The wheels the file drives (<transmission>, <ros2_control>), if it names any.
+        let driven: Vec<&str> = self
+            .wheels
+            .iter()
+            .filter(|w| !w.castor && declared.contains(&w.joint))
+            .map(|w| w.joint.as_str())
+            .collect();
+        let by_file = opts.actuated.is_empty()
+            && !driven.is_empty()
+            && driven.len() < self.wheels.iter().filter(|w| !w.castor).count();
+        if by_file {
+            self.notes.push(format!(
+                "actuated wheels from the file's <transmission> / <ros2_control> elements: {}; \
+                 the other wheels roll passively",
+                driven.join(", ")
+            ));
+        }
         self.actuated = if opts.actuated.is_empty() {
             let castor_swivels: BTreeSet<&str> = self
                 .wheels
@@ -993,7 +1016,7 @@ impl WheeledModel {
                 .filter(|&k| {
                     let name = names[k].as_str();
                     match self.wheels.iter().find(|w| w.coordinate == k) {
-                        Some(w) => !w.castor,
+                        Some(w) => !w.castor && (!by_file || driven.contains(&w.joint.as_str())),
                         None => !castor_swivels.contains(name),
                     }
                 })
@@ -1106,8 +1129,10 @@ impl WheeledModel {
         &self.removed
     }
 
-    /// The actuated joints' coordinates. Default rule (no [`WheelOptions::actuated`]): every
-    /// wheel that is not a castor, and every other movable joint except castor swivels.
+    /// The actuated joints' coordinates. Default rule (no [`WheelOptions::actuated`]): the
+    /// wheels that are not castors — those a `<transmission>` (or a `<ros2_control>` command
+    /// interface) of the file names, where it names some but not all of them, else all — and
+    /// every other movable joint except castor swivels.
     pub fn actuated(&self) -> &[usize] {
         &self.actuated
     }

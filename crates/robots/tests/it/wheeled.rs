@@ -1219,3 +1219,57 @@ fn an_ackermann_follower_moves_the_dynamics_as_its_relation_says() {
         );
     }
 }
+
+/// The default actuation rule reads the file's `<transmission>` elements (and `<ros2_control>`
+/// command interfaces): where they name some of the wheels, only those are actuated, with a
+/// note; a `<ros2_control>` joint with only a state interface is not driven.
+#[test]
+fn transmissions_name_the_actuated_wheels() {
+    let burger = std::fs::read_to_string(repo("data/urdf/turtlebot3_burger.urdf")).unwrap();
+    let with = |extra: &str| burger.replacen("</robot>", &format!("{extra}\n</robot>"), 1);
+    type Names = Vec<String>;
+    let coord = |m: &Names, j: &str| m.iter().position(|c| c == j).unwrap();
+    let plain = text(&burger, &WheelOptions::default()).unwrap();
+    assert_eq!(plain.actuated().len(), 2);
+    let one = text(
+        &with(
+            r#"<transmission name="t"><type>SimpleTransmission</type>
+                 <joint name="wheel_left_joint"><hardwareInterface>E</hardwareInterface></joint>
+                 <actuator name="m"/></transmission>"#,
+        ),
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    let names: Names = one.coordinate_names().to_vec();
+    assert_eq!(one.actuated(), [coord(&names, "wheel_left_joint")]);
+    assert!(
+        one.report()
+            .notes
+            .iter()
+            .any(|n| n.contains("<transmission>")),
+        "{:?}",
+        one.report().notes
+    );
+    let state_only = text(
+        &with(
+            r#"<ros2_control name="c" type="system">
+                 <joint name="wheel_left_joint"><command_interface name="effort"/></joint>
+                 <joint name="wheel_right_joint"><state_interface name="position"/></joint>
+               </ros2_control>"#,
+        ),
+        &WheelOptions::default(),
+    )
+    .unwrap();
+    let names: Names = state_only.coordinate_names().to_vec();
+    assert_eq!(state_only.actuated(), [coord(&names, "wheel_left_joint")]);
+    // Named explicitly, the actuated joints are the ones given.
+    let given = text(
+        &with(r#"<transmission name="t"><joint name="wheel_left_joint"/></transmission>"#),
+        &WheelOptions {
+            actuated: vec!["wheel_left_joint".into(), "wheel_right_joint".into()],
+            ..WheelOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(given.actuated().len(), 2);
+}
