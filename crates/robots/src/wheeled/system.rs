@@ -246,7 +246,7 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
     }
 
     /// `S(q)` (eqs. 3–4) by elimination with the actuated joints' velocities as `v`: the
-    /// trait's default form, computed in the root's frame and turned (see [`NullSpace`]); a
+    /// trait's default form, computed in the root's frame and turned (`docs/wheels.md`, "Speed"); a
     /// singular `A_d` gives NaN, as the default does.
     #[inline]
     fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K> {
