@@ -72,8 +72,7 @@ where
     let m = sys.inertia_matrix(q);
     let m2 = pfaff_model::reduction::reduced_inertia(&m, &s);
     let b1 = pfaff_model::reduction::reduced_input(&s, &sys.input_matrix(q));
-    let forces =
-        m * (s_dot * v) + sys.coriolis_forces(q, &q_dot) + sys.generalized_forces(q, &q_dot);
+    let forces = m * (s_dot * v) + sys.bias_forces(q, &q_dot);
     let bias =
         s.transpose() * forces + b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v);
     (m2, bias)
