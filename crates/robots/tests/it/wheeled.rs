@@ -992,7 +992,9 @@ fn the_trailers_urdf_equals_ntrailer_3() {
 /// `S_b` where no hinge moves a wheel, `S_b(q)` by elimination where hinges do); it must equal
 /// the plain elimination of `A(q)` with the same independent velocities
 /// (`pfaff_model::null_space_basis_by_elimination`, the trait's default form), in value and in
-/// its derivative along a direction (one dual pass), for every kind of robot.
+/// its derivative along a direction (one dual pass), for every kind of robot. The same robots'
+/// `C q̇` and `C q̇ + G` by one RNEA pass equal the Christoffel form of `M(q)` by AD (plus
+/// gravity).
 #[test]
 fn the_turned_body_frame_null_space_equals_the_elimination_of_a() {
     use nalgebra::SVector;
@@ -1025,6 +1027,18 @@ fn the_turned_body_frame_null_space_equals_the_elimination_of_a() {
             assert!(
                 (fast_d - slow_d).amax() <= 1e-12 * slow_d.amax().max(1.0),
                 "{file}: dS at q = {q}: {fast_d} vs {slow_d}"
+            );
+            // C q̇ and C q̇ + G by RNEA against the Christoffel form of M(q) by AD.
+            let c_q = pfaff_model::christoffel_coriolis(|x| sys.inertia_matrix(x), &q, &dq) * dq;
+            let g = sys.generalized_forces(&q, &dq);
+            let scale = c_q.amax().max(g.amax()).max(1.0);
+            assert!(
+                (sys.coriolis_forces(&q, &dq) - c_q).amax() <= 1e-12 * scale,
+                "{file}: C q' by RNEA"
+            );
+            assert!(
+                (sys.bias_forces(&q, &dq) - c_q - g).amax() <= 1e-12 * scale,
+                "{file}: C q' + G by RNEA"
             );
         }
     }
