@@ -295,17 +295,24 @@ impl WheelArgs {
         fn list(v: &Option<Vec<String>>) -> &[String] {
             v.as_deref().unwrap_or_default()
         }
-        let mut table = pfaff::registry::with_wheel_options(
-            table_of(urdf, look_ahead),
-            list(&self.wheels),
-            self.wheel_radius.as_deref().unwrap_or_default(),
-            list(&self.locked),
-            list(&self.actuated),
+        let mut table = pfaff::registry::with_steering_options(
+            pfaff::registry::with_wheel_options(
+                table_of(urdf, look_ahead),
+                list(&self.wheels),
+                self.wheel_radius.as_deref().unwrap_or_default(),
+                list(&self.locked),
+                list(&self.actuated),
+            ),
+            list(&self.ackermann),
+            list(&self.parallel),
+            self.output.as_deref(),
         );
         for (key, v) in [
             ("wheels", &self.wheels),
             ("locked", &self.locked),
             ("actuated", &self.actuated),
+            ("ackermann", &self.ackermann),
+            ("parallel", &self.parallel),
         ] {
             if v.as_ref().is_some_and(Vec::is_empty) {
                 table.insert(key.into(), Vec::<String>::new().into());
@@ -316,17 +323,6 @@ impl WheelArgs {
                 "wheel_radius".into(),
                 pfaff::registry::RobotTable::new().into(),
             );
-        }
-        let mut table = pfaff::registry::with_steering_options(
-            table,
-            list(&self.ackermann),
-            list(&self.parallel),
-            self.output.as_deref(),
-        );
-        for (key, v) in [("ackermann", &self.ackermann), ("parallel", &self.parallel)] {
-            if v.as_ref().is_some_and(Vec::is_empty) {
-                table.insert(key.into(), Vec::<String>::new().into());
-            }
         }
         table
     }

@@ -61,6 +61,20 @@ pub struct RobotArgs {
     /// Look-ahead distance L of the tracked point, m (the robot's option `look_ahead`).
     #[arg(long, allow_hyphen_values = true)]
     pub look_ahead: Option<f64>,
+    /// The wheeled-URDF options (robot urdf).
+    #[command(flatten)]
+    pub wheel: WheelFlags,
+    /// The tracked output, `LINK@X:Y:Z,JOINT,...` (robot urdf): the x, y of a point fixed to a
+    /// link, and joint angles; K values in all [default: a point L ahead of the drive axle or
+    /// the steered wheel, then the arm joints].
+    #[arg(long)]
+    pub output: Option<String>,
+}
+
+/// The flags of a wheeled-URDF reading, shared by the robot commands (robot urdf) and
+/// `pfaff urdf`.
+#[derive(Debug, Args)]
+pub struct WheelFlags {
     /// The wheel joints, `NAME,...` (robot urdf; default: found in the tree).
     #[arg(long, value_delimiter = ',')]
     pub wheels: Vec<String>,
@@ -81,11 +95,24 @@ pub struct RobotArgs {
     /// Steering hinges turning by the same angle, `LEADER,FOLLOWER` (robot urdf).
     #[arg(long, value_delimiter = ',')]
     pub parallel: Vec<String>,
-    /// The tracked output, `LINK@X:Y:Z,JOINT,...` (robot urdf): the x, y of a point fixed to a
-    /// link, and joint angles; K values in all [default: a point L ahead of the drive axle or
-    /// the steered wheel, then the arm joints].
-    #[arg(long)]
-    pub output: Option<String>,
+}
+
+impl WheelFlags {
+    /// The library's options of these flags, with `base_link`.
+    pub fn options(
+        &self,
+        base_link: Option<String>,
+    ) -> Result<pfaff_robots::wheeled::WheelOptions, Error> {
+        Ok(pfaff_robots::wheeled::WheelOptions {
+            base_link,
+            wheels: self.wheels.clone(),
+            wheel_radius: wheel_radii(&self.wheel_radius)?,
+            locked: self.locked.clone(),
+            actuated: self.actuated.clone(),
+            linkages: linkages(&self.ackermann, &self.parallel)?,
+            ..pfaff_robots::wheeled::WheelOptions::default()
+        })
+    }
 }
 
 impl RobotArgs {
@@ -93,16 +120,17 @@ impl RobotArgs {
     /// `wheel_radius` (a table of radii), `locked`, `actuated` (each only when given, so that a
     /// robot without the option refuses it by name).
     pub fn table(&self) -> Result<crate::registry::RobotTable, Error> {
+        let w = &self.wheel;
         Ok(crate::registry::with_steering_options(
             crate::registry::with_wheel_options(
                 table_of(self.urdf.as_ref(), self.look_ahead),
-                &self.wheels,
-                &wheel_radii(&self.wheel_radius)?,
-                &self.locked,
-                &self.actuated,
+                &w.wheels,
+                &wheel_radii(&w.wheel_radius)?,
+                &w.locked,
+                &w.actuated,
             ),
-            &self.ackermann,
-            &self.parallel,
+            &w.ackermann,
+            &w.parallel,
             self.output.as_deref(),
         ))
     }
@@ -210,27 +238,16 @@ pub fn linkages(
 ) -> Result<Vec<pfaff_robots::wheeled::Linkage>, Error> {
     use pfaff_robots::wheeled::{Linkage, LinkageKind};
     let mut out = Vec::new();
-    for (v, kind) in [
+    for (names, kind) in [
         (ackermann, LinkageKind::Ackermann),
         (parallel, LinkageKind::Parallel),
     ] {
-        match v {
-            [] => {}
-            [leader, follower] => out.push(Linkage {
-                kind,
-                leader: leader.clone(),
-                follower: follower.clone(),
-            }),
-            _ => {
-                return Err(Error::InvalidArgument {
-                    what: kind.option().trim_start_matches('-').into(),
-                    reason: format!(
-                        "names {} joints; it takes two, LEADER,FOLLOWER (the steering hinges)",
-                        v.len()
-                    ),
-                });
-            }
-        }
+        let linkage =
+            Linkage::from_names(kind, names).map_err(|reason| Error::InvalidArgument {
+                what: kind.option().trim_start_matches('-').into(),
+                reason,
+            })?;
+        out.extend(linkage);
     }
     Ok(out)
 }

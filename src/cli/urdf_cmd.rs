@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use clap::Args;
 use pfaff_robots::urdf::{UrdfDocument, UrdfOptions, UrdfWarning};
-use pfaff_robots::wheeled::WheelOptions;
 
 use crate::Error;
 
@@ -34,24 +33,9 @@ pub struct UrdfArgs {
     /// drive is refused otherwise; each one taken is a warning saying what it drops).
     #[arg(long, value_delimiter = ',')]
     pub fixed_joints: Vec<String>,
-    /// The wheel joints, `NAME,...` (the wheeled reading; default: found in the tree).
-    #[arg(long, value_delimiter = ',')]
-    pub wheels: Vec<String>,
-    /// Wheel radii, `NAME=R,...` in m (for wheels with only meshes).
-    #[arg(long, value_delimiter = ',')]
-    pub wheel_radius: Vec<String>,
-    /// Joints held at 0 in the wheeled reading, `NAME,...`.
-    #[arg(long, value_delimiter = ',')]
-    pub locked: Vec<String>,
-    /// The actuated joints of the wheeled reading, `NAME,...`.
-    #[arg(long, value_delimiter = ',')]
-    pub actuated: Vec<String>,
-    /// Steering hinges linked by the exact Ackermann relation, `LEADER,FOLLOWER`.
-    #[arg(long, value_delimiter = ',')]
-    pub ackermann: Vec<String>,
-    /// Steering hinges turning by the same angle, `LEADER,FOLLOWER`.
-    #[arg(long, value_delimiter = ',')]
-    pub parallel: Vec<String>,
+    /// The wheeled reading's options.
+    #[command(flatten)]
+    pub wheel: crate::cli::args::WheelFlags,
 }
 
 /// Runs `pfaff urdf`.
@@ -63,15 +47,7 @@ pub fn run(args: &UrdfArgs) -> Result<(), Error> {
         fixed_joints: args.fixed_joints.clone(),
         ..UrdfOptions::default()
     };
-    let wheel_opts = WheelOptions {
-        base_link: args.base_link.clone(),
-        wheels: args.wheels.clone(),
-        wheel_radius: crate::cli::args::wheel_radii(&args.wheel_radius)?,
-        locked: args.locked.clone(),
-        actuated: args.actuated.clone(),
-        linkages: crate::cli::args::linkages(&args.ackermann, &args.parallel)?,
-        ..WheelOptions::default()
-    };
+    let wheel_opts = args.wheel.options(args.base_link.clone())?;
     let doc = UrdfDocument::load(&args.file)?;
     let report = crate::urdf_report::urdf_report(&doc, &opts, &wheel_opts, args.strict)?;
     print_warnings(&report.warnings);

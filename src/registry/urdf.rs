@@ -287,23 +287,13 @@ fn wheel_options(table: &RobotTable) -> Result<WheelOptions, Error> {
         ("parallel", LinkageKind::Parallel),
     ] {
         let pair: Vec<String> = table_value(table, key, Vec::new())?;
-        match pair.as_slice() {
-            [] => {}
-            [leader, follower] => linkages.push(Linkage {
-                kind,
-                leader: leader.clone(),
-                follower: follower.clone(),
-            }),
-            _ => {
-                return Err(Error::Scenario(crate::scenario::ScenarioError::Invalid {
-                    field: format!("robot.{key}"),
-                    reason: format!(
-                        "names {} joints; it takes two, LEADER,FOLLOWER (the steering hinges)",
-                        pair.len()
-                    ),
-                }));
-            }
-        }
+        let linkage = Linkage::from_names(kind, &pair).map_err(|reason| {
+            Error::Scenario(crate::scenario::ScenarioError::Invalid {
+                field: format!("robot.{key}"),
+                reason,
+            })
+        })?;
+        linkages.extend(linkage);
     }
     Ok(WheelOptions {
         wheels: table_value(table, "wheels", Vec::new())?,

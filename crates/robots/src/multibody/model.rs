@@ -91,6 +91,22 @@ impl AckermannLaw {
 }
 
 impl JointCoord {
+    /// A follower's joint value with the leader at coordinate `leader` (other kinds as they
+    /// are).
+    pub(crate) fn with_leader(self, leader: usize) -> Self {
+        match self {
+            Self::Mimic {
+                multiplier, offset, ..
+            } => Self::Mimic {
+                leader,
+                multiplier,
+                offset,
+            },
+            Self::Ackermann { law, .. } => Self::Ackermann { leader, law },
+            other => other,
+        }
+    }
+
     /// The coordinate the body's joint value is made from.
     pub(crate) fn coordinate(&self) -> Option<usize> {
         match *self {
@@ -273,14 +289,15 @@ impl MultibodyModel {
     }
 
     /// Makes the joint of coordinate `follower` follow coordinate `leader`: its body's joint
-    /// value becomes `make(leader')` (`leader'` the leader's index after the removal) and
-    /// `follower`'s coordinate is removed, the later ones moving down by one. `Err` with the
-    /// reason if `follower` is not a body's own coordinate, or a mimic joint follows it.
+    /// value becomes `coord` (a [`JointCoord::Mimic`] or [`JointCoord::Ackermann`]) with the
+    /// leader's index after the removal, and `follower`'s coordinate is removed, the later ones
+    /// moving down by one. `Err` with the reason if `follower` is not a body's own coordinate,
+    /// or a mimic joint follows it.
     pub(crate) fn couple(
         &mut self,
         follower: usize,
         leader: usize,
-        make: impl Fn(usize) -> JointCoord,
+        coord: JointCoord,
     ) -> Result<(), String> {
         if follower == leader
             || follower >= self.coordinates.len()
@@ -310,7 +327,7 @@ impl MultibodyModel {
         let new_leader = shift(leader);
         for b in &mut self.bodies {
             b.coord = match b.coord {
-                JointCoord::Free(k) if k == follower => make(new_leader),
+                JointCoord::Free(k) if k == follower => coord.with_leader(new_leader),
                 JointCoord::Free(k) => JointCoord::Free(shift(k)),
                 JointCoord::Mimic {
                     leader,

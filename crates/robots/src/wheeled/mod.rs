@@ -134,6 +134,25 @@ pub enum LinkageKind {
     Parallel,
 }
 
+impl Linkage {
+    /// The linkage `kind` of `names` = `[LEADER, FOLLOWER]` (as `--ackermann LEADER,FOLLOWER`
+    /// gives them): `None` for no names, `Err` with the reason for any other count.
+    pub fn from_names(kind: LinkageKind, names: &[String]) -> Result<Option<Self>, String> {
+        match names {
+            [] => Ok(None),
+            [leader, follower] => Ok(Some(Self {
+                kind,
+                leader: leader.clone(),
+                follower: follower.clone(),
+            })),
+            _ => Err(format!(
+                "names {} joints; it takes two, LEADER,FOLLOWER (the steering hinges)",
+                names.len()
+            )),
+        }
+    }
+}
+
 impl LinkageKind {
     /// The CLI option that names it.
     pub fn option(self) -> &'static str {
@@ -313,7 +332,7 @@ impl WheeledModel {
             first.couplings(&opts.linkages)?
         };
         let mut this = Self::build(doc, opts, &couplings).map_err(|e| locate(doc, e))?;
-        for (l, (_, _, law)) in opts.linkages.iter().zip(&couplings) {
+        for (l, law) in &couplings {
             this.notes.insert(
                 0,
                 match (l.kind, law) {
@@ -348,12 +367,9 @@ impl WheeledModel {
         Ok(this)
     }
 
-    /// `(follower, leader, the follower's joint value)` of each linkage, from this robot read
-    /// without them (its wheels, hinges and rear axle at `q = 0`).
-    fn couplings(
-        &self,
-        linkages: &[Linkage],
-    ) -> Result<Vec<(String, String, JointCoord)>, WheelError> {
+    /// Each linkage with the follower's joint value (its leader to be set), from this robot
+    /// read without them (its wheels, hinges and rear axle at `q = 0`).
+    fn couplings(&self, linkages: &[Linkage]) -> Result<Vec<(Linkage, JointCoord)>, WheelError> {
         let names = self.coordinate_names();
         let q0 = SVector::<f64, NV>::zeros();
         let poses = body_poses(&self.padded, &q0);
@@ -406,7 +422,7 @@ impl WheeledModel {
             let (sf, pf) = hinge(&l.follower)?;
             let coord = match l.kind {
                 LinkageKind::Parallel => JointCoord::Mimic {
-                    leader: usize::MAX,
+                    leader: 0,
                     multiplier: sl * sf,
                     offset: 0.0,
                 },
@@ -443,7 +459,7 @@ impl WheeledModel {
                     // Oriented so the leader's wheelbase is positive: β_f(0) = 0.
                     let o = ll.signum();
                     JointCoord::Ackermann {
-                        leader: usize::MAX,
+                        leader: 0,
                         law: crate::multibody::model::AckermannLaw {
                             leader_wheelbase: o * ll,
                             follower_wheelbase: o * lf,
@@ -454,7 +470,7 @@ impl WheeledModel {
                     }
                 }
             };
-            out.push((l.follower.clone(), l.leader.clone(), coord));
+            out.push((l.clone(), coord));
         }
         Ok(out)
     }
@@ -462,7 +478,7 @@ impl WheeledModel {
     fn build(
         doc: &UrdfDocument,
         opts: &WheelOptions,
-        couplings: &[(String, String, JointCoord)],
+        couplings: &[(Linkage, JointCoord)],
     ) -> Result<Self, WheelError> {
         check_unique("--wheels", &opts.wheels)?;
         check_unique("--locked", &opts.locked)?;
@@ -477,33 +493,19 @@ impl WheeledModel {
             locked_joints: opts.locked.iter().map(|n| (n.clone(), 0.0)).collect(),
         };
         let mut model = doc.multibody(&mb_opts)?;
-        for (follower, leader, coord) in couplings {
-            let (Some(f), Some(l)) = (
-                model.coordinate_index(follower),
-                model.coordinate_index(leader),
-            ) else {
-                continue;
+        for (l, coord) in couplings {
+            let index = |name: &str| {
+                model
+                    .coordinate_index(name)
+                    .ok_or(format!("'{name}' is not a coordinate"))
             };
-            let coord = *coord;
-            model
-                .couple(f, l, |leader| match coord {
-                    JointCoord::Mimic {
-                        multiplier, offset, ..
-                    } => JointCoord::Mimic {
-                        leader,
-                        multiplier,
-                        offset,
-                    },
-                    JointCoord::Ackermann { law, .. } => JointCoord::Ackermann { leader, law },
-                    other => other,
-                })
+            index(&l.follower)
+                .and_then(|f| Ok((f, index(&l.leader)?)))
+                .and_then(|(f, k)| model.couple(f, k, *coord))
                 .map_err(|reason| WheelError::Linkage {
-                    option: match coord {
-                        JointCoord::Ackermann { .. } => "--ackermann",
-                        _ => "--parallel",
-                    },
-                    leader: leader.clone(),
-                    follower: follower.clone(),
+                    option: l.kind.option(),
+                    leader: l.leader.clone(),
+                    follower: l.follower.clone(),
                     reason,
                 })?;
         }

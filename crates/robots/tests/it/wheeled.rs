@@ -1063,6 +1063,25 @@ fn the_turned_body_frame_null_space_equals_the_elimination_of_a() {
     );
 }
 
+const RACECAR: &str = "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf";
+
+/// The racecar's steering hinges linked by `kind` (left leading), driven at the left rear wheel
+/// and the left hinge.
+fn racecar_linked(kind: pfaff_robots::wheeled::LinkageKind) -> WheelOptions {
+    WheelOptions {
+        linkages: vec![pfaff_robots::wheeled::Linkage {
+            kind,
+            leader: "left_steering_hinge_joint".into(),
+            follower: "right_steering_hinge_joint".into(),
+        }],
+        actuated: vec![
+            "left_rear_wheel_joint".into(),
+            "left_steering_hinge_joint".into(),
+        ],
+        ..WheelOptions::default()
+    }
+}
+
 /// The MIT racecar (`urdf-corpus/pybullet_data/racecar/racecar.urdf`) with
 /// `--ackermann left_steering_hinge_joint,right_steering_hinge_joint`. From the file: rear
 /// wheels at x = 0 (y = ±0.1), steering hinges at (0.325, ±0.1), vertical (axis +z). The exact
@@ -1074,20 +1093,9 @@ fn the_turned_body_frame_null_space_equals_the_elimination_of_a() {
 /// row once its hinge is not at the Ackermann angle.
 #[test]
 fn the_racecar_with_an_ackermann_linkage_turns_about_one_centre() {
-    use pfaff_robots::wheeled::{Linkage, LinkageKind};
-    let file = "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf";
-    let linkage = |kind| WheelOptions {
-        linkages: vec![Linkage {
-            kind,
-            leader: "left_steering_hinge_joint".into(),
-            follower: "right_steering_hinge_joint".into(),
-        }],
-        actuated: vec![
-            "left_rear_wheel_joint".into(),
-            "left_steering_hinge_joint".into(),
-        ],
-        ..WheelOptions::default()
-    };
+    use pfaff_robots::wheeled::LinkageKind;
+    let file = RACECAR;
+    let linkage = racecar_linked;
     let m = load(file, &linkage(LinkageKind::Ackermann)).unwrap();
     assert_eq!((m.n(), m.m(), m.k()), (8, 6, 2), "{:?}", m.report().notes);
     assert!(
@@ -1175,21 +1183,9 @@ fn the_racecar_with_an_ackermann_linkage_turns_about_one_centre() {
 fn an_ackermann_follower_moves_the_dynamics_as_its_relation_says() {
     use nalgebra::{SMatrix, SVector};
     use pfaff_model::{PfaffianSystem, christoffel_coriolis};
-    use pfaff_robots::wheeled::{Linkage, LinkageKind};
-    let file = "tests/data/urdf-corpus/pybullet_data/racecar/racecar.urdf";
-    let opts = WheelOptions {
-        linkages: vec![Linkage {
-            kind: LinkageKind::Ackermann,
-            leader: "left_steering_hinge_joint".into(),
-            follower: "right_steering_hinge_joint".into(),
-        }],
-        actuated: vec![
-            "left_rear_wheel_joint".into(),
-            "left_steering_hinge_joint".into(),
-        ],
-        ..WheelOptions::default()
-    };
-    let linked = load(file, &opts).unwrap();
+    use pfaff_robots::wheeled::LinkageKind;
+    let file = RACECAR;
+    let linked = load(file, &racecar_linked(LinkageKind::Ackermann)).unwrap();
     let sys = linked.sized::<8, 6, 2>().unwrap();
     let free = load(file, &WheelOptions::default()).unwrap();
     let ftree = free.multibody().with_dof::<9>().unwrap();
