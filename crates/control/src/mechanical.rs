@@ -54,6 +54,13 @@ where
 /// `(q, v)`, from the product `C(q, q̇) q̇ + G` ([`PfaffianSystem::bias_forces`]) rather than
 /// the matrix: `C₂ v = Sᵀ (M Ṡ v + C(q, q̇) q̇) + B̄₁ K_v v` with `q̇ = S v`. The same values
 /// as [`reduced_matrices`] (up to rounding), for one `C q̇` instead of `C`.
+///
+/// For a robot whose `C` is the Christoffel matrix of `M`
+/// ([`PfaffianSystem::CORIOLIS_IS_CHRISTOFFEL`]) `C q̇` is not asked for at all:
+/// `Sᵀ (M Ṡ v + C q̇) = Sᵀ (Ṁ q̇ + M Ṡ v) − ½ [∂(q̇ᵀ M q̇)/∂q · S_j]_j`. One dual pass of `M`
+/// along each column `S_j` gives `M` and `∂M/∂S_j`, hence `Ṁ = Σ_j v_j ∂M/∂S_j` (`q̇ = S v`)
+/// and the second term; one dual pass of `S` along `q̇` gives `Ṡ v`: `K` passes over `M`,
+/// `O(K N²)` in all.
 #[inline(always)]
 pub fn reduced_inertia_and_bias<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
     sys: &Sys,
@@ -66,16 +73,90 @@ where
     Sys: PfaffianSystem<N, M, K>,
     Act: Actuator<K>,
 {
+    let (_, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(sys, actuator, q, v);
+    (m2, bias)
+}
+
+/// `q̇ = S v`, `M₂` and `C₂ v + G₂`: [`reduced_inertia_and_bias`] with the `q̇` it computes
+/// on the way.
+#[inline(always)]
+fn reduced_velocity_inertia_bias<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
+    sys: &Sys,
+    actuator: &Act,
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> (SVector<T, N>, SMatrix<T, K, K>, SVector<T, K>)
+where
+    T: Scalar,
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
     const { assert!(N == M + K, "K = N - M") };
+    let velocity_term = |s: &SMatrix<T, N, K>| {
+        let b1 = pfaff_model::reduction::reduced_input(s, &sys.input_matrix(q));
+        b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v)
+    };
+    if Sys::CORIOLIS_IS_CHRISTOFFEL && K > 0 {
+        let s = sys.null_space_basis(q);
+        let q_dot = s * v;
+        // Ṡ v: one dual pass of S along q̇.
+        let along = q.zip_map(&q_dot, Dual::new);
+        let s_along = sys.null_space_basis(&along);
+        let sdot_v = SVector::<T, N>::from_fn(|i, _| {
+            let mut acc = T::zero();
+            for k in 0..K {
+                acc += s_along[(i, k)].eps * v[k];
+            }
+            acc
+        });
+        // ∂M/∂S_j (one dual pass of M along each column of S; the first also gives M), and
+        // r_j = (∂M/∂S_j) q̇. Since q̇ = Σ_j v_j S_j, Ṁ q̇ = Σ_j v_j r_j: no pass along q̇.
+        let mut m = SMatrix::<T, N, N>::zeros();
+        let mut r = [SVector::<T, N>::zeros(); K];
+        for (j, rj) in r.iter_mut().enumerate() {
+            let qj = SVector::<Dual<T>, N>::from_fn(|i, _| Dual::new(q[i], s[(i, j)]));
+            let dm = sys.inertia_matrix(&qj);
+            if j == 0 {
+                m = SMatrix::from_fn(|a, b| dm[(a, b)].re);
+            }
+            *rj = SVector::from_fn(|a, _| {
+                let mut acc = T::zero();
+                for b in 0..N {
+                    acc += dm[(a, b)].eps * q_dot[b];
+                }
+                acc
+            });
+        }
+        // Ṁ q̇ + M Ṡ v + G: d/dt (M S v) with v held, plus the known forces.
+        let g = sys.generalized_forces(q, &q_dot);
+        let forces = SVector::<T, N>::from_fn(|a, _| {
+            let mut acc = g[a];
+            for (j, rj) in r.iter().enumerate() {
+                acc += rj[a] * v[j];
+            }
+            for b in 0..N {
+                acc += m[(a, b)] * sdot_v[b];
+            }
+            acc
+        });
+        // Sᵀ (Ṁ q̇ + M Ṡ v + G) − ½ ∂(q̇ᵀ M q̇)/∂q · S_j, with ½ q̇ᵀ (∂M/∂S_j) q̇ = ½ q̇ · r_j.
+        let half = T::from(0.5);
+        let mut bias = velocity_term(&s);
+        for (j, rj) in r.iter().enumerate() {
+            bias[j] += s.column(j).dot(&forces) - q_dot.dot(rj) * half;
+        }
+        // M₂ = Sᵀ M S (eq. 7).
+        let ms = m * s;
+        let m2 = s.transpose() * ms;
+        return (q_dot, m2, bias);
+    }
     let (s, s_dot) = null_space_basis_dot::<T, Sys, N, M, K>(sys, q, v);
     let q_dot = s * v;
     let m = sys.inertia_matrix(q);
     let m2 = pfaff_model::reduction::reduced_inertia(&m, &s);
-    let b1 = pfaff_model::reduction::reduced_input(&s, &sys.input_matrix(q));
     let forces = m * (s_dot * v) + sys.bias_forces(q, &q_dot);
-    let bias =
-        s.transpose() * forces + b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v);
-    (m2, bias)
+    let bias = s.transpose() * forces + velocity_term(&s);
+    (q_dot, m2, bias)
 }
 
 /// `M₂⁻¹ B₂` (eqs. 7, 8: the input fields' lower block) at `q`, from `M`, `B` and `S` only;
@@ -153,11 +234,22 @@ where
     #[inline(always)]
     fn drift<T: Scalar>(&self, x: &SVector<T, NX>) -> SVector<T, NX> {
         let (q, v) = split_state::<T, N, K, NX>(x);
+        let nan = || SVector::from_element(T::from(f64::NAN));
+        if Sys::CORIOLIS_IS_CHRISTOFFEL {
+            // eq. (8) from `C₂ v + G₂` by directional derivatives of `M` (see
+            // [`reduced_inertia_and_bias`]): neither `C` nor `C₂` is formed.
+            let (q_dot, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(
+                self.system,
+                self.actuator,
+                &q,
+                &v,
+            );
+            let v_dot = linalg::solve(&m2, &bias).map(|a| -a).unwrap_or_else(nan);
+            return join_state(&q_dot, &v_dot);
+        }
         let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, &q, &v);
         let q_dot = self.system.null_space_basis(&q) * v;
-        let v_dot = rm
-            .drift_acceleration(&v)
-            .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)));
+        let v_dot = rm.drift_acceleration(&v).unwrap_or_else(nan);
         join_state(&q_dot, &v_dot)
     }
 

@@ -39,7 +39,7 @@ mod scalar;
 mod system;
 
 pub use actuator::{Actuator, DcMotor, DirectTorque};
-pub use christoffel::christoffel_coriolis;
+pub use christoffel::{christoffel_coriolis, christoffel_coriolis_forces};
 pub use constraint::{
     PIVOT_RATIO_TOLERANCE, constrained_acceleration, constrained_acceleration_stabilized,
     constraint_forces, project_velocity,

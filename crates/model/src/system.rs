@@ -19,6 +19,18 @@ use crate::Scalar;
 /// Derivatives of these matrices (`Ṡ`, the Lie derivatives, the decoupling matrix) are
 /// computed by `pfaff-control` with forward-mode AD; robot authors never write them.
 pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
+    /// `true` if [`Self::coriolis_matrix`] is the Christoffel matrix of
+    /// [`Self::inertia_matrix`] (as [`crate::christoffel_coriolis`] builds it), so that
+    /// `C(q, q̇) q̇ = Ṁ q̇ − ½ ∂(q̇ᵀ M q̇)/∂q` (eq. 1 from the kinetic energy `½ q̇ᵀ M q̇`).
+    ///
+    /// The reduction then takes `Sᵀ C q̇` (eqs. 5, 7) from `K + 1` directional derivatives of
+    /// `M(q)` (along `q̇` and along each column of `S`) instead of forming `C`, whose
+    /// Christoffel form costs `N` passes over `M` and `N³` products: the reduced dynamics of a
+    /// robot with a dense `M` then cost `O(K N²)`, not `O(N³)`. The motion is the same (the
+    /// vector `C q̇` is the same). Default `false`: the reduction uses
+    /// [`Self::bias_forces`], whatever the robot computes there.
+    const CORIOLIS_IS_CHRISTOFFEL: bool = false;
+
     /// Inertia matrix `M(q)` (eq. 1), symmetric positive definite, `N × N`.
     fn inertia_matrix<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, N>;
 

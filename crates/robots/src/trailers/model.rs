@@ -2,7 +2,9 @@
 //! constraints (eqs. 2–4), and `M`, `C`, `B` (eq. 1) from the kinetic energy and virtual work.
 
 use nalgebra::{SMatrix, SVector};
-use pfaff_model::{ModelError, PfaffianSystem, Scalar, christoffel_coriolis};
+use pfaff_model::{
+    ModelError, PfaffianSystem, Scalar, christoffel_coriolis, christoffel_coriolis_forces,
+};
 
 use crate::trailers::{NTrailerParams, TractorLookAhead};
 
@@ -65,6 +67,10 @@ impl<const NT: usize, const NQ: usize, const M: usize> NTrailer<NT, NQ, M> {
 impl<const NT: usize, const NQ: usize, const M: usize> PfaffianSystem<NQ, M, 2>
     for NTrailer<NT, NQ, M>
 {
+    /// `C` is the Christoffel matrix of `M`: the reduction needs only directional derivatives
+    /// of `M` (`O(N²)` per pass, not the `O(N³)` of forming `C`).
+    const CORIOLIS_IS_CHRISTOFFEL: bool = true;
+
     /// `M(q)` (eq. 1) from the kinetic energy
     /// `T = ½ m₀ |Ṗ_c0|² + ½ J₀ θ̇₀² + Σ_i (½ m_i |Ṗ_i|² + ½ J_i θ̇_i²)`, with
     /// `Ṗ_c0 = [ẋ, ẏ] + a₀ θ̇₀ n₀`, `Ṗ_i = [ẋ, ẏ] − Σ_{j≤i} d_j θ̇_j n_j`,
@@ -117,6 +123,16 @@ impl<const NT: usize, const NQ: usize, const M: usize> PfaffianSystem<NQ, M, 2>
         q_dot: &SVector<T, NQ>,
     ) -> SMatrix<T, NQ, NQ> {
         christoffel_coriolis(|q| self.inertia_matrix(q), q, q_dot)
+    }
+
+    /// `C(q, q̇) q̇` of the same Christoffel `C`, by [`christoffel_coriolis_forces`]
+    /// (`Ṁ q̇ − ∂T/∂q`, `N + 1` passes over `M`, no `N³` sum).
+    fn coriolis_forces<T: Scalar>(
+        &self,
+        q: &SVector<T, NQ>,
+        q_dot: &SVector<T, NQ>,
+    ) -> SVector<T, NQ> {
+        christoffel_coriolis_forces(|q| self.inertia_matrix(q), q, q_dot)
     }
 
     /// `B(q)` (eq. 1) from the virtual work `δW = F (cos θ₀ δx + sin θ₀ δy) + τ δθ₀`:

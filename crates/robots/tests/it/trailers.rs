@@ -433,3 +433,137 @@ fn all_aliases_build_and_reduce() {
         NTrailer5 => (8, 10), NTrailer6 => (9, 11), NTrailer7 => (10, 12), NTrailer8 => (11, 13),
         NTrailer9 => (12, 14), NTrailer10 => (13, 15));
 }
+
+/// The trailers through the reduction's matrix route: every method forwarded, but
+/// `CORIOLIS_IS_CHRISTOFFEL` left at its default `false`, so `Reduced` forms `C` by Christoffel
+/// symbols (`N` passes over `M`) as it did before the `K + 1`-pass route existed.
+struct MatrixRoute<S>(S);
+
+impl<const NT: usize, const NQ: usize, const M: usize> PfaffianSystem<NQ, M, 2>
+    for MatrixRoute<NTrailer<NT, NQ, M>>
+{
+    fn inertia_matrix<T: Scalar>(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, NQ> {
+        self.0.inertia_matrix(q)
+    }
+    fn coriolis_matrix<T: Scalar>(
+        &self,
+        q: &SVector<T, NQ>,
+        q_dot: &SVector<T, NQ>,
+    ) -> SMatrix<T, NQ, NQ> {
+        self.0.coriolis_matrix(q, q_dot)
+    }
+    fn input_matrix<T: Scalar>(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, 2> {
+        self.0.input_matrix(q)
+    }
+    fn constraint_matrix<T: Scalar>(&self, q: &SVector<T, NQ>) -> SMatrix<T, M, NQ> {
+        self.0.constraint_matrix(q)
+    }
+    fn null_space_basis<T: Scalar>(&self, q: &SVector<T, NQ>) -> SMatrix<T, NQ, 2> {
+        self.0.null_space_basis(q)
+    }
+}
+
+/// The `K + 1`-pass route of the reduction (`Sᵀ C q̇` from directional derivatives of `M`,
+/// taken because the trailers declare `CORIOLIS_IS_CHRISTOFFEL`) gives the values of the
+/// matrix route (`C` by Christoffel symbols, `C₂ = Sᵀ (M Ṡ + C S)`) to rounding: `M₂`, the
+/// reduced bias, the drift `f(x)` of eq. (8), and `L_f h`, `L_f²h`, `D` (eqs. 11–12). Also
+/// `C q̇` by `christoffel_coriolis_forces` against the Christoffel matrix times `q̇`.
+fn check_routes_agree<const NT: usize, const NQ: usize, const M: usize, const NX: usize>(
+    raw_q: &[f64],
+    raw_qd: &[f64],
+    v: Vector2<f64>,
+) {
+    const { assert!(<NTrailer<NT, NQ, M> as PfaffianSystem<NQ, M, 2>>::CORIOLIS_IS_CHRISTOFFEL) };
+    const {
+        assert!(!<MatrixRoute<NTrailer<NT, NQ, M>> as PfaffianSystem<NQ, M, 2>>::CORIOLIS_IS_CHRISTOFFEL)
+    };
+    let robot = NTrailer::<NT, NQ, M>::new(params()).unwrap();
+    let matrix_route = MatrixRoute(robot);
+    let (q, qd) = (config::<NQ>(raw_q), config::<NQ>(raw_qd));
+    let rel = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
+
+    let cf = robot.coriolis_forces(&q, &qd);
+    let cm = robot.coriolis_matrix(&q, &qd) * qd;
+    let scale = cm.amax().max(1.0);
+    for i in 0..NQ {
+        assert!(
+            rel(cf[i], cm[i], scale) < 1e-12,
+            "C q̇[{i}]: {} vs {}",
+            cf[i],
+            cm[i]
+        );
+    }
+
+    let (m2, bias) = pfaff_control::reduced_inertia_and_bias(&robot, &DirectTorque, &q, &v);
+    let rm = reduced_matrices(&matrix_route, &DirectTorque, &q, &v);
+    let want_bias = rm.c2 * v + rm.g2;
+    let (ms, bs) = (rm.m2.amax(), want_bias.amax().max(1.0));
+    for (a, b) in m2.iter().zip(rm.m2.iter()) {
+        assert!(rel(*a, *b, ms) < 1e-12, "M₂: {a} vs {b}");
+    }
+    for (a, b) in bias.iter().zip(want_bias.iter()) {
+        assert!(rel(*a, *b, bs) < 1e-12, "C₂ v + G₂: {a} vs {b}");
+    }
+
+    let output = robot.look_ahead(L);
+    let out = OnConfiguration(&output);
+    let fast = Reduced::new(&robot, &DirectTorque);
+    let slow = Reduced::new(&matrix_route, &DirectTorque);
+    let x: SVector<f64, NX> = join_state(&q, &v);
+    let (f1, f2): (SVector<f64, NX>, SVector<f64, NX>) = (fast.drift(&x), slow.drift(&x));
+    let fs = f2.amax().max(1.0);
+    for i in 0..NX {
+        assert!(
+            rel(f1[i], f2[i], fs) < 1e-12,
+            "f[{i}]: {} vs {}",
+            f1[i],
+            f2[i]
+        );
+    }
+    let (l1, l2) = (
+        lie_derivatives(&fast, &out, &x).unwrap(),
+        lie_derivatives(&slow, &out, &x).unwrap(),
+    );
+    let pairs = l1
+        .lie_f_h
+        .iter()
+        .chain(l1.lie_f2_h.iter())
+        .chain(l1.decoupling.iter())
+        .zip(
+            l2.lie_f_h
+                .iter()
+                .chain(l2.lie_f2_h.iter())
+                .chain(l2.decoupling.iter()),
+        );
+    let ls = l2.lie_f2_h.amax().max(l2.decoupling.amax()).max(1.0);
+    for (a, b) in pairs {
+        assert!(rel(*a, *b, ls) < 1e-12, "Lie derivatives: {a} vs {b}");
+    }
+}
+
+#[test]
+fn christoffel_route_equals_matrix_route() {
+    let raws: [[f64; 13]; 3] = [
+        [
+            0.3, -1.2, 0.4, 0.1, -0.5, 0.9, -1.3, 0.2, 0.7, -0.4, 1.1, -0.8, 0.05,
+        ],
+        [
+            -2.0, 0.5, -2.8, -2.1, -1.0, 0.3, 1.6, 2.4, 2.9, 2.0, 1.2, 0.4, -0.3,
+        ],
+        [
+            1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        ],
+    ];
+    let rates = [
+        0.7, -0.3, 1.1, -0.9, 0.4, 0.25, -0.6, 0.8, -0.15, 0.5, -1.0, 0.35, 0.2,
+    ];
+    for (raw, v) in raws.iter().zip([
+        Vector2::new(0.8, -0.4),
+        Vector2::new(-1.3, 2.0),
+        Vector2::new(0.0, 0.0),
+    ]) {
+        check_routes_agree::<1, 4, 2, 6>(raw, &rates, v);
+        check_routes_agree::<3, 6, 4, 8>(raw, &rates, v);
+        check_routes_agree::<10, 13, 11, 15>(raw, &rates, v);
+    }
+}
