@@ -10,10 +10,10 @@
 
 use std::hint::black_box;
 
-use nalgebra::{SVector, Vector2, Vector5, Vector6};
+use nalgebra::{SVector, Vector5, Vector6};
 use pfaff::bench::{ns_per_call, paired};
 use pfaff::control::{
-    AdaptationError, AdaptiveController, Lissajous, Reduced, Reference, SparseAdRegressor,
+    AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
     lie_derivatives_generic, lie_derivatives_mechanical,
 };
 use pfaff::generated::GeneratedWmrController;
@@ -22,7 +22,6 @@ use pfaff::registry::{Registry, RobotTable};
 use pfaff::robots::mobile_manipulator::{
     BaseAndJoints, InputGainRegressor, MobileManipulator4, MobileManipulatorOptions,
 };
-use pfaff::robots::trailers::NTrailerParams;
 use pfaff::robots::wmr::closed_form::ClosedForm;
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrRegressor, WmrTheta};
 use pfaff::scenario::ControllerKind;
@@ -40,34 +39,21 @@ mod mm_lie_gen {
     include!("generated/mm_lie.rs");
 }
 
-macro_rules! trailer_row {
-    ($rows:ident, $alias:ident, $nq:literal, $nx:literal, $pairs:expr, $ms:expr) => {{
-        let robot =
-            pfaff::robots::trailers::$alias::new(NTrailerParams::TYPICAL).expect("typical trailer");
-        let out = robot.look_ahead(0.3);
-        let o = OnConfiguration(&out);
-        let red = Reduced::new(&robot, &DirectTorque);
-        let q = SVector::<f64, $nq>::from_fn(|i, _| {
-            if i < 2 {
-                i as f64
-            } else {
-                0.1 * (i as f64 - 2.0)
-            }
-        });
-        let x: SVector<f64, $nx> = join_state(&q, &Vector2::new(1.0, 0.2));
-        let ns = ns_per_call(
-            || {
-                black_box(lie_derivatives_generic(&red, &o, black_box(&x)));
-            },
-            $pairs,
-            $ms,
-        );
-        $rows.push(($nq, ns));
-    }};
-}
+#[path = "support/growth.rs"]
+mod growth;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
+    // `--growth-plots DIR`: also draw the growth figure (DIR/growth_cost_vs_size.{png,svg}).
+    let growth_plots = args
+        .iter()
+        .position(|a| a == "--growth-plots")
+        .map(|i| {
+            args.get(i + 1)
+                .cloned()
+                .ok_or("--growth-plots needs a directory")
+        })
+        .transpose()?;
     let json = args.iter().any(|a| a == "--json");
     let quick = args.iter().any(|a| a == "--quick");
     let (pairs, ms) = if quick { (5, 10.0) } else { (15, 40.0) };
@@ -223,18 +209,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ms * 5.0,
     );
     let steps = (scenario.t_end / scenario.dt).round();
-    // N-trailer: cost vs dimension.
-    let mut trailers: Vec<(usize, f64)> = Vec::new();
-    trailer_row!(trailers, NTrailer1, 4, 6, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer2, 5, 7, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer3, 6, 8, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer4, 7, 9, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer5, 8, 10, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer6, 9, 11, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer7, 10, 12, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer8, 11, 13, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer9, 12, 14, pairs.min(7), ms);
-    trailer_row!(trailers, NTrailer10, 13, 15, pairs.min(7), ms);
+    // Growth: cost against size (N-trailer chain, arm chain on a mobile base).
+    let families = [
+        growth::trailers(pairs.min(7), ms),
+        growth::arm_chain(pairs.min(7), ms),
+    ];
 
     // The mobile manipulator (TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, N = 7, K = 6):
     // L_f h + L_f^2 h + D by the mechanical engine, and the full control step.
@@ -435,22 +414,93 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         None => println!("  generated code (+ f, g) vs AD: release builds only"),
     }
-    println!("N-trailer, generic reduction + L_f h, L_f^2 h, D:");
-    for (n, ns) in &trailers {
+    for fam in &families {
+        println!("growth: {}", fam.caption);
+        let first = fam.points[0].1;
+        for (n, ns) in &fam.points {
+            println!(
+                "  n = {n:>2}: {ns:>10.1} ns  ({:.2} x n = {})",
+                ns / first,
+                fam.points[0].0
+            );
+        }
         println!(
-            "  n = {n:>2}: {ns:>10.1} ns  ({:.2} x n = 4)",
-            ns / trailers[0].1
+            "  fitted exponent {:.2} over n = {} .. {} (upper half of the sizes: {:.2})",
+            fam.exponent(),
+            fam.points[0].0,
+            fam.points[fam.points.len() - 1].0,
+            fam.tail_exponent()
         );
+    }
+    let trailers_n10 = families[0].at(10).unwrap_or(f64::NAN);
+    println!("  N-trailer chain at n = 10: {trailers_n10:.1} ns (target <= 10000)");
+    if let Some(dir) = &growth_plots {
+        plot_growth(std::path::Path::new(dir), &families)?;
     }
     let mm_lie_gen_ns = mm_gen.map_or("null".to_owned(), |m| format!("{:.1}", m.0));
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}}}"
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}, \"trailers_n10_ns\": {trailers_n10:.1}, \"growth_exponent_trailers\": {:.4}, \"growth_exponent_arm_chain\": {:.4}}}",
+            families[0].exponent(),
+            families[1].exponent()
         );
     } else {
         println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");
         println!("ratio_wheeled_urdf_mm_lie_over_mobile_manipulator={wm_ratio:.2}");
+        println!("trailers_n10_ns={trailers_n10:.0}");
+        for fam in &families {
+            println!("growth_exponent_{}={:.2}", fam.name, fam.exponent());
+        }
     }
+    Ok(())
+}
+
+/// The growth figure: one log–log panel per family, the measured points and the fitted line
+/// `ln ns = p ln n + c` with its slope `p` in the legend.
+fn plot_growth(
+    dir: &std::path::Path,
+    families: &[growth::Family],
+) -> Result<(), Box<dyn std::error::Error>> {
+    use pfaff::plot::{Panel, Series, plot_panels};
+    std::fs::create_dir_all(dir)?;
+    let panels: Vec<Panel> = families
+        .iter()
+        .map(|fam| {
+            let (p, c) = growth::Family::fit(&fam.points);
+            let ln = |&(n, t): &(usize, f64)| ((n as f64).log10(), t.log10());
+            let (lo, hi) = (
+                fam.points[0].0 as f64,
+                fam.points[fam.points.len() - 1].0 as f64,
+            );
+            let line = [lo, hi]
+                .iter()
+                .map(|&n| (n.log10(), (p * n.ln() + c) / std::f64::consts::LN_10))
+                .collect();
+            Panel {
+                caption: fam.caption.to_owned(),
+                x_label: "log10 n (coordinates)".to_owned(),
+                y_label: "log10 cost [ns]".to_owned(),
+                series: vec![
+                    Series {
+                        name: "measured".to_owned(),
+                        points: fam.points.iter().map(ln).collect(),
+                        reference: false,
+                    },
+                    Series {
+                        name: format!("fit: slope {p:.2}"),
+                        points: line,
+                        reference: true,
+                    },
+                ],
+                equal_aspect: false,
+            }
+        })
+        .collect();
+    plot_panels(
+        &dir.join("growth_cost_vs_size"),
+        "Cost of L_f h, L_f^2 h, D against size",
+        &panels,
+    )?;
     Ok(())
 }

@@ -2,7 +2,8 @@
 //! `pfaff::mm`) were replaced by one runner and one registry (issue 17) are reproduced: the
 //! paper's four runs, `car`, `trailers-3` and the mobile manipulator with their default seeds,
 //! and a 3-seed sweep of each, `trajectory.csv` and `summary.json` (and the sweep's
-//! `seeds_0_2.csv`, `aggregate_0_2.json`) to 1e-12 relative.
+//! `seeds_0_2.csv`, `aggregate_0_2.json`) to 1e-12 relative (a sweep's spread statistics, std,
+//! `Σ x²` and `M₂`, relative to the magnitude of the metric they spread over).
 //!
 //! The fixtures (`tests/data/recorded/`, made by `scripts/record_outputs.py` from 709cd5f's
 //! binary) keep every 20th trajectory row and the last: every row depends on the ones before
@@ -182,16 +183,26 @@ fn the_sweeps_are_reproduced() {
                 .find(|b| b.metric == renamed(&a.metric))
                 .unwrap_or_else(|| panic!("{name}: no aggregate {}", a.metric));
             assert_eq!(a.count, b.count, "{name} {}", a.metric);
-            for (x, y) in [
-                (b.mean, a.mean),
-                (b.std, a.std),
-                (b.min, a.min),
-                (b.max, a.max),
-                (b.sum, a.sum),
-                (b.sum_sq, a.sum_sq),
-                (b.m2, a.m2),
+            // The spread statistics are differences of nearly equal numbers: values that agree
+            // to 1e-12 of their own magnitude `x` give a standard deviation that agrees to
+            // 1e-12 of `x` (not of itself: three seeds' θ̂ of ≈ 1 have a std of ≈ 0.002), and
+            // `Σ x²`, `M₂` to 1e-12 of `count · x²`. Mean, min, max and sum: of themselves.
+            let x_scale = a.min.abs().max(a.max.abs());
+            let sq_scale = a.count as f64 * x_scale * x_scale;
+            for (x, y, scale, what) in [
+                (b.mean, a.mean, 0.0, "mean"),
+                (b.std, a.std, x_scale, "std"),
+                (b.min, a.min, 0.0, "min"),
+                (b.max, a.max, 0.0, "max"),
+                (b.sum, a.sum, 0.0, "sum"),
+                (b.sum_sq, a.sum_sq, sq_scale, "sum_sq"),
+                (b.m2, a.m2, sq_scale, "m2"),
             ] {
-                assert!(close(x, y, 0.0), "{name} {}: {x} vs {y}", a.metric);
+                assert!(
+                    close(x, y, scale),
+                    "{name} {} {what}: {x} vs {y}",
+                    a.metric
+                );
             }
         }
     }

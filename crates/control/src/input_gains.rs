@@ -4,6 +4,7 @@
 use nalgebra::{SMatrix, SVector};
 use pfaff_model::{Actuator, ParameterizedModel, PfaffianSystem, Scalar, linalg};
 
+use crate::mechanical::reduced_velocity_inertia_bias;
 use crate::{reduced_inertia_and_bias, reduced_input_acceleration};
 
 /// The reduced dynamics (eqs. 5–8) of a [`PfaffianSystem`] with an [`Actuator`], with the
@@ -50,7 +51,7 @@ where
     ) -> SVector<T, K> {
         let (m2, bias) =
             reduced_inertia_and_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
-        linalg::solve(&m2, &bias)
+        linalg::solve_spd(&m2, &bias)
             .map(|a| -a)
             .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)))
     }
@@ -64,5 +65,34 @@ where
         let g = reduced_input_acceleration::<T, Sys, Act, N, M, K>(self.system, self.actuator, q)
             .unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
         SMatrix::from_fn(|i, j| theta[i] * g[(i, j)])
+    }
+
+    /// Both accelerations from one reduction (`S`, `M₂`, `C₂ v + G₂`) and one `L D Lᵀ`
+    /// factorization of the SPD `M₂ = Sᵀ M S` (eq. 7): `M` is evaluated once, not once per
+    /// acceleration. NaN where `M₂` is not positive definite.
+    #[inline(always)]
+    fn accelerations<T: Scalar>(
+        &self,
+        theta: &SVector<T, K>,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> (SVector<T, K>, SMatrix<T, K, K>) {
+        let (s, _, m2, bias) =
+            reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
+        let b2 = pfaff_model::reduction::reduced_input(&s, &self.system.input_matrix(q))
+            * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());
+        match linalg::Ldlt::new(&m2) {
+            Some(f) => {
+                let g = f.solve(&b2);
+                (
+                    -f.solve(&bias),
+                    SMatrix::from_fn(|i, j| theta[i] * g[(i, j)]),
+                )
+            }
+            None => (
+                SVector::from_element(T::from(f64::NAN)),
+                SMatrix::from_element(T::from(f64::NAN)),
+            ),
+        }
     }
 }

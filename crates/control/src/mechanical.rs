@@ -73,19 +73,32 @@ where
     Sys: PfaffianSystem<N, M, K>,
     Act: Actuator<K>,
 {
-    let (_, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(sys, actuator, q, v);
+    let (_, _, m2, bias) =
+        reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(sys, actuator, q, v);
     (m2, bias)
 }
 
-/// `q̇ = S v`, `M₂` and `C₂ v + G₂`: [`reduced_inertia_and_bias`] with the `q̇` it computes
-/// on the way.
+/// `S`, `q̇ = S v`, `M₂` and `C₂ v + G₂`: [`reduced_inertia_and_bias`] with the `S` and `q̇`
+/// it computes on the way.
 #[inline(always)]
-fn reduced_velocity_inertia_bias<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
+pub(crate) fn reduced_velocity_inertia_bias<
+    T,
+    Sys,
+    Act,
+    const N: usize,
+    const M: usize,
+    const K: usize,
+>(
     sys: &Sys,
     actuator: &Act,
     q: &SVector<T, N>,
     v: &SVector<T, K>,
-) -> (SVector<T, N>, SMatrix<T, K, K>, SVector<T, K>)
+) -> (
+    SMatrix<T, N, K>,
+    SVector<T, N>,
+    SMatrix<T, K, K>,
+    SVector<T, K>,
+)
 where
     T: Scalar,
     Sys: PfaffianSystem<N, M, K>,
@@ -148,7 +161,7 @@ where
         // M₂ = Sᵀ M S (eq. 7).
         let ms = m * s;
         let m2 = s.transpose() * ms;
-        return (q_dot, m2, bias);
+        return (s, q_dot, m2, bias);
     }
     let (s, s_dot) = null_space_basis_dot::<T, Sys, N, M, K>(sys, q, v);
     let q_dot = s * v;
@@ -156,11 +169,11 @@ where
     let m2 = pfaff_model::reduction::reduced_inertia(&m, &s);
     let forces = m * (s_dot * v) + sys.bias_forces(q, &q_dot);
     let bias = s.transpose() * forces + velocity_term(&s);
-    (q_dot, m2, bias)
+    (s, q_dot, m2, bias)
 }
 
 /// `M₂⁻¹ B₂` (eqs. 7, 8: the input fields' lower block) at `q`, from `M`, `B` and `S` only;
-/// `None` if `M₂` is singular.
+/// `None` if `M₂` is not positive definite (`L D Lᵀ` with positive pivots).
 #[inline(always)]
 pub fn reduced_input_acceleration<T, Sys, Act, const N: usize, const M: usize, const K: usize>(
     sys: &Sys,
@@ -176,14 +189,14 @@ where
     let m2 = pfaff_model::reduction::reduced_inertia(&sys.inertia_matrix(q), &s);
     let b2 = pfaff_model::reduction::reduced_input(&s, &sys.input_matrix(q))
         * pfaff_model::lift::<T, K, K>(&actuator.input_gain());
-    linalg::solve(&m2, &b2)
+    linalg::solve_spd(&m2, &b2)
 }
 
 /// A mechanical system reduced to the companion form (8):
 /// `f(x) = [S v; −M₂⁻¹ (C₂ v + G₂)]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]` (`G₂ = Sᵀ G`, zero
 /// in the paper's form).
 ///
-/// `NX = N + K` is checked at compile time. A singular `M₂` yields non-finite values, which
+/// `NX = N + K` is checked at compile time. An `M₂` that is not positive definite (singular) yields non-finite values, which
 /// the engine reports as [`crate::ControlError::NonFinite`].
 #[derive(Debug, Clone, Copy)]
 pub struct Reduced<'a, Sys, Act, const N: usize, const M: usize, const K: usize> {
@@ -234,22 +247,18 @@ where
     #[inline(always)]
     fn drift<T: Scalar>(&self, x: &SVector<T, NX>) -> SVector<T, NX> {
         let (q, v) = split_state::<T, N, K, NX>(x);
-        let nan = || SVector::from_element(T::from(f64::NAN));
-        if Sys::CORIOLIS_IS_CHRISTOFFEL {
-            // eq. (8) from `C₂ v + G₂` by directional derivatives of `M` (see
-            // [`reduced_inertia_and_bias`]): neither `C` nor `C₂` is formed.
-            let (q_dot, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(
-                self.system,
-                self.actuator,
-                &q,
-                &v,
-            );
-            let v_dot = linalg::solve(&m2, &bias).map(|a| -a).unwrap_or_else(nan);
-            return join_state(&q_dot, &v_dot);
-        }
-        let rm = reduced_matrices::<T, Sys, Act, N, M, K>(self.system, self.actuator, &q, &v);
-        let q_dot = self.system.null_space_basis(&q) * v;
-        let v_dot = rm.drift_acceleration(&v).unwrap_or_else(nan);
+        // eq. (8) from `C₂ v + G₂` directly (`C₂` itself is never formed: see
+        // [`reduced_inertia_and_bias`]), solved with the `L D Lᵀ` factorization of the SPD
+        // `M₂`, whose only decisions are its positive pivots.
+        let (_, q_dot, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(
+            self.system,
+            self.actuator,
+            &q,
+            &v,
+        );
+        let v_dot = linalg::solve_spd(&m2, &bias)
+            .map(|a| -a)
+            .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)));
         join_state(&q_dot, &v_dot)
     }
 
@@ -260,7 +269,8 @@ where
         let m2 = pfaff_model::reduction::reduced_inertia(&self.system.inertia_matrix(&q), &s);
         let b1 = pfaff_model::reduction::reduced_input(&s, &self.system.input_matrix(&q));
         let b2 = b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());
-        let g = linalg::solve(&m2, &b2).unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
+        let g =
+            linalg::solve_spd(&m2, &b2).unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
         let mut out = SMatrix::<T, NX, K>::zeros();
         out.fixed_rows_mut::<K>(N).copy_from(&g);
         out

@@ -53,8 +53,7 @@ where
     H: OutputMap<N, NY>,
 {
     let s = model.kinematics(q);
-    let a = model.drift_acceleration(theta, q, v);
-    let g = model.input_acceleration(theta, q);
+    let (a, g) = model.accelerations(theta, q, v);
     // J S, column by column (eq. 11: ẏ = J S v).
     let mut js = SMatrix::<T, NY, K>::zeros();
     let mut h = SVector::<T, NY>::zeros();

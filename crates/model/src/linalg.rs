@@ -65,6 +65,86 @@ pub fn solve<T: Scalar, const K: usize, const C: usize>(
     Some(x)
 }
 
+/// The `L D Lᵀ` factorization of a symmetric positive definite `A` (`L` unit lower
+/// triangular, `D` diagonal), generic over the scalar: no square roots and no pivot search, so
+/// the only decisions are the checks that every pivot `d_i` is positive and finite (on the
+/// scalar's own `>`: a tracing scalar records them as its only conditions). Used for the
+/// reduced inertia `M₂ = Sᵀ M S` (eq. 7), which is SPD wherever the model is valid; half the
+/// work of [`solve`]'s elimination, and one factorization serves several right-hand sides.
+#[derive(Debug, Clone, Copy)]
+pub struct Ldlt<T: Scalar, const K: usize> {
+    /// `L` below the diagonal; the diagonal holds `1 / d_i`.
+    l: SMatrix<T, K, K>,
+}
+
+impl<T: Scalar, const K: usize> Ldlt<T, K> {
+    /// Factors `A` (only its lower triangle is read). `None` if a pivot `d_i` is not positive
+    /// and finite: `A` is not positive definite (or not finite).
+    #[inline]
+    pub fn new(a: &SMatrix<T, K, K>) -> Option<Self> {
+        let mut l = SMatrix::<T, K, K>::zeros();
+        let mut d = [T::zero(); K];
+        for j in 0..K {
+            let mut dj = a[(j, j)];
+            for k in 0..j {
+                dj -= l[(j, k)] * l[(j, k)] * d[k];
+            }
+            if !(dj > 0.0 && dj < f64::INFINITY) {
+                return None;
+            }
+            d[j] = dj;
+            let inv = dj.recip();
+            l[(j, j)] = inv;
+            for i in j + 1..K {
+                let mut acc = a[(i, j)];
+                for k in 0..j {
+                    acc -= l[(i, k)] * l[(j, k)] * d[k];
+                }
+                l[(i, j)] = acc * inv;
+            }
+        }
+        Some(Self { l })
+    }
+
+    /// `X = A⁻¹ B`: forward substitution with `L`, scaling by `D⁻¹`, back substitution with
+    /// `Lᵀ`.
+    #[inline]
+    pub fn solve<const C: usize>(&self, b: &SMatrix<T, K, C>) -> SMatrix<T, K, C> {
+        let l = &self.l;
+        let mut x = *b;
+        for c in 0..C {
+            for i in 0..K {
+                let mut acc = x[(i, c)];
+                for k in 0..i {
+                    acc -= l[(i, k)] * x[(k, c)];
+                }
+                x[(i, c)] = acc;
+            }
+            for i in 0..K {
+                x[(i, c)] *= l[(i, i)];
+            }
+            for i in (0..K).rev() {
+                let mut acc = x[(i, c)];
+                for k in i + 1..K {
+                    acc -= l[(k, i)] * x[(k, c)];
+                }
+                x[(i, c)] = acc;
+            }
+        }
+        x
+    }
+}
+
+/// Solves `A X = B` for a symmetric positive definite `A` by [`Ldlt`]; `None` if a pivot is
+/// not positive and finite.
+#[inline]
+pub fn solve_spd<T: Scalar, const K: usize, const C: usize>(
+    a: &SMatrix<T, K, K>,
+    b: &SMatrix<T, K, C>,
+) -> Option<SMatrix<T, K, C>> {
+    Ldlt::new(a).map(|f| f.solve(b))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,5 +164,26 @@ mod tests {
     fn singular_is_none() {
         let a = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0);
         assert!(solve(&a, &Vector3::new(1.0, 1.0, 1.0)).is_none());
+    }
+
+    #[test]
+    fn ldlt_solves_an_spd_system() {
+        // An SPD matrix with off-diagonal coupling, two right-hand sides, against the
+        // elimination above.
+        let a = Matrix3::new(4.0, 1.0, -0.5, 1.0, 3.0, 0.25, -0.5, 0.25, 2.0);
+        let b = nalgebra::Matrix3x2::new(1.0, 0.0, -2.0, 1.0, 0.5, 3.0);
+        let x = solve_spd(&a, &b).unwrap();
+        assert!((a * x - b).amax() < 1e-14);
+        assert!((x - solve(&a, &b).unwrap()).amax() < 1e-14);
+    }
+
+    #[test]
+    fn ldlt_refuses_what_is_not_positive_definite() {
+        // Symmetric but indefinite (eigenvalues 3 and −1), singular, and NaN.
+        let indefinite = nalgebra::Matrix2::new(1.0, 2.0, 2.0, 1.0);
+        assert!(Ldlt::new(&indefinite).is_none());
+        assert!(Ldlt::new(&nalgebra::Matrix2::new(1.0, 1.0, 1.0, 1.0)).is_none());
+        assert!(Ldlt::new(&nalgebra::Matrix2::new(f64::NAN, 0.0, 0.0, 1.0)).is_none());
+        assert!(Ldlt::new(&nalgebra::Matrix2::new(1.0, 0.0, 0.0, 2.0)).is_some());
     }
 }

@@ -28,6 +28,23 @@ pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
         theta: &SVector<T, P>,
         q: &SVector<T, N>,
     ) -> SMatrix<T, K, K>;
+
+    /// Both accelerations at once, `(a(q, v; θ), G(q; θ))`: the default calls
+    /// [`Self::drift_acceleration`] and [`Self::input_acceleration`]; a model whose two share
+    /// their expensive part (`M₂` and its factorization) overrides it to compute that once.
+    /// The Lie engine of `pfaff-control` asks for this.
+    #[inline(always)]
+    fn accelerations<T: Scalar>(
+        &self,
+        theta: &SVector<T, P>,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> (SVector<T, K>, SMatrix<T, K, K>) {
+        (
+            self.drift_acceleration(theta, q, v),
+            self.input_acceleration(theta, q),
+        )
+    }
 }
 
 /// A [`ParameterizedModel`] frozen at one parameter vector (e.g. `θ̂`), as a [`ControlAffine`]

@@ -446,3 +446,32 @@ proptest! {
         prop_assert!((fd.bias - (a.c2 * v + a.g2)).amax() <= 1e-10 * (1.0 + fd.bias.amax()));
     }
 }
+
+/// The model's accelerations from one CRBA, the block structure of `S_f` and one `L D Lᵀ`
+/// factorization (`ParameterizedModel::accelerations`) equal the dense route: `M₂`, `C₂ v + G₂`
+/// and `B₂` by AD on the reduced system (`reduced_matrices`), `B₂ = S_fᵀ E` as a dense product,
+/// and `M₂⁻¹` by nalgebra's LU; and they equal the model's two separate methods.
+#[test]
+fn one_factorization_equals_the_dense_route() {
+    let mm = manipulator();
+    let q0 = SVector::<f64, 7>::zeros();
+    assert_eq!(
+        mm.reduced_input(),
+        mm.full_null_space(&q0).transpose() * mm.input_placement()
+    );
+    let theta = SVector::<f64, 6>::from_fn(|i, _| 0.7 + 0.13 * i as f64);
+    for seed in 0..10 {
+        let (q, v) = state(seed);
+        let rm = reduced_matrices::<f64, _, _, 7, 1, 6>(&mm, &DirectTorque, &q, &v);
+        let lu = rm.m2.lu();
+        let a_dense = -lu.solve(&(rm.c2 * v + rm.g2)).unwrap();
+        let g_dense = SMatrix::<f64, 6, 6>::from_diagonal(&theta) * lu.solve(&rm.b2).unwrap();
+        let (a, g) = ParameterizedModel::<7, 6, 6>::accelerations(&mm, &theta, &q, &v);
+        assert_relative_eq!(a, a_dense, max_relative = 1e-10, epsilon = 1e-12);
+        assert_relative_eq!(g, g_dense, max_relative = 1e-12, epsilon = 1e-12);
+        let a_sep = ParameterizedModel::<7, 6, 6>::drift_acceleration(&mm, &theta, &q, &v);
+        let g_sep = ParameterizedModel::<7, 6, 6>::input_acceleration(&mm, &theta, &q);
+        assert_relative_eq!(a, a_sep, max_relative = 1e-14, epsilon = 1e-14);
+        assert_relative_eq!(g, g_sep, max_relative = 1e-14, epsilon = 1e-14);
+    }
+}
