@@ -151,6 +151,15 @@ pub enum MultibodyError {
         /// The `NV` asked for.
         requested: usize,
     },
+    /// [`super::Multibody::frame_placements`] given a buffer whose length is not the number
+    /// of links ([`super::MultibodyModel::link_names`]).
+    #[error("the model has {links} link frames, the buffer holds {given}")]
+    FrameBufferSize {
+        /// The number of links.
+        links: usize,
+        /// The buffer's length.
+        given: usize,
+    },
     /// [`super::MultibodyModel::set_gravity`] given a value that is not finite.
     #[error("gravity must be finite, got {value}")]
     NonFiniteGravity {

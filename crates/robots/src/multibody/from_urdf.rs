@@ -343,6 +343,8 @@ fn build_unlocated(
             name: link.name.clone(),
             body: link_body[l],
             pose: link_pose[l],
+            pose_rot: rotation_matrix(&link_pose[l]),
+            pose_is_identity: link_pose[l] == Isometry3::identity(),
         })
         .collect();
     Ok((

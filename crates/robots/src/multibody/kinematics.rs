@@ -7,13 +7,33 @@ use pfaff_model::Scalar;
 
 use super::model::{Body, JointCoord, JointKind, MultibodyModel};
 use super::spatial::{Motion, lift_v, lift3};
-use super::{MAX_BODIES, Multibody};
+use super::{MAX_BODIES, Multibody, MultibodyError};
 
 /// A body's pose in the world frame: `p_world = rot · p_body + pos`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BodyPose<T: Scalar> {
     pub(crate) rot: Matrix3<T>,
     pub(crate) pos: Vector3<T>,
+}
+
+/// A link frame's placement in the root frame (world frame for a planar or floating root),
+/// `p_root = rotation · p_link + translation` ([`Multibody::frame_placements`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FramePlacement<T: Scalar> {
+    /// The frame's orientation `ᵂR_link`.
+    pub rotation: Matrix3<T>,
+    /// The frame's origin `ᵂp_link`, m.
+    pub translation: Vector3<T>,
+}
+
+impl<T: Scalar> FramePlacement<T> {
+    /// The identity placement (to fill a buffer for [`Multibody::frame_placements`]).
+    pub fn identity() -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
+    }
 }
 
 /// Per-body poses, on the stack.
@@ -123,6 +143,45 @@ impl<const NV: usize> Multibody<'_, NV> {
         let poses = body_poses(self.model, q);
         let b = &poses[l.body];
         b.pos + b.rot * lift_v::<T>(&l.pose.translation.vector)
+    }
+
+    /// Forward kinematics of every link frame (Featherstone §4.1, the tree's poses
+    /// `ᵂX_b = ᵂX_λ · X_J(q)` parent to child, then the fixed link frame in its body,
+    /// `ᵂR_link = ᵂR_b · ᵇR_link`, `ᵂp_link = ᵂR_b · ᵇp_link + ᵂp_b`; Pinocchio's
+    /// `framesForwardKinematics`), written into `out` in [`MultibodyModel::link_names`] order:
+    /// the placement in the root frame (world frame for a planar or floating root).
+    /// Allocation-free: `out` is the caller's, of length [`MultibodyModel::link_names`]`.len()`
+    /// ([`FramePlacement::identity`] fills one); any other length is
+    /// [`MultibodyError::FrameBufferSize`], with `out` unchanged. Agrees with
+    /// [`Self::link_position`] and [`Self::frame_origins`] on the translations.
+    pub fn frame_placements<T: Scalar>(
+        &self,
+        q: &SVector<T, NV>,
+        out: &mut [FramePlacement<T>],
+    ) -> Result<(), MultibodyError> {
+        let links = &self.model.links;
+        if out.len() != links.len() {
+            return Err(MultibodyError::FrameBufferSize {
+                links: links.len(),
+                given: out.len(),
+            });
+        }
+        let poses = body_poses(self.model, q);
+        for (o, l) in out.iter_mut().zip(links) {
+            let b = &poses[l.body];
+            *o = if l.pose_is_identity {
+                FramePlacement {
+                    rotation: b.rot,
+                    translation: b.pos,
+                }
+            } else {
+                FramePlacement {
+                    rotation: b.rot * lift3::<T>(&l.pose_rot),
+                    translation: b.pos + b.rot * lift_v::<T>(&l.pose.translation.vector),
+                }
+            };
+        }
+        Ok(())
     }
 
     /// Every link's frame origin in the root frame, by name (allocates; for reports).

@@ -75,6 +75,7 @@ mod spatial;
 use std::path::Path;
 
 pub use error::MultibodyError;
+pub use kinematics::FramePlacement;
 pub use model::MultibodyModel;
 
 use crate::urdf::UrdfDocument;

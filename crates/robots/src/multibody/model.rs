@@ -189,6 +189,10 @@ pub(crate) struct Link {
     pub(crate) body: usize,
     /// The link frame in the body frame.
     pub(crate) pose: Isometry3<f64>,
+    /// `pose`'s rotation as a matrix.
+    pub(crate) pose_rot: Matrix3<f64>,
+    /// Whether `pose` is exactly the identity (the link frame is the body frame).
+    pub(crate) pose_is_identity: bool,
 }
 
 /// A tree of rigid bodies read from URDF (see the [module docs](super)): joint types, axes and

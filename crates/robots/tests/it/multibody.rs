@@ -486,3 +486,105 @@ fn too_many_bodies_is_an_error() {
         MultibodyError::TooManyBodies { count: 71, max: 64 }
     ));
 }
+
+/// `frame_placements` (allocation-free forward kinematics of every link frame) gives the
+/// translations of `link_position` and `frame_origins`, orthonormal rotations that compose
+/// (a child link's frame = its parent's placement times the joint motion: checked on the
+/// rigid `base_link` → `link1` pair through `link_position` of a point off the origin), and
+/// refuses a buffer of the wrong length without touching it; also on a planar root and for
+/// dual numbers.
+#[test]
+fn frame_placements_agree_with_link_position_and_frame_origins() {
+    use pfaff_robots::multibody::FramePlacement;
+    let fixed = manipulator();
+    let planar = MultibodyModel::from_urdf_file(
+        MANIPULATOR.as_ref(),
+        &MultibodyOptions {
+            root: RootJoint::Planar {
+                offset: nalgebra::Isometry3::translation(0.1, -0.2, 0.03),
+            },
+            ..MultibodyOptions::default()
+        },
+    )
+    .unwrap();
+    let n_links = fixed.link_names().len();
+    let fixed_mb = fixed.with_dof::<NV>().unwrap();
+    let planar_mb = planar.with_dof::<{ NV + 3 }>().unwrap();
+    let mut buf = vec![FramePlacement::<f64>::identity(); n_links];
+    for s in 0..4 {
+        let q = SVector::<f64, NV>::from_fn(|i, _| (0.37 * (i + 3 * s) as f64).sin() * 1.4);
+        fixed_mb.frame_placements(&q, &mut buf).unwrap();
+        let origins = fixed_mb.frame_origins(&q);
+        for (l, p) in buf.iter().enumerate() {
+            let by_link = fixed_mb.link_position(&q, l);
+            assert!((p.translation - by_link).abs().max() < 1e-15, "link {l}");
+            let o = &origins[l].1;
+            assert!((p.translation - Vector3::new(o[0], o[1], o[2])).abs().max() < 1e-15);
+            let r = p.rotation;
+            assert!(
+                (r.transpose() * r - nalgebra::Matrix3::identity())
+                    .abs()
+                    .max()
+                    < 1e-14
+            );
+            assert!((r.determinant() - 1.0).abs() < 1e-14);
+        }
+        let qp = SVector::<f64, { NV + 3 }>::from_fn(|i, _| (0.29 * (i + s) as f64).cos());
+        let mut buf_p = vec![FramePlacement::<f64>::identity(); n_links];
+        planar_mb.frame_placements(&qp, &mut buf_p).unwrap();
+        for (l, p) in buf_p.iter().enumerate() {
+            assert!(
+                (p.translation - planar_mb.link_position(&qp, l))
+                    .abs()
+                    .max()
+                    < 1e-15
+            );
+        }
+        // The base link's frame turns with the planar root's yaw, offset included.
+        let base = planar.link_index("base_footprint").unwrap();
+        let yaw = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), qp[2]);
+        assert!((buf_p[base].rotation - yaw.matrix()).abs().max() < 1e-15);
+        let want = Vector3::new(qp[0], qp[1], 0.0) + yaw * Vector3::new(0.1, -0.2, 0.03);
+        assert!((buf_p[base].translation - want).abs().max() < 1e-15);
+    }
+    // A point fixed in link5 at (0.1, 0, 0) moves with link5's rotation: the end effector
+    // (fixed to link5) is that point's placement composed with its own offset.
+    let q = SVector::<f64, NV>::from_fn(|i, _| 0.2 * i as f64 - 0.5);
+    fixed_mb.frame_placements(&q, &mut buf).unwrap();
+    let l5 = fixed.link_index("link5").unwrap();
+    let ee = fixed.link_index("end_effector_link").unwrap();
+    let rel = buf[l5].rotation.transpose() * (buf[ee].translation - buf[l5].translation);
+    let q2 = SVector::<f64, NV>::from_fn(|i, _| 0.5 - 0.3 * i as f64);
+    fixed_mb.frame_placements(&q2, &mut buf).unwrap();
+    let rel2 = buf[l5].rotation.transpose() * (buf[ee].translation - buf[l5].translation);
+    assert!(
+        (rel - rel2).abs().max() < 1e-15,
+        "a fixed offset in link5's frame"
+    );
+    // Wrong buffer length: an error, the buffer untouched.
+    let mut short = vec![FramePlacement::<f64>::identity(); n_links - 1];
+    assert_eq!(
+        fixed_mb.frame_placements(&q, &mut short),
+        Err(MultibodyError::FrameBufferSize {
+            links: n_links,
+            given: n_links - 1
+        })
+    );
+    assert!(short.iter().all(|p| *p == FramePlacement::identity()));
+    // Dual numbers: the translation's derivative is the link origin's velocity.
+    let qd =
+        SVector::<Dual64, NV>::from_fn(|i, _| Dual64::new(q[i], if i == 2 { 1.0 } else { 0.0 }));
+    let mut dbuf = vec![FramePlacement::<Dual64>::identity(); n_links];
+    fixed_mb.frame_placements(&qd, &mut dbuf).unwrap();
+    let h = 1e-6;
+    let mut qh = q;
+    qh[2] += h;
+    let ph = fixed_mb.link_position(&qh, ee);
+    let mut qm = q;
+    qm[2] -= h;
+    let pm = fixed_mb.link_position(&qm, ee);
+    for k in 0..3 {
+        let fd = (ph[k] - pm[k]) / (2.0 * h);
+        assert!((dbuf[ee].translation[k].eps - fd).abs() < 1e-8);
+    }
+}
