@@ -3,12 +3,38 @@
 //! sparsity).
 
 use arrayvec::ArrayVec;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix3, SMatrix, SVector};
 use pfaff_model::Scalar;
 
-use super::kinematics::{body_poses, motion_subspace};
-use super::spatial::{Inertia, lift_v};
+use super::kinematics::{BodyPose, Poses, body_pose, motion_subspace};
+use super::model::Body;
+use super::spatial::{Inertia, Motion, lift_v, lift3};
 use super::{MAX_BODIES, Multibody};
+
+/// Body `b`'s spatial inertia about the world origin at pose `p` (Featherstone eq. 2.63 in
+/// ground coordinates): centre of mass `c = p + R c_b`, rotational inertia about it
+/// `R I_b Rᵀ` (symmetric: the upper triangle computed, mirrored).
+#[inline(always)]
+pub(crate) fn world_inertia<T: Scalar>(b: &Body, p: &BodyPose<T>) -> Inertia<T> {
+    // A body of mass 0 keeps its rotational inertia (a tensor without mass, as the file
+    // gives it and Pinocchio uses it); with a zero tensor it is massless.
+    if b.is_massless() {
+        return Inertia::zero();
+    }
+    let c = p.pos + p.rot * lift_v::<T>(&b.com);
+    let ri = p.rot * lift3::<T>(&b.inertia);
+    let mut i_c = Matrix3::<T>::zeros();
+    for i in 0..3 {
+        for j in i..3 {
+            let v = ri[(i, 0)] * p.rot[(j, 0)]
+                + ri[(i, 1)] * p.rot[(j, 1)]
+                + ri[(i, 2)] * p.rot[(j, 2)];
+            i_c[(i, j)] = v;
+            i_c[(j, i)] = v;
+        }
+    }
+    Inertia::from_body(b.mass, &c, &i_c)
+}
 
 impl<const NV: usize> Multibody<'_, NV> {
     /// The body spatial inertias `I_i` about the world origin at the given poses.
@@ -16,21 +42,11 @@ impl<const NV: usize> Multibody<'_, NV> {
         &self,
         poses: &super::kinematics::Poses<T>,
     ) -> ArrayVec<Inertia<T>, MAX_BODIES> {
-        self.model
-            .bodies
-            .iter()
-            .zip(poses)
-            .map(|(b, p)| {
-                // A body of mass 0 keeps its rotational inertia (a tensor without mass, as the
-                // file gives it and Pinocchio uses it); with a zero tensor it is massless.
-                if b.mass == 0.0 && b.inertia == nalgebra::Matrix3::zeros() {
-                    return Inertia::zero();
-                }
-                let c = p.pos + p.rot * lift_v::<T>(&b.com);
-                let i_c = p.rot * super::spatial::lift3::<T>(&b.inertia) * p.rot.transpose();
-                Inertia::from_body(b.mass, &c, &i_c)
-            })
-            .collect()
+        let mut out = ArrayVec::new();
+        for (b, p) in self.model.bodies.iter().zip(poses) {
+            out.push(world_inertia(b, p));
+        }
+        out
     }
 
     /// The joint-space inertia matrix `M(q)` (full, symmetric) by the composite-rigid-body
@@ -39,31 +55,36 @@ impl<const NV: usize> Multibody<'_, NV> {
     ///
     /// Mimic followers have no coordinate: their columns are accumulated into the leader's,
     /// weighted by the multiplier, so the result is `Jᵀ M_bodies J` with `q̇_bodies = J q̇`.
-    /// Allocation-free.
+    /// Allocation-free: one forward pass (pose, world inertia, motion subspace per body, into
+    /// stack buffers filled in place), one backward pass.
     pub fn mass_matrix<T: Scalar>(&self, q: &SVector<T, NV>) -> SMatrix<T, NV, NV> {
         let bodies = &self.model.bodies;
-        let poses = body_poses(self.model, q);
-        let mut composite = self.world_inertias(&poses);
+        let mut poses: Poses<T> = ArrayVec::new();
+        let mut composite: ArrayVec<Inertia<T>, MAX_BODIES> = ArrayVec::new();
+        let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
+        let mut column: ArrayVec<Option<(usize, T)>, MAX_BODIES> = ArrayVec::new();
+        for body in bodies {
+            let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+            composite.push(world_inertia(body, &pose));
+            subspace.push(motion_subspace(body, &pose));
+            column.push(body.coord.rate_column(q));
+            poses.push(pose);
+        }
         for i in (0..bodies.len()).rev() {
             if let Some(p) = bodies[i].parent {
                 let ci = composite[i];
                 composite[p] = composite[p].add(&ci);
             }
         }
-        let subspace: ArrayVec<_, MAX_BODIES> = bodies
-            .iter()
-            .zip(&poses)
-            .map(|(b, p)| motion_subspace(b, p))
-            .collect();
         let mut m = SMatrix::<T, NV, NV>::zeros();
         for i in 0..bodies.len() {
-            let Some((ki, wi)) = bodies[i].coord.rate_column(q) else {
+            let Some((ki, wi)) = column[i] else {
                 continue;
             };
             let f = composite[i].apply(&subspace[i]);
             let mut j = Some(i);
             while let Some(jj) = j {
-                if let Some((kj, wj)) = bodies[jj].coord.rate_column(q) {
+                if let Some((kj, wj)) = column[jj] {
                     let v = subspace[jj].dot(&f) * (wi * wj);
                     m[(ki, kj)] += v;
                     if jj != i {

@@ -21,17 +21,22 @@ fn body(
     coord: JointCoord,
     name: &str,
 ) -> Body {
-    Body {
+    let mut b = Body {
         parent,
         placement,
-        placement_rot: rotation_matrix(&placement),
+        placement_rot: nalgebra::Matrix3::identity(),
+        rot_k: nalgebra::Matrix3::zeros(),
+        rot_k2: nalgebra::Matrix3::zeros(),
+        shape: super::model::PoseShape::General,
         kind,
         coord,
         joint_name: name.to_owned(),
         mass: 0.0,
         com: Vector3::zeros(),
         inertia: nalgebra::Matrix3::zeros(),
-    }
+    };
+    b.set_placement_rot(rotation_matrix(&placement));
+    b
 }
 
 /// The unit axis of a movable joint, checked as the WMR loader checks wheel axes. Without an

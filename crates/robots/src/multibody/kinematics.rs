@@ -5,7 +5,7 @@ use arrayvec::ArrayVec;
 use nalgebra::{Matrix3, SVector, Vector3};
 use pfaff_model::Scalar;
 
-use super::model::{Body, JointCoord, JointKind, MultibodyModel};
+use super::model::{Body, JointCoord, JointKind, MultibodyModel, PoseShape};
 use super::spatial::{Motion, lift_v, lift3};
 use super::{MAX_BODIES, Multibody, MultibodyError};
 
@@ -67,14 +67,8 @@ pub(crate) fn joint_rate<T: Scalar, const NV: usize>(
     }
 }
 
-/// Rodrigues' formula `R = E + sin q [a]× + (1 − cos q) [a]×²` for a unit axis `a`.
-fn axis_rotation<T: Scalar>(axis: &Vector3<f64>, angle: T) -> Matrix3<T> {
-    let k = axis.cross_matrix();
-    let (s, c) = angle.sin_cos();
-    lift3::<T>(&Matrix3::identity()) + lift3::<T>(&k) * s + lift3::<T>(&(k * k)) * (T::one() - c)
-}
-
 /// Every body's world pose at `q` (parents before children).
+#[inline(always)]
 pub(crate) fn body_poses<T: Scalar, const NV: usize>(
     model: &MultibodyModel,
     q: &SVector<T, NV>,
@@ -95,12 +89,48 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
     parent: Option<&BodyPose<T>>,
 ) -> BodyPose<T> {
     let q_j = joint_value(body, q);
+    match (body.shape, parent) {
+        (PoseShape::Unrotated, Some(parent)) => {
+            let mut local = lift_v::<T>(&body.placement.translation.vector);
+            if let JointKind::Prismatic(a) = body.kind {
+                local += lift_v::<T>(&a) * q_j;
+            }
+            return BodyPose {
+                rot: parent.rot,
+                pos: parent.pos + parent.rot * local,
+            };
+        }
+        (PoseShape::AxisAligned { axis, sign }, Some(parent)) => {
+            // R(e_i, θ) keeps column i; with (j, k) = (i + 1, i + 2) mod 3 the new columns
+            // are c R_j + s R_k and c R_k − s R_j (s = sin θ = sign · sin q).
+            let (s, c) = q_j.sin_cos();
+            let s = s * sign;
+            let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
+            let mut rot = parent.rot;
+            let (cj, ck) = (parent.rot.column(j), parent.rot.column(k));
+            rot.set_column(j, &(cj * c + ck * s));
+            rot.set_column(k, &(ck * c - cj * s));
+            return BodyPose {
+                rot,
+                pos: parent.pos + parent.rot * lift_v::<T>(&body.placement.translation.vector),
+            };
+        }
+        _ => {}
+    }
     let place_rot = lift3::<T>(&body.placement_rot);
     let place_pos = lift_v::<T>(&body.placement.translation.vector);
     // Joint frame in the parent body, then the joint motion.
     let (rot, pos) = match body.kind {
         JointKind::Rigid => (place_rot, place_pos),
-        JointKind::Revolute(a) => (place_rot * axis_rotation(&a, q_j), place_pos),
+        // Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²`, premultiplied
+        // by the placement at load time (`Body::rot_k`, `Body::rot_k2`).
+        JointKind::Revolute(_) => {
+            let (s, c) = q_j.sin_cos();
+            (
+                place_rot + lift3::<T>(&body.rot_k) * s + lift3::<T>(&body.rot_k2) * (T::one() - c),
+                place_pos,
+            )
+        }
         JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
     };
     match parent {

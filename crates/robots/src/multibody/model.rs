@@ -165,6 +165,16 @@ pub(crate) struct Body {
     pub(crate) placement: Isometry3<f64>,
     /// `placement` as a rotation matrix (for the scalar-generic products).
     pub(crate) placement_rot: Matrix3<f64>,
+    /// `placement_rot · [a]×` for a revolute joint of unit axis `a`, zero otherwise: with
+    /// [`Self::rot_k2`], the joint's rotation in the parent body is Rodrigues' formula
+    /// premultiplied by the placement, `placement_rot · R(a, q) = placement_rot
+    /// + sin q · rot_k + (1 − cos q) · rot_k2` (18 products per call instead of 81).
+    /// Kept in step with `placement_rot` by [`Self::set_placement_rot`].
+    pub(crate) rot_k: Matrix3<f64>,
+    /// `placement_rot · [a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
+    pub(crate) rot_k2: Matrix3<f64>,
+    /// Which cheaper form of the pose product applies (from `placement_rot` and the axis).
+    pub(crate) shape: PoseShape,
     /// The joint's motion.
     pub(crate) kind: JointKind,
     /// Where the joint value comes from.
@@ -178,6 +188,62 @@ pub(crate) struct Body {
     pub(crate) com: Vector3<f64>,
     /// Rotational inertia about the centre of mass, body frame, kg m².
     pub(crate) inertia: Matrix3<f64>,
+}
+
+/// The shape of a body's joint rotation `placement_rot · R_joint(q)`, for forward kinematics
+/// to skip products by the identity (set with [`Body::set_placement_rot`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PoseShape {
+    /// Any placement and axis: the general product.
+    General,
+    /// The placement's rotation is exactly the identity and the joint does not rotate (rigid
+    /// or prismatic): the body turns with its parent.
+    Unrotated,
+    /// The placement's rotation is exactly the identity and the joint is revolute about
+    /// `sign · e_axis` (a coordinate axis): `R_parent · R(e_axis, sign · q)` mixes two columns
+    /// of `R_parent` (12 products instead of 45).
+    AxisAligned {
+        /// The coordinate axis, 0, 1 or 2.
+        axis: usize,
+        /// `±1`.
+        sign: f64,
+    },
+}
+
+impl Body {
+    /// Sets the joint placement's rotation and the Rodrigues terms made from it
+    /// ([`Self::rot_k`], [`Self::rot_k2`]); the only way `placement_rot` changes after the
+    /// body is made.
+    pub(crate) fn set_placement_rot(&mut self, rot: Matrix3<f64>) {
+        self.placement_rot = rot;
+        (self.rot_k, self.rot_k2) = match self.kind {
+            JointKind::Revolute(a) => {
+                let k = a.cross_matrix();
+                (rot * k, rot * (k * k))
+            }
+            JointKind::Rigid | JointKind::Prismatic(_) => (Matrix3::zeros(), Matrix3::zeros()),
+        };
+        self.shape = if rot != Matrix3::identity() {
+            PoseShape::General
+        } else {
+            match self.kind {
+                JointKind::Rigid | JointKind::Prismatic(_) => PoseShape::Unrotated,
+                JointKind::Revolute(a) => (0..3)
+                    .find(|&i| a[i].abs() == 1.0 && a[(i + 1) % 3] == 0.0 && a[(i + 2) % 3] == 0.0)
+                    .map_or(PoseShape::General, |i| PoseShape::AxisAligned {
+                        axis: i,
+                        sign: a[i],
+                    }),
+            }
+        };
+    }
+
+    /// Whether the body has neither mass nor rotational inertia (it adds nothing to any
+    /// inertia, force or energy).
+    #[inline]
+    pub(crate) fn is_massless(&self) -> bool {
+        self.mass == 0.0 && self.inertia == Matrix3::zeros()
+    }
 }
 
 /// One URDF link: the body it belongs to and its frame in that body's frame.

@@ -5,9 +5,9 @@ use arrayvec::ArrayVec;
 use nalgebra::{SVector, Vector3};
 use pfaff_model::Scalar;
 
-use super::crba::zeros;
-use super::kinematics::{body_poses, joint_rate, motion_subspace};
-use super::spatial::{Force, Motion};
+use super::crba::{world_inertia, zeros};
+use super::kinematics::{Poses, body_pose, joint_rate, motion_subspace};
+use super::spatial::{Force, Motion, lift_v};
 use super::{MAX_BODIES, Multibody};
 
 impl<const NV: usize> Multibody<'_, NV> {
@@ -25,8 +25,6 @@ impl<const NV: usize> Multibody<'_, NV> {
         gravity: bool,
     ) -> SVector<T, NV> {
         let bodies = &self.model.bodies;
-        let poses = body_poses(self.model, q);
-        let inertias = self.world_inertias(&poses);
         let base_acc = Motion {
             w: Vector3::zeros(),
             v: Vector3::new(
@@ -39,8 +37,10 @@ impl<const NV: usize> Multibody<'_, NV> {
         let mut acc: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
         let mut force: ArrayVec<Force<T>, MAX_BODIES> = ArrayVec::new();
         let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
-        for (i, body) in bodies.iter().enumerate() {
-            let s = motion_subspace(body, &poses[i]);
+        let mut poses: Poses<T> = ArrayVec::new();
+        for body in bodies {
+            let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+            let s = motion_subspace(body, &pose);
             let (v_parent, a_parent) = match body.parent {
                 Some(p) => (vel[p], acc[p]),
                 None => (Motion::zero(), base_acc),
@@ -50,8 +50,10 @@ impl<const NV: usize> Multibody<'_, NV> {
             let a = a_parent
                 .add(&s.scale(body.coord.joint_acceleration(q, q_dot, q_ddot)))
                 .add(&v.cross_motion(&vj));
-            let h = inertias[i].apply(&v);
-            force.push(inertias[i].apply(&a).add(&v.cross_force(&h)));
+            let inertia = world_inertia(body, &pose);
+            let h = inertia.apply(&v);
+            force.push(inertia.apply(&a).add(&v.cross_force(&h)));
+            poses.push(pose);
             vel.push(v);
             acc.push(a);
             subspace.push(s);
@@ -69,12 +71,48 @@ impl<const NV: usize> Multibody<'_, NV> {
         tau
     }
 
-    /// The generalized gravity `G(q) = ∂V/∂q` (RNEA with `q̇ = q̈ = 0`); gravity
+    /// The generalized gravity `G(q) = ∂V/∂q` (the RNEA with `q̇ = q̈ = 0`); gravity
     /// [`super::MultibodyModel::gravity`] (9.81 m/s² by default) along −z of the root frame
     /// (world frame for a planar or floating root).
+    ///
+    /// The RNEA specialised to rest (as Pinocchio's `computeGeneralizedGravity`): every body's
+    /// acceleration is the fictitious `a_0 = (0, g ẑ)`, so its force `I_i a_0 = (h_i × g ẑ,
+    /// m_i g ẑ)` needs only the mass `m_i` and the first moment `h_i = m_i c_i` about the world
+    /// origin; the backward pass accumulates `(m, h)` over each subtree and
+    /// `τ_i = S_iᵀ (h_sub × g ẑ, m_sub g ẑ)`. The same result as the full RNEA to rounding.
+    /// Allocation-free.
     pub fn gravity<T: Scalar>(&self, q: &SVector<T, NV>) -> SVector<T, NV> {
-        let z = zeros::<T, NV>();
-        self.inverse_dynamics(q, &z, &z, true)
+        let bodies = &self.model.bodies;
+        let g = T::from(self.model.gravity);
+        let mut poses: Poses<T> = ArrayVec::new();
+        let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
+        let mut moment: ArrayVec<(T, Vector3<T>), MAX_BODIES> = ArrayVec::new();
+        for body in bodies {
+            let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+            subspace.push(motion_subspace(body, &pose));
+            let m = T::from(body.mass);
+            moment.push(if body.mass == 0.0 {
+                (T::zero(), Vector3::zeros())
+            } else {
+                (m, (pose.pos + pose.rot * lift_v::<T>(&body.com)) * m)
+            });
+            poses.push(pose);
+        }
+        let mut tau = zeros::<T, NV>();
+        for i in (0..bodies.len()).rev() {
+            let (m, h) = moment[i];
+            if let Some((k, w)) = bodies[i].coord.rate_column(q) {
+                // S · (h × g ẑ, m g ẑ), with h × g ẑ = g (h_y, −h_x, 0).
+                let s = &subspace[i];
+                let power = (s.w.x * h.y - s.w.y * h.x) * g + s.v.z * m * g;
+                tau[k] += power * w;
+            }
+            if let Some(p) = bodies[i].parent {
+                let (mp, hp) = moment[p];
+                moment[p] = (mp + m, hp + h);
+            }
+        }
+        tau
     }
 
     /// The Coriolis and centrifugal term `C(q, q̇) q̇` (RNEA with `q̈ = 0`, no gravity).

@@ -1279,7 +1279,7 @@ fn turn_frame(
     for m in [model, padded] {
         let body = &mut m.bodies[b];
         let turned = parent.transpose() * q.matrix() * parent * body.placement_rot;
-        body.placement_rot = turned;
+        body.set_placement_rot(turned);
         body.placement.rotation = nalgebra::UnitQuaternion::from_matrix(&turned);
     }
 }
