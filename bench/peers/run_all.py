@@ -10,6 +10,10 @@ Steps:
 3. Each peer script with --json, in its own process (each validates against
    wmr_reference.json first and exits non-zero on a miss).
 4. Print `implementation | ns/step | ratio vs pfaff AD` and write results.json.
+5. With --pinocchio: pinocchio_cpp.py (Pinocchio's C++ beside pfaff on three trees: values
+   compared, then paired timing; its ratio lines are printed and its results go into
+   results.json under "pinocchio_cpp"). Opt-in: its first run compiles Pinocchio's headers
+   (about 3 minutes); later runs take about 15 s.
 
 Exit status: 0 if every peer validated and timed; 1 if a peer failed; the Rust part
 failing only prints a message (unless --require-rust).
@@ -219,6 +223,24 @@ def multibody_rows(skip_rust: bool) -> list[dict]:
     return rows
 
 
+def run_pinocchio_cpp(quick: bool) -> dict:
+    """pinocchio_cpp.py in its own process: its output is shown as it runs; returns its
+    results JSON, or {"error": ...} if it failed (a value mismatch included)."""
+    out = HERE / ".build" / "pinocchio_results.json"
+    cmd = [sys.executable, str(HERE / "pinocchio_cpp.py"), "--out", str(out)]
+    if quick:
+        cmd += ["--rounds", "3"]
+    print("\nPinocchio (C++) vs pfaff, paired (pinocchio_cpp.py):", flush=True)
+    p = subprocess.run(cmd, cwd=REPO_ROOT)
+    if p.returncode != 0:
+        print(f"ERROR: pinocchio_cpp.py exited {p.returncode}")
+        return {"error": f"pinocchio_cpp.py exited {p.returncode}"}
+    try:
+        return json.loads(out.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        return {"error": f"pinocchio_cpp.py wrote no readable {out}: {exc}"}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer timing repeats in the peers")
@@ -231,6 +253,8 @@ def main() -> None:
                     help="seconds allowed for the Rust command, build included")
     ap.add_argument("--reference", help="path to wmr_reference.json (passed to the peers)")
     ap.add_argument("--out", default=str(HERE / "results.json"))
+    ap.add_argument("--pinocchio", action="store_true",
+                    help="also run pinocchio_cpp.py (Pinocchio C++ vs pfaff, paired ratios)")
     a = ap.parse_args()
     ensure_env()
 
@@ -272,12 +296,19 @@ def main() -> None:
         for r in mb_rows:
             print(f"  {r['implementation']:<{w}} | {r['ns_per_call']:>10.1f} ns/call")
 
+    pin_cpp = None
+    if a.pinocchio:
+        pin_cpp = run_pinocchio_cpp(a.quick)
     results = {"started_utc": started, "machine": machine, "timed_case":
                "C_near_reference_unsaturated", "rust": rust, **peers, "table": rows,
                "multibody_table": mb_rows}
+    if pin_cpp is not None:
+        results["pinocchio_cpp"] = pin_cpp
     Path(a.out).write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
     print(f"\nrun_all: wrote {a.out}")
 
+    if pin_cpp is not None and "error" in pin_cpp:
+        peers["pinocchio_cpp"] = pin_cpp
     failed = [n for n, r in peers.items() if "error" in r]
     if failed or (a.require_rust and "error" in rust):
         sys.exit(1)
