@@ -3,7 +3,7 @@
 //! sparsity).
 
 use arrayvec::ArrayVec;
-use nalgebra::{Matrix3, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use pfaff_model::Scalar;
 
 use super::kinematics::{BodyPose, Poses, body_pose, motion_subspace};
@@ -13,7 +13,7 @@ use super::{MAX_BODIES, Multibody};
 
 /// Body `b`'s spatial inertia about the world origin at pose `p` (Featherstone eq. 2.63 in
 /// ground coordinates): centre of mass `c = p + R c_b`, rotational inertia about it
-/// `R I_b Rᵀ` (symmetric: the upper triangle computed, mirrored).
+/// `R I_b Rᵀ`.
 #[inline(always)]
 pub(crate) fn world_inertia<T: Scalar>(b: &Body, p: &BodyPose<T>) -> Inertia<T> {
     // A body of mass 0 keeps its rotational inertia (a tensor without mass, as the file
@@ -22,17 +22,7 @@ pub(crate) fn world_inertia<T: Scalar>(b: &Body, p: &BodyPose<T>) -> Inertia<T> 
         return Inertia::zero();
     }
     let c = p.pos + p.rot * lift_v::<T>(&b.com);
-    let ri = p.rot * lift3::<T>(&b.inertia);
-    let mut i_c = Matrix3::<T>::zeros();
-    for i in 0..3 {
-        for j in i..3 {
-            let v = ri[(i, 0)] * p.rot[(j, 0)]
-                + ri[(i, 1)] * p.rot[(j, 1)]
-                + ri[(i, 2)] * p.rot[(j, 2)];
-            i_c[(i, j)] = v;
-            i_c[(j, i)] = v;
-        }
-    }
+    let i_c = p.rot * lift3::<T>(&b.inertia) * p.rot.transpose();
     Inertia::from_body(b.mass, &c, &i_c)
 }
 

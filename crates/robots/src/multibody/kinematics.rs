@@ -102,9 +102,11 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
         }
         (PoseShape::AxisAligned { axis, sign }, Some(parent)) => {
             // R(e_i, θ) keeps column i; with (j, k) = (i + 1, i + 2) mod 3 the new columns
-            // are c R_j + s R_k and c R_k − s R_j (s = sin θ = sign · sin q).
+            // are c R_j + s R_k and c R_k − s R_j (s = sin θ = sign · sin q). The cosine is
+            // Rodrigues' diagonal entry `1 − (1 − cos q)`, as the general form rounds it.
             let (s, c) = q_j.sin_cos();
             let s = s * sign;
+            let c = T::one() - (T::one() - c);
             let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
             let mut rot = parent.rot;
             let (cj, ck) = (parent.rot.column(j), parent.rot.column(k));
@@ -122,14 +124,14 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
     // Joint frame in the parent body, then the joint motion.
     let (rot, pos) = match body.kind {
         JointKind::Rigid => (place_rot, place_pos),
-        // Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²`, premultiplied
-        // by the placement at load time (`Body::rot_k`, `Body::rot_k2`).
+        // Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²`, with `[a]×` and
+        // `[a]×²` from load time (`Body::rot_k`, `Body::rot_k2`).
         JointKind::Revolute(_) => {
             let (s, c) = q_j.sin_cos();
-            (
-                place_rot + lift3::<T>(&body.rot_k) * s + lift3::<T>(&body.rot_k2) * (T::one() - c),
-                place_pos,
-            )
+            let r = lift3::<T>(&Matrix3::identity())
+                + lift3::<T>(&body.rot_k) * s
+                + lift3::<T>(&body.rot_k2) * (T::one() - c);
+            (place_rot * r, place_pos)
         }
         JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
     };

@@ -165,13 +165,11 @@ pub(crate) struct Body {
     pub(crate) placement: Isometry3<f64>,
     /// `placement` as a rotation matrix (for the scalar-generic products).
     pub(crate) placement_rot: Matrix3<f64>,
-    /// `placement_rot · [a]×` for a revolute joint of unit axis `a`, zero otherwise: with
-    /// [`Self::rot_k2`], the joint's rotation in the parent body is Rodrigues' formula
-    /// premultiplied by the placement, `placement_rot · R(a, q) = placement_rot
-    /// + sin q · rot_k + (1 − cos q) · rot_k2` (18 products per call instead of 81).
-    /// Kept in step with `placement_rot` by [`Self::set_placement_rot`].
+    /// `[a]×` for a revolute joint of unit axis `a`, zero otherwise: with [`Self::rot_k2`]
+    /// `= [a]×²`, Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²` without
+    /// forming `[a]×²` per call (the same numbers as forming it, so the same rounding).
     pub(crate) rot_k: Matrix3<f64>,
-    /// `placement_rot · [a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
+    /// `[a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
     pub(crate) rot_k2: Matrix3<f64>,
     /// Which cheaper form of the pose product applies (from `placement_rot` and the axis).
     pub(crate) shape: PoseShape,
@@ -201,7 +199,8 @@ pub(crate) enum PoseShape {
     Unrotated,
     /// The placement's rotation is exactly the identity and the joint is revolute about
     /// `sign · e_axis` (a coordinate axis): `R_parent · R(e_axis, sign · q)` mixes two columns
-    /// of `R_parent` (12 products instead of 45).
+    /// of `R_parent` (12 products instead of 72, the same sums of the same nonzero products
+    /// as the general form, so the same rounding).
     AxisAligned {
         /// The coordinate axis, 0, 1 or 2.
         axis: usize,
@@ -211,15 +210,15 @@ pub(crate) enum PoseShape {
 }
 
 impl Body {
-    /// Sets the joint placement's rotation and the Rodrigues terms made from it
-    /// ([`Self::rot_k`], [`Self::rot_k2`]); the only way `placement_rot` changes after the
-    /// body is made.
+    /// Sets the joint placement's rotation, the Rodrigues terms ([`Self::rot_k`],
+    /// [`Self::rot_k2`]) and the [`PoseShape`] made from it; the only way `placement_rot`
+    /// changes after the body is made.
     pub(crate) fn set_placement_rot(&mut self, rot: Matrix3<f64>) {
         self.placement_rot = rot;
         (self.rot_k, self.rot_k2) = match self.kind {
             JointKind::Revolute(a) => {
                 let k = a.cross_matrix();
-                (rot * k, rot * (k * k))
+                (k, k * k)
             }
             JointKind::Rigid | JointKind::Prismatic(_) => (Matrix3::zeros(), Matrix3::zeros()),
         };

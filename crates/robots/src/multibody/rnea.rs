@@ -76,40 +76,41 @@ impl<const NV: usize> Multibody<'_, NV> {
     /// (world frame for a planar or floating root).
     ///
     /// The RNEA specialised to rest (as Pinocchio's `computeGeneralizedGravity`): every body's
-    /// acceleration is the fictitious `a_0 = (0, g ẑ)`, so its force `I_i a_0 = (h_i × g ẑ,
-    /// m_i g ẑ)` needs only the mass `m_i` and the first moment `h_i = m_i c_i` about the world
-    /// origin; the backward pass accumulates `(m, h)` over each subtree and
-    /// `τ_i = S_iᵀ (h_sub × g ẑ, m_sub g ẑ)`. The same result as the full RNEA to rounding.
-    /// Allocation-free.
+    /// acceleration is the fictitious `a_0 = (0, g ẑ)`, so its force is
+    /// `I_i a_0 = (h_i × g ẑ, m_i g ẑ) = (g h_y, −g h_x, 0; 0, 0, g m_i)`, which needs only the
+    /// mass `m_i` and the first moment `h_i = m_i c_i` about the world origin; the backward
+    /// pass sums those three nonzero components over each subtree and `τ_i = S_iᵀ f_sub`.
+    /// The same sums of the same products as the full RNEA (whose other terms are exact
+    /// zeros here), so the same result. Allocation-free.
     pub fn gravity<T: Scalar>(&self, q: &SVector<T, NV>) -> SVector<T, NV> {
         let bodies = &self.model.bodies;
         let g = T::from(self.model.gravity);
         let mut poses: Poses<T> = ArrayVec::new();
         let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
-        let mut moment: ArrayVec<(T, Vector3<T>), MAX_BODIES> = ArrayVec::new();
+        // (n_x, n_y, f_z) of each body's (then subtree's) gravity force.
+        let mut force: ArrayVec<[T; 3], MAX_BODIES> = ArrayVec::new();
         for body in bodies {
             let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
             subspace.push(motion_subspace(body, &pose));
-            let m = T::from(body.mass);
-            moment.push(if body.mass == 0.0 {
-                (T::zero(), Vector3::zeros())
+            force.push(if body.mass == 0.0 {
+                [T::zero(); 3]
             } else {
-                (m, (pose.pos + pose.rot * lift_v::<T>(&body.com)) * m)
+                let m = T::from(body.mass);
+                let h = (pose.pos + pose.rot * lift_v::<T>(&body.com)) * m;
+                [h.y * g, -(h.x * g), g * m]
             });
             poses.push(pose);
         }
         let mut tau = zeros::<T, NV>();
         for i in (0..bodies.len()).rev() {
-            let (m, h) = moment[i];
+            let [nx, ny, fz] = force[i];
             if let Some((k, w)) = bodies[i].coord.rate_column(q) {
-                // S · (h × g ẑ, m g ẑ), with h × g ẑ = g (h_y, −h_x, 0).
                 let s = &subspace[i];
-                let power = (s.w.x * h.y - s.w.y * h.x) * g + s.v.z * m * g;
-                tau[k] += power * w;
+                tau[k] += (s.w.x * nx + s.w.y * ny + s.v.z * fz) * w;
             }
             if let Some(p) = bodies[i].parent {
-                let (mp, hp) = moment[p];
-                moment[p] = (mp + m, hp + h);
+                let [px, py, pz] = force[p];
+                force[p] = [px + nx, py + ny, pz + fz];
             }
         }
         tau

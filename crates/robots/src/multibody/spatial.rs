@@ -95,19 +95,12 @@ impl<T: Scalar> Inertia<T> {
     /// coordinates.
     pub(crate) fn from_body(m: f64, c: &Vector3<T>, i_c: &Matrix3<T>) -> Self {
         let mt = T::from(m);
-        // I_c + m (|c|² E − c cᵀ), symmetric: the upper triangle computed, mirrored.
-        let h = c * mt;
-        let cc = c.dot(c);
-        let mut i = *i_c;
-        for r in 0..3 {
-            i[(r, r)] += (cc - c[r] * c[r]) * mt;
-            for k in r + 1..3 {
-                let v = i_c[(r, k)] - h[r] * c[k];
-                i[(r, k)] = v;
-                i[(k, r)] = v;
-            }
+        let steiner = Matrix3::identity() * c.dot(c) - c * c.transpose();
+        Self {
+            m: mt,
+            h: c * mt,
+            i: i_c + steiner * mt,
         }
-        Self { m: mt, h, i }
     }
 
     pub(crate) fn add(&self, o: &Self) -> Self {
