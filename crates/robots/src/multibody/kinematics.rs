@@ -5,15 +5,35 @@ use arrayvec::ArrayVec;
 use nalgebra::{Matrix3, SVector, Vector3};
 use pfaff_model::Scalar;
 
-use super::model::{Body, JointCoord, JointKind, MultibodyModel};
+use super::model::{Body, JointCoord, JointKind, MultibodyModel, PoseShape};
 use super::spatial::{Motion, lift_v, lift3};
-use super::{MAX_BODIES, Multibody};
+use super::{MAX_BODIES, Multibody, MultibodyError};
 
 /// A body's pose in the world frame: `p_world = rot · p_body + pos`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BodyPose<T: Scalar> {
     pub(crate) rot: Matrix3<T>,
     pub(crate) pos: Vector3<T>,
+}
+
+/// A link frame's placement in the root frame (world frame for a planar or floating root),
+/// `p_root = rotation · p_link + translation` ([`Multibody::frame_placements`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FramePlacement<T: Scalar> {
+    /// The frame's orientation `ᵂR_link`.
+    pub rotation: Matrix3<T>,
+    /// The frame's origin `ᵂp_link`, m.
+    pub translation: Vector3<T>,
+}
+
+impl<T: Scalar> FramePlacement<T> {
+    /// The identity placement (to fill a buffer for [`Multibody::frame_placements`]).
+    pub fn identity() -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
+    }
 }
 
 /// Per-body poses, on the stack.
@@ -47,14 +67,8 @@ pub(crate) fn joint_rate<T: Scalar, const NV: usize>(
     }
 }
 
-/// Rodrigues' formula `R = E + sin q [a]× + (1 − cos q) [a]×²` for a unit axis `a`.
-fn axis_rotation<T: Scalar>(axis: &Vector3<f64>, angle: T) -> Matrix3<T> {
-    let k = axis.cross_matrix();
-    let (s, c) = angle.sin_cos();
-    lift3::<T>(&Matrix3::identity()) + lift3::<T>(&k) * s + lift3::<T>(&(k * k)) * (T::one() - c)
-}
-
 /// Every body's world pose at `q` (parents before children).
+#[inline(always)]
 pub(crate) fn body_poses<T: Scalar, const NV: usize>(
     model: &MultibodyModel,
     q: &SVector<T, NV>,
@@ -75,12 +89,50 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
     parent: Option<&BodyPose<T>>,
 ) -> BodyPose<T> {
     let q_j = joint_value(body, q);
+    match (body.shape, parent) {
+        (PoseShape::Unrotated, Some(parent)) => {
+            let mut local = lift_v::<T>(&body.placement.translation.vector);
+            if let JointKind::Prismatic(a) = body.kind {
+                local += lift_v::<T>(&a) * q_j;
+            }
+            return BodyPose {
+                rot: parent.rot,
+                pos: parent.pos + parent.rot * local,
+            };
+        }
+        (PoseShape::AxisAligned { axis, sign }, Some(parent)) => {
+            // R(e_i, θ) keeps column i; with (j, k) = (i + 1, i + 2) mod 3 the new columns
+            // are c R_j + s R_k and c R_k − s R_j (s = sin θ = sign · sin q). The cosine is
+            // Rodrigues' diagonal entry `1 − (1 − cos q)`, as the general form rounds it.
+            let (s, c) = q_j.sin_cos();
+            let s = s * sign;
+            let c = T::one() - (T::one() - c);
+            let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
+            let mut rot = parent.rot;
+            let (cj, ck) = (parent.rot.column(j), parent.rot.column(k));
+            rot.set_column(j, &(cj * c + ck * s));
+            rot.set_column(k, &(ck * c - cj * s));
+            return BodyPose {
+                rot,
+                pos: parent.pos + parent.rot * lift_v::<T>(&body.placement.translation.vector),
+            };
+        }
+        _ => {}
+    }
     let place_rot = lift3::<T>(&body.placement_rot);
     let place_pos = lift_v::<T>(&body.placement.translation.vector);
     // Joint frame in the parent body, then the joint motion.
     let (rot, pos) = match body.kind {
         JointKind::Rigid => (place_rot, place_pos),
-        JointKind::Revolute(a) => (place_rot * axis_rotation(&a, q_j), place_pos),
+        // Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²`, with `[a]×` and
+        // `[a]×²` from load time (`Body::rot_k`, `Body::rot_k2`).
+        JointKind::Revolute(_) => {
+            let (s, c) = q_j.sin_cos();
+            let r = lift3::<T>(&Matrix3::identity())
+                + lift3::<T>(&body.rot_k) * s
+                + lift3::<T>(&body.rot_k2) * (T::one() - c);
+            (place_rot * r, place_pos)
+        }
         JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
     };
     match parent {
@@ -123,6 +175,45 @@ impl<const NV: usize> Multibody<'_, NV> {
         let poses = body_poses(self.model, q);
         let b = &poses[l.body];
         b.pos + b.rot * lift_v::<T>(&l.pose.translation.vector)
+    }
+
+    /// Forward kinematics of every link frame (Featherstone §4.1, the tree's poses
+    /// `ᵂX_b = ᵂX_λ · X_J(q)` parent to child, then the fixed link frame in its body,
+    /// `ᵂR_link = ᵂR_b · ᵇR_link`, `ᵂp_link = ᵂR_b · ᵇp_link + ᵂp_b`; Pinocchio's
+    /// `framesForwardKinematics`), written into `out` in [`MultibodyModel::link_names`] order:
+    /// the placement in the root frame (world frame for a planar or floating root).
+    /// Allocation-free: `out` is the caller's, of length [`MultibodyModel::link_names`]`.len()`
+    /// ([`FramePlacement::identity`] fills one); any other length is
+    /// [`MultibodyError::FrameBufferSize`], with `out` unchanged. Agrees with
+    /// [`Self::link_position`] and [`Self::frame_origins`] on the translations.
+    pub fn frame_placements<T: Scalar>(
+        &self,
+        q: &SVector<T, NV>,
+        out: &mut [FramePlacement<T>],
+    ) -> Result<(), MultibodyError> {
+        let links = &self.model.links;
+        if out.len() != links.len() {
+            return Err(MultibodyError::FrameBufferSize {
+                links: links.len(),
+                given: out.len(),
+            });
+        }
+        let poses = body_poses(self.model, q);
+        for (o, l) in out.iter_mut().zip(links) {
+            let b = &poses[l.body];
+            *o = if l.pose_is_identity {
+                FramePlacement {
+                    rotation: b.rot,
+                    translation: b.pos,
+                }
+            } else {
+                FramePlacement {
+                    rotation: b.rot * lift3::<T>(&l.pose_rot),
+                    translation: b.pos + b.rot * lift_v::<T>(&l.pose.translation.vector),
+                }
+            };
+        }
+        Ok(())
     }
 
     /// Every link's frame origin in the root frame, by name (allocates; for reports).

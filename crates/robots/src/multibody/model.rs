@@ -165,6 +165,14 @@ pub(crate) struct Body {
     pub(crate) placement: Isometry3<f64>,
     /// `placement` as a rotation matrix (for the scalar-generic products).
     pub(crate) placement_rot: Matrix3<f64>,
+    /// `[a]×` for a revolute joint of unit axis `a`, zero otherwise: with [`Self::rot_k2`]
+    /// `= [a]×²`, Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²` without
+    /// forming `[a]×²` per call (the same numbers as forming it, so the same rounding).
+    pub(crate) rot_k: Matrix3<f64>,
+    /// `[a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
+    pub(crate) rot_k2: Matrix3<f64>,
+    /// Which cheaper form of the pose product applies (from `placement_rot` and the axis).
+    pub(crate) shape: PoseShape,
     /// The joint's motion.
     pub(crate) kind: JointKind,
     /// Where the joint value comes from.
@@ -180,6 +188,63 @@ pub(crate) struct Body {
     pub(crate) inertia: Matrix3<f64>,
 }
 
+/// The shape of a body's joint rotation `placement_rot · R_joint(q)`, for forward kinematics
+/// to skip products by the identity (set with [`Body::set_placement_rot`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PoseShape {
+    /// Any placement and axis: the general product.
+    General,
+    /// The placement's rotation is exactly the identity and the joint does not rotate (rigid
+    /// or prismatic): the body turns with its parent.
+    Unrotated,
+    /// The placement's rotation is exactly the identity and the joint is revolute about
+    /// `sign · e_axis` (a coordinate axis): `R_parent · R(e_axis, sign · q)` mixes two columns
+    /// of `R_parent` (12 products instead of 72, the same sums of the same nonzero products
+    /// as the general form, so the same rounding).
+    AxisAligned {
+        /// The coordinate axis, 0, 1 or 2.
+        axis: usize,
+        /// `±1`.
+        sign: f64,
+    },
+}
+
+impl Body {
+    /// Sets the joint placement's rotation, the Rodrigues terms ([`Self::rot_k`],
+    /// [`Self::rot_k2`]) and the [`PoseShape`] made from it; the only way `placement_rot`
+    /// changes after the body is made.
+    pub(crate) fn set_placement_rot(&mut self, rot: Matrix3<f64>) {
+        self.placement_rot = rot;
+        (self.rot_k, self.rot_k2) = match self.kind {
+            JointKind::Revolute(a) => {
+                let k = a.cross_matrix();
+                (k, k * k)
+            }
+            JointKind::Rigid | JointKind::Prismatic(_) => (Matrix3::zeros(), Matrix3::zeros()),
+        };
+        self.shape = if rot != Matrix3::identity() {
+            PoseShape::General
+        } else {
+            match self.kind {
+                JointKind::Rigid | JointKind::Prismatic(_) => PoseShape::Unrotated,
+                JointKind::Revolute(a) => (0..3)
+                    .find(|&i| a[i].abs() == 1.0 && a[(i + 1) % 3] == 0.0 && a[(i + 2) % 3] == 0.0)
+                    .map_or(PoseShape::General, |i| PoseShape::AxisAligned {
+                        axis: i,
+                        sign: a[i],
+                    }),
+            }
+        };
+    }
+
+    /// Whether the body has neither mass nor rotational inertia (it adds nothing to any
+    /// inertia, force or energy).
+    #[inline]
+    pub(crate) fn is_massless(&self) -> bool {
+        self.mass == 0.0 && self.inertia == Matrix3::zeros()
+    }
+}
+
 /// One URDF link: the body it belongs to and its frame in that body's frame.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Link {
@@ -189,6 +254,10 @@ pub(crate) struct Link {
     pub(crate) body: usize,
     /// The link frame in the body frame.
     pub(crate) pose: Isometry3<f64>,
+    /// `pose`'s rotation as a matrix.
+    pub(crate) pose_rot: Matrix3<f64>,
+    /// Whether `pose` is exactly the identity (the link frame is the body frame).
+    pub(crate) pose_is_identity: bool,
 }
 
 /// A tree of rigid bodies read from URDF (see the [module docs](super)): joint types, axes and

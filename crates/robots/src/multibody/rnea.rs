@@ -5,9 +5,9 @@ use arrayvec::ArrayVec;
 use nalgebra::{SVector, Vector3};
 use pfaff_model::Scalar;
 
-use super::crba::zeros;
-use super::kinematics::{body_poses, joint_rate, motion_subspace};
-use super::spatial::{Force, Motion};
+use super::crba::{world_inertia, zeros};
+use super::kinematics::{Poses, body_pose, joint_rate, motion_subspace};
+use super::spatial::{Force, Motion, lift_v};
 use super::{MAX_BODIES, Multibody};
 
 impl<const NV: usize> Multibody<'_, NV> {
@@ -25,8 +25,6 @@ impl<const NV: usize> Multibody<'_, NV> {
         gravity: bool,
     ) -> SVector<T, NV> {
         let bodies = &self.model.bodies;
-        let poses = body_poses(self.model, q);
-        let inertias = self.world_inertias(&poses);
         let base_acc = Motion {
             w: Vector3::zeros(),
             v: Vector3::new(
@@ -39,8 +37,10 @@ impl<const NV: usize> Multibody<'_, NV> {
         let mut acc: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
         let mut force: ArrayVec<Force<T>, MAX_BODIES> = ArrayVec::new();
         let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
-        for (i, body) in bodies.iter().enumerate() {
-            let s = motion_subspace(body, &poses[i]);
+        let mut poses: Poses<T> = ArrayVec::new();
+        for body in bodies {
+            let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+            let s = motion_subspace(body, &pose);
             let (v_parent, a_parent) = match body.parent {
                 Some(p) => (vel[p], acc[p]),
                 None => (Motion::zero(), base_acc),
@@ -50,8 +50,10 @@ impl<const NV: usize> Multibody<'_, NV> {
             let a = a_parent
                 .add(&s.scale(body.coord.joint_acceleration(q, q_dot, q_ddot)))
                 .add(&v.cross_motion(&vj));
-            let h = inertias[i].apply(&v);
-            force.push(inertias[i].apply(&a).add(&v.cross_force(&h)));
+            let inertia = world_inertia(body, &pose);
+            let h = inertia.apply(&v);
+            force.push(inertia.apply(&a).add(&v.cross_force(&h)));
+            poses.push(pose);
             vel.push(v);
             acc.push(a);
             subspace.push(s);
@@ -69,12 +71,49 @@ impl<const NV: usize> Multibody<'_, NV> {
         tau
     }
 
-    /// The generalized gravity `G(q) = ∂V/∂q` (RNEA with `q̇ = q̈ = 0`); gravity
+    /// The generalized gravity `G(q) = ∂V/∂q` (the RNEA with `q̇ = q̈ = 0`); gravity
     /// [`super::MultibodyModel::gravity`] (9.81 m/s² by default) along −z of the root frame
     /// (world frame for a planar or floating root).
+    ///
+    /// The RNEA specialised to rest (as Pinocchio's `computeGeneralizedGravity`): every body's
+    /// acceleration is the fictitious `a_0 = (0, g ẑ)`, so its force is
+    /// `I_i a_0 = (h_i × g ẑ, m_i g ẑ) = (g h_y, −g h_x, 0; 0, 0, g m_i)`, which needs only the
+    /// mass `m_i` and the first moment `h_i = m_i c_i` about the world origin; the backward
+    /// pass sums those three nonzero components over each subtree and `τ_i = S_iᵀ f_sub`.
+    /// The same sums of the same products as the full RNEA (whose other terms are exact
+    /// zeros here), so the same result. Allocation-free.
     pub fn gravity<T: Scalar>(&self, q: &SVector<T, NV>) -> SVector<T, NV> {
-        let z = zeros::<T, NV>();
-        self.inverse_dynamics(q, &z, &z, true)
+        let bodies = &self.model.bodies;
+        let g = T::from(self.model.gravity);
+        let mut poses: Poses<T> = ArrayVec::new();
+        let mut subspace: ArrayVec<Motion<T>, MAX_BODIES> = ArrayVec::new();
+        // (n_x, n_y, f_z) of each body's (then subtree's) gravity force.
+        let mut force: ArrayVec<[T; 3], MAX_BODIES> = ArrayVec::new();
+        for body in bodies {
+            let pose = body_pose(body, q, body.parent.map(|p| &poses[p]));
+            subspace.push(motion_subspace(body, &pose));
+            force.push(if body.mass == 0.0 {
+                [T::zero(); 3]
+            } else {
+                let m = T::from(body.mass);
+                let h = (pose.pos + pose.rot * lift_v::<T>(&body.com)) * m;
+                [h.y * g, -(h.x * g), g * m]
+            });
+            poses.push(pose);
+        }
+        let mut tau = zeros::<T, NV>();
+        for i in (0..bodies.len()).rev() {
+            let [nx, ny, fz] = force[i];
+            if let Some((k, w)) = bodies[i].coord.rate_column(q) {
+                let s = &subspace[i];
+                tau[k] += (s.w.x * nx + s.w.y * ny + s.v.z * fz) * w;
+            }
+            if let Some(p) = bodies[i].parent {
+                let [px, py, pz] = force[p];
+                force[p] = [px + nx, py + ny, pz + fz];
+            }
+        }
+        tau
     }
 
     /// The Coriolis and centrifugal term `C(q, q̇) q̇` (RNEA with `q̈ = 0`, no gravity).
