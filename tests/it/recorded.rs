@@ -198,11 +198,7 @@ fn the_sweeps_are_reproduced() {
                 (b.sum_sq, a.sum_sq, sq_scale, "sum_sq"),
                 (b.m2, a.m2, sq_scale, "m2"),
             ] {
-                assert!(
-                    close(x, y, scale),
-                    "{name} {} {what}: {x} vs {y}",
-                    a.metric
-                );
+                assert!(close(x, y, scale), "{name} {} {what}: {x} vs {y}", a.metric);
             }
         }
     }
