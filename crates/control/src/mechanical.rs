@@ -196,8 +196,8 @@ where
 /// `f(x) = [S v; −M₂⁻¹ (C₂ v + G₂)]`, `g(x) = [0; M₂⁻¹ B₂]`, `x = [q; v]` (`G₂ = Sᵀ G`, zero
 /// in the paper's form).
 ///
-/// `NX = N + K` is checked at compile time. An `M₂` that is not positive definite (singular) yields non-finite values, which
-/// the engine reports as [`crate::ControlError::NonFinite`].
+/// `NX = N + K` is checked at compile time. An `M₂` that is not positive definite (singular)
+/// yields non-finite values, which the engine reports as [`crate::ControlError::NonFinite`].
 #[derive(Debug, Clone, Copy)]
 pub struct Reduced<'a, Sys, Act, const N: usize, const M: usize, const K: usize> {
     /// The mechanical system (eqs. 1–4).
