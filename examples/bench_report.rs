@@ -209,7 +209,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ms * 5.0,
     );
     let steps = (scenario.t_end / scenario.dt).round();
-    // Growth: cost against size (N-trailer chain, arm chain on a mobile base).
+    // Growth: cost against size (N-trailer chain, arm chain on a mobile base). The fit first
+    // recovers an exact power law `3 n²`, so a wrong fit cannot print a plausible exponent.
+    let (p_exact, c_exact) =
+        growth::Family::fit(&[(2, 12.0), (5, 75.0), (11, 363.0), (30, 2700.0)]);
+    if (p_exact - 2.0).abs() > 1e-12 || (c_exact - 3f64.ln()).abs() > 1e-12 {
+        return Err(
+            format!("growth fit of 3 n^2 gave slope {p_exact}, intercept {c_exact}").into(),
+        );
+    }
     let families = [
         growth::trailers(pairs.min(7), ms),
         growth::arm_chain(pairs.min(7), ms),

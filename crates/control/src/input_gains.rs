@@ -2,7 +2,9 @@
 //! unknown: `v̇ = a(q, v) + diag(θ) G(q) u` (beyond the paper).
 
 use nalgebra::{SMatrix, SVector};
-use pfaff_model::{Actuator, ParameterizedModel, PfaffianSystem, Scalar, linalg};
+use pfaff_model::{
+    Actuator, ParameterizedModel, PfaffianSystem, Scalar, input_gain_accelerations, linalg,
+};
 
 use crate::mechanical::reduced_velocity_inertia_bias;
 use crate::{reduced_inertia_and_bias, reduced_input_acceleration};
@@ -77,22 +79,9 @@ where
         q: &SVector<T, N>,
         v: &SVector<T, K>,
     ) -> (SVector<T, K>, SMatrix<T, K, K>) {
-        let (s, _, m2, bias) =
+        let parts =
             reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
-        let b2 = pfaff_model::reduction::reduced_input(&s, &self.system.input_matrix(q))
-            * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());
-        match linalg::Ldlt::new(&m2) {
-            Some(f) => {
-                let g = f.solve(&b2);
-                (
-                    -f.solve(&bias),
-                    SMatrix::from_fn(|i, j| theta[i] * g[(i, j)]),
-                )
-            }
-            None => (
-                SVector::from_element(T::from(f64::NAN)),
-                SMatrix::from_element(T::from(f64::NAN)),
-            ),
-        }
+        let b2 = parts.b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());
+        input_gain_accelerations(theta, &parts.m2, &parts.bias, &b2)
     }
 }

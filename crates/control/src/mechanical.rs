@@ -73,13 +73,21 @@ where
     Sys: PfaffianSystem<N, M, K>,
     Act: Actuator<K>,
 {
-    let (_, _, m2, bias) =
-        reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(sys, actuator, q, v);
-    (m2, bias)
+    let parts = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(sys, actuator, q, v);
+    (parts.m2, parts.bias)
 }
 
-/// `S`, `q̇ = S v`, `M₂` and `C₂ v + G₂`: [`reduced_inertia_and_bias`] with the `S` and `q̇`
-/// it computes on the way.
+/// What [`reduced_velocity_inertia_bias`] computes: `M₂`, `C₂ v + G₂`, and the `q̇ = S v` and
+/// `B̄₁ = Sᵀ B` it needs on the way (callers reuse them rather than recompute them).
+pub(crate) struct ReducedParts<T: Scalar, const N: usize, const K: usize> {
+    pub(crate) q_dot: SVector<T, N>,
+    pub(crate) b1: SMatrix<T, K, K>,
+    pub(crate) m2: SMatrix<T, K, K>,
+    pub(crate) bias: SVector<T, K>,
+}
+
+/// `q̇ = S v`, `B̄₁`, `M₂` and `C₂ v + G₂`: [`reduced_inertia_and_bias`] with what it computes
+/// on the way.
 #[inline(always)]
 pub(crate) fn reduced_velocity_inertia_bias<
     T,
@@ -93,21 +101,18 @@ pub(crate) fn reduced_velocity_inertia_bias<
     actuator: &Act,
     q: &SVector<T, N>,
     v: &SVector<T, K>,
-) -> (
-    SMatrix<T, N, K>,
-    SVector<T, N>,
-    SMatrix<T, K, K>,
-    SVector<T, K>,
-)
+) -> ReducedParts<T, N, K>
 where
     T: Scalar,
     Sys: PfaffianSystem<N, M, K>,
     Act: Actuator<K>,
 {
     const { assert!(N == M + K, "K = N - M") };
-    let velocity_term = |s: &SMatrix<T, N, K>| {
+    // B̄₁ = Sᵀ B (eq. 5) and its velocity term B̄₁ K_v v (eq. 7).
+    let input_terms = |s: &SMatrix<T, N, K>| {
         let b1 = pfaff_model::reduction::reduced_input(s, &sys.input_matrix(q));
-        b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v)
+        let velocity = b1 * (pfaff_model::lift::<T, K, K>(&actuator.velocity_gain()) * v);
+        (b1, velocity)
     };
     if Sys::CORIOLIS_IS_CHRISTOFFEL && K > 0 {
         let s = sys.null_space_basis(q);
@@ -154,22 +159,34 @@ where
         });
         // Sᵀ (Ṁ q̇ + M Ṡ v + G) − ½ ∂(q̇ᵀ M q̇)/∂q · S_j, with ½ q̇ᵀ (∂M/∂S_j) q̇ = ½ q̇ · r_j.
         let half = T::from(0.5);
-        let mut bias = velocity_term(&s);
+        let (b1, mut bias) = input_terms(&s);
         for (j, rj) in r.iter().enumerate() {
             bias[j] += s.column(j).dot(&forces) - q_dot.dot(rj) * half;
         }
         // M₂ = Sᵀ M S (eq. 7).
         let ms = m * s;
         let m2 = s.transpose() * ms;
-        return (s, q_dot, m2, bias);
+        return ReducedParts {
+            q_dot,
+            b1,
+            m2,
+            bias,
+        };
     }
     let (s, s_dot) = null_space_basis_dot::<T, Sys, N, M, K>(sys, q, v);
     let q_dot = s * v;
     let m = sys.inertia_matrix(q);
     let m2 = pfaff_model::reduction::reduced_inertia(&m, &s);
     let forces = m * (s_dot * v) + sys.bias_forces(q, &q_dot);
-    let bias = s.transpose() * forces + velocity_term(&s);
-    (s, q_dot, m2, bias)
+    let reduced_forces = s.transpose() * forces;
+    let (b1, velocity) = input_terms(&s);
+    let bias = reduced_forces + velocity;
+    ReducedParts {
+        q_dot,
+        b1,
+        m2,
+        bias,
+    }
 }
 
 /// `M₂⁻¹ B₂` (eqs. 7, 8: the input fields' lower block) at `q`, from `M`, `B` and `S` only;
@@ -250,7 +267,9 @@ where
         // eq. (8) from `C₂ v + G₂` directly (`C₂` itself is never formed: see
         // [`reduced_inertia_and_bias`]), solved with the `L D Lᵀ` factorization of the SPD
         // `M₂`, whose only decisions are its positive pivots.
-        let (_, q_dot, m2, bias) = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(
+        let ReducedParts {
+            q_dot, m2, bias, ..
+        } = reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(
             self.system,
             self.actuator,
             &q,

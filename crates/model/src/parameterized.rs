@@ -47,6 +47,33 @@ pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
     }
 }
 
+/// The accelerations of a model whose per-channel input gains `θ` are unknown,
+/// `v̇ = −M₂⁻¹ (C₂ v + G₂) + diag(θ) M₂⁻¹ B₂ u` (eq. 8), from `M₂`, the bias `C₂ v + G₂` and
+/// `B₂`, with one `L D Lᵀ` factorization of the SPD `M₂` ([`crate::linalg::Ldlt`]) for both
+/// solves: `(a, G)` as [`ParameterizedModel::accelerations`] returns them. NaN in every entry
+/// where `M₂` is not positive definite.
+#[inline(always)]
+pub fn input_gain_accelerations<T: Scalar, const K: usize>(
+    theta: &SVector<T, K>,
+    m2: &SMatrix<T, K, K>,
+    bias: &SVector<T, K>,
+    b2: &SMatrix<T, K, K>,
+) -> (SVector<T, K>, SMatrix<T, K, K>) {
+    match crate::linalg::Ldlt::new(m2) {
+        Some(f) => {
+            let g = f.solve(b2);
+            (
+                -f.solve(bias),
+                SMatrix::from_fn(|i, j| theta[i] * g[(i, j)]),
+            )
+        }
+        None => (
+            SVector::from_element(T::from(f64::NAN)),
+            SMatrix::from_element(T::from(f64::NAN)),
+        ),
+    }
+}
+
 /// A [`ParameterizedModel`] frozen at one parameter vector (e.g. `θ̂`), as a [`ControlAffine`]
 /// system on `x = [q; v]` (`NX = N + K`). `N` is the configuration size.
 #[derive(Debug, Clone, Copy)]

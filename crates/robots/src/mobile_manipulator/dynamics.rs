@@ -204,17 +204,12 @@ impl<const N: usize, const K: usize, const NF: usize> ParameterizedModel<N, K, K
         let sf = self.full_null_space(q);
         let m2 = self.reduce_inertia(&self.tree().mass_matrix(&qf), &sf);
         let bias = self.reduced_bias(q, v, &qf, &sf, true);
-        match linalg::Ldlt::new(&m2) {
-            Some(f) => {
-                let a = -f.solve(&bias);
-                let g = f.solve(&lift::<T, K, K>(&self.reduced_input()));
-                (a, SMatrix::from_fn(|i, j| theta[i] * g[(i, j)]))
-            }
-            None => (
-                SVector::from_element(T::from(f64::NAN)),
-                SMatrix::from_element(T::from(f64::NAN)),
-            ),
-        }
+        pfaff_model::input_gain_accelerations(
+            theta,
+            &m2,
+            &bias,
+            &lift::<T, K, K>(&self.reduced_input()),
+        )
     }
 }
 
