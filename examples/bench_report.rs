@@ -352,6 +352,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pairs,
         ms,
     );
+    // The same controller with its Lie derivatives from generated code (GeneratedMmLie:
+    // src/generated/mm_controller_lie.rs), paired with the AD one; one step's values first.
+    let mm_ctl_ad = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
+        &mm,
+        &mm_out,
+        InputGainRegressor {
+            robot: &mm,
+            output: &mm_out,
+        },
+        mm_scenario.config,
+        ones,
+    )?;
+    let mm_ctl_gen = mm_ctl_ad
+        .clone()
+        .with_lie_source(pfaff::generated::GeneratedMmLie::new(&mm, &mm_out)?);
+    {
+        let a = mm_ctl_ad.evaluate(3.0, &mx, &mm_ref)?;
+        let g = mm_ctl_gen.evaluate(3.0, &mx, &mm_ref)?;
+        let diff = (a.ua_cmd - g.ua_cmd).abs().max() / a.ua_cmd.abs().max().max(1.0);
+        if diff > 1e-9 {
+            return Err(format!(
+                "mobile-manipulator step on generated Lie derivatives differs by {diff:e}"
+            )
+            .into());
+        }
+    }
+    let (mm_step_gen, mm_step_ad, mm_step_gen_ratio) = paired(
+        || {
+            black_box(&mm_ctl_gen.evaluate(black_box(3.0), black_box(&mx), &mm_ref));
+        },
+        || {
+            black_box(&mm_ctl_ad.evaluate(black_box(3.0), black_box(&mx), &mm_ref));
+        },
+        pairs,
+        ms,
+    );
 
     println!("pfaff benchmark report (medians of {pairs} interleaved batches; ratios per pair)");
     println!(
@@ -406,7 +442,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!(
         "{:<46} {:>12.1} {:>12} {:>8}",
-        "control step, mobile manipulator [ns]", mm_step, "<= 20000", ""
+        "control step, mobile manipulator [ns]", mm_step, "<= 5000", ""
+    );
+    println!(
+        "{:<46} {:>12.1} {:>12.1} {:>8.2}",
+        "  generated Lie derivatives vs AD [ns]", mm_step_gen, mm_step_ad, mm_step_gen_ratio
     );
     println!(
         "{:<46} {:>12.1} {:>12.1} {:>8.2}",
@@ -448,7 +488,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mm_lie_gen_ns = mm_gen.map_or("null".to_owned(), |m| format!("{:.1}", m.0));
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}, \"trailers_n10_ns\": {trailers_n10:.1}, \"growth_exponent_trailers\": {:.4}, \"growth_exponent_arm_chain\": {:.4}}}",
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_control_step_generated_ns\": {mm_step_gen:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}, \"trailers_n10_ns\": {trailers_n10:.1}, \"growth_exponent_trailers\": {:.4}, \"growth_exponent_arm_chain\": {:.4}}}",
             families[0].exponent(),
             families[1].exponent()
         );
@@ -456,6 +496,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
         println!("ratio_control_step_ad_over_closed={step_ratio:.2}");
         println!("ratio_wheeled_urdf_mm_lie_over_mobile_manipulator={wm_ratio:.2}");
+        println!("ratio_mm_control_step_generated_over_ad={mm_step_gen_ratio:.2}");
         println!("trailers_n10_ns={trailers_n10:.0}");
         for fam in &families {
             println!("growth_exponent_{}={:.2}", fam.name, fam.exponent());

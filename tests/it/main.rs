@@ -10,6 +10,7 @@ mod control_law;
 mod dynamics_cli;
 mod export;
 mod fuzz_inputs;
+mod generated_mm;
 mod generated_step;
 mod input_checks;
 mod lambda_newton;

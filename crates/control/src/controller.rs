@@ -5,8 +5,8 @@ use nalgebra::{SMatrix, SVector};
 use pfaff_model::{MinMax, OutputMap, ParameterizedModel, Regressor, Scalar, split_state};
 
 use crate::{
-    AdaptiveLaw, ControlError, LieDerivatives, Reference, ReferenceSample, TrackingGains,
-    check_finite, invert_decoupling, lie_derivatives_mechanical,
+    AdLie, AdaptiveLaw, ControlError, LieDerivatives, LieSource, MechanicalLie, Reference,
+    ReferenceSample, TrackingGains, check_finite, invert_decoupling,
 };
 
 /// Which error drives the adaptive law.
@@ -121,8 +121,8 @@ pub(crate) struct Equations<T, const K: usize, const P: usize> {
 
 /// The one implementation of the control step's equations, shared by
 /// [`AdaptiveController`] (`T = f64`) and [`crate::control_step_generic`] (any scalar, traced
-/// for generated code): the Lie derivatives at `θ̂` by the mechanical engine (eqs. 11, 12,
-/// 15), `e`, `ė`, `η` and `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eqs. 14, 20), the saturation
+/// for generated code): from the Lie derivatives at `θ̂` and `J S` (`mech`: eqs. 11, 12, 15,
+/// from the controller's [`LieSource`] or the mechanical engine), `e`, `ė`, `η` and `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eqs. 14, 20), the saturation
 /// `clip(u_cmd, ±u_max)`, `W` at the applied input (eq. 19), the adaptation error (eq. 22 or
 /// spec S-7.2) and `θ̂̇` (eq. 13).
 ///
@@ -135,11 +135,9 @@ pub(crate) struct Equations<T, const K: usize, const P: usize> {
     clippy::too_many_arguments,
     reason = "the step's inputs and its three kernels"
 )]
-pub(crate) fn step_equations<T, E, Mdl, H, const N: usize, const K: usize, const P: usize>(
-    model: &Mdl,
-    output: &H,
+pub(crate) fn step_equations<T, E, const K: usize, const P: usize>(
+    mech: MechanicalLie<K, K, T>,
     config: &ControllerConfig<K, P>,
-    (q, v): (&SVector<T, N>, &SVector<T, K>),
     theta_hat: &SVector<T, P>,
     (zeta, zeta_dot): (&SVector<T, K>, &SVector<T, K>),
     reference: &ReferenceSample<K, T>,
@@ -149,10 +147,7 @@ pub(crate) fn step_equations<T, E, Mdl, H, const N: usize, const K: usize, const
 ) -> Result<Equations<T, K, P>, E>
 where
     T: MinMax,
-    Mdl: ParameterizedModel<N, K, P>,
-    H: OutputMap<N, K>,
 {
-    let mech = lie_derivatives_mechanical::<T, Mdl, H, N, K, P, K>(model, theta_hat, output, q, v);
     let lie_hat = mech.lie;
     let d_hat_inv = invert(&lie_hat.decoupling)?;
     let (e, e_dot, eta, ua_cmd) =
@@ -214,10 +209,12 @@ pub struct AdaptiveController<
     const K: usize,
     const P: usize,
     const NX: usize,
+    L = AdLie,
 > {
     model: &'a Mdl,
     output: &'a H,
     regressor: Reg,
+    lie: L,
     config: ControllerConfig<K, P>,
     theta_hat: SVector<f64, P>,
     zeta: SVector<f64, K>,
@@ -255,6 +252,7 @@ where
             model,
             output,
             regressor,
+            lie: AdLie,
             config,
             theta_hat: theta_hat0,
             zeta: SVector::zeros(),
@@ -280,6 +278,39 @@ where
         c.zeta = zeta;
         c.zeta_dot = zeta_dot;
         Ok(c)
+    }
+}
+
+impl<'a, Mdl, H, Reg, const N: usize, const K: usize, const P: usize, const NX: usize, L>
+    AdaptiveController<'a, Mdl, H, Reg, N, K, P, NX, L>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+    Reg: Regressor<NX, K, K, P>,
+    L: LieSource<Mdl, H, N, K, P>,
+{
+    /// The same controller (settings and state) with its Lie derivatives at `θ̂` taken from
+    /// `lie` instead (e.g. generated code for a robot fixed at build time); everything else in
+    /// the step is unchanged.
+    pub fn with_lie_source<L2: LieSource<Mdl, H, N, K, P>>(
+        self,
+        lie: L2,
+    ) -> AdaptiveController<'a, Mdl, H, Reg, N, K, P, NX, L2> {
+        AdaptiveController {
+            model: self.model,
+            output: self.output,
+            regressor: self.regressor,
+            lie,
+            config: self.config,
+            theta_hat: self.theta_hat,
+            zeta: self.zeta,
+            zeta_dot: self.zeta_dot,
+        }
+    }
+
+    /// The source of the Lie derivatives at `θ̂`.
+    pub fn lie_source(&self) -> &L {
+        &self.lie
     }
 
     /// `θ̂`.
@@ -351,11 +382,12 @@ where
         let r = reference.sample(t);
         let (q, v) = split_state::<f64, N, K, NX>(xm);
         let law = &self.config.law;
-        let eq = match step_equations::<f64, ControlError, Mdl, H, N, K, P>(
-            self.model,
-            self.output,
+        let mech = self
+            .lie
+            .mechanical_lie(self.model, self.output, &self.theta_hat, &q, &v);
+        let eq = match step_equations::<f64, ControlError, K, P>(
+            mech,
             &self.config,
-            (&q, &v),
             &self.theta_hat,
             (&self.zeta, &self.zeta_dot),
             &r,

@@ -21,7 +21,10 @@ use nalgebra::{SMatrix, SVector};
 use pfaff_model::{MinMax, OutputMap, ParameterizedModel, Scalar, linalg, split_state};
 
 use crate::controller::{step_equations, zeta_step};
-use crate::{AdaptationError, ControllerConfig, ReferenceSample, acceleration_jacobian};
+use crate::{
+    AdaptationError, ControllerConfig, ReferenceSample, acceleration_jacobian,
+    lie_derivatives_mechanical,
+};
 
 /// The inputs of one control step: the measured state, the controller's state and the
 /// reference sample.
@@ -96,11 +99,10 @@ where
     let [y, y_dot, y_ddot] = input.reference;
     let reference = ReferenceSample { y, y_dot, y_ddot };
     let mut well_conditioned = false;
-    let eq = step_equations::<T, Infallible, Mdl, H, N, K, P>(
-        model,
-        output,
+    let mech = lie_derivatives_mechanical::<T, Mdl, H, N, K, P, K>(model, th, output, &q, &v);
+    let eq = step_equations::<T, Infallible, K, P>(
+        mech,
         config,
-        (&q, &v),
         th,
         (&input.zeta, &input.zeta_dot),
         &reference,

@@ -65,7 +65,7 @@ pub use mechanical::{
     Reduced, null_space_basis_dot, reduced_inertia_and_bias, reduced_input_acceleration,
     reduced_matrices,
 };
-pub use mechanical_lie::{MechanicalLie, lie_derivatives_mechanical};
+pub use mechanical_lie::{AdLie, LieSource, MechanicalLie, lie_derivatives_mechanical};
 pub use reference::{Circle, FromFn, Lissajous, Reference, ReferenceSample, StraightLine};
 pub use regressor::{
     AdRegressor, RegressorSample, SparseAdRegressor, acceleration_jacobian,

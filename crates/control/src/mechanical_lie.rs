@@ -91,3 +91,46 @@ where
         js,
     }
 }
+
+/// Where a controller takes `h`, `L_f h`, `L_f²h`, `D` at `θ̂` (eqs. 11, 12, 15) and `J S` (for
+/// the regressor `W = J S Y`, eq. 19) from: by default the AD engine ([`AdLie`]); for a robot
+/// fixed at build time, generated straight-line code (`pfaff::generated::GeneratedMmLie` for
+/// the embedded mobile manipulator). [`crate::AdaptiveController::with_lie_source`] sets it.
+///
+/// An implementation must return what [`lie_derivatives_mechanical`] returns for `model` and
+/// `output` at `(θ̂, q, v)` (to rounding); both are passed so that a source can fall back to
+/// the engine where its own code does not apply.
+pub trait LieSource<Mdl, H, const N: usize, const K: usize, const P: usize> {
+    /// `h, L_f h, L_f²h, D` and `J S` at `θ̂`, `x = [q; v]`.
+    fn mechanical_lie(
+        &self,
+        model: &Mdl,
+        output: &H,
+        theta_hat: &SVector<f64, P>,
+        q: &SVector<f64, N>,
+        v: &SVector<f64, K>,
+    ) -> MechanicalLie<K, K>;
+}
+
+/// The default [`LieSource`]: [`lie_derivatives_mechanical`] on the model and output (forward
+/// AD, any robot).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct AdLie;
+
+impl<Mdl, H, const N: usize, const K: usize, const P: usize> LieSource<Mdl, H, N, K, P> for AdLie
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, K>,
+{
+    #[inline(always)]
+    fn mechanical_lie(
+        &self,
+        model: &Mdl,
+        output: &H,
+        theta_hat: &SVector<f64, P>,
+        q: &SVector<f64, N>,
+        v: &SVector<f64, K>,
+    ) -> MechanicalLie<K, K> {
+        lie_derivatives_mechanical::<f64, Mdl, H, N, K, P, K>(model, theta_hat, output, q, v)
+    }
+}
