@@ -209,8 +209,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ms * 5.0,
     );
     let steps = (scenario.t_end / scenario.dt).round();
-    // Growth: cost against size (N-trailer chain, arm chain on a mobile base). The fit first
-    // recovers an exact power law `3 n²`, so a wrong fit cannot print a plausible exponent.
+    // Growth: cost against size (N-trailer chain, arm chain on a mobile base, differential
+    // drive with k castors). The fit first recovers an exact power law `3 n²`, so a wrong fit
+    // cannot print a plausible exponent.
     let (p_exact, c_exact) =
         growth::Family::fit(&[(2, 12.0), (5, 75.0), (11, 363.0), (30, 2700.0)]);
     if (p_exact - 2.0).abs() > 1e-12 || (c_exact - 3f64.ln()).abs() > 1e-12 {
@@ -221,6 +222,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let families = [
         growth::trailers(pairs.min(7), ms),
         growth::arm_chain(pairs.min(7), ms),
+        growth::castors(pairs.min(7), ms)?,
     ];
 
     // The mobile manipulator (TurtleBot3 Waffle Pi + OpenMANIPULATOR-X, N = 7, K = 6):
@@ -448,9 +450,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mm_lie_gen_ns = mm_gen.map_or("null".to_owned(), |m| format!("{:.1}", m.0));
     if json {
         println!(
-            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}, \"trailers_n10_ns\": {trailers_n10:.1}, \"growth_exponent_trailers\": {:.4}, \"growth_exponent_arm_chain\": {:.4}}}",
+            "{{\"control_step_ad_ns\": {step_ad:.3}, \"control_step_closed_ns\": {step_cf:.3}, \"control_step_hand_w_ns\": {step_hw:.3}, \"lie_ad_ns\": {lie_ad:.3}, \"lie_closed_ns\": {lie_cf:.3}, \"lie_mechanical_ns\": {lie_mech:.3}, \"paper_run_ns\": {run_ns:.1}, \"mm_lie_ns\": {mm_lie:.1}, \"mm_control_step_ns\": {mm_step:.1}, \"mm_lie_generated_ns\": {mm_lie_gen_ns}, \"control_step_generated_ns\": {step_gen:.3}, \"ratio_control_step_generated_over_closed\": {step_gen_ratio:.4}, \"ratio_control_step_ad_over_closed\": {step_ratio:.4}, \"ratio_lie_ad_over_closed\": {lie_ratio:.4}, \"trailers_n10_ns\": {trailers_n10:.1}, \"growth_exponent_trailers\": {:.4}, \"growth_exponent_arm_chain\": {:.4}, \"growth_exponent_castors\": {:.4}}}",
             families[0].exponent(),
-            families[1].exponent()
+            families[1].exponent(),
+            families[2].exponent()
         );
     } else {
         println!("ratio_control_step_generated_over_closed={step_gen_ratio:.2}");
