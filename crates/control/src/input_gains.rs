@@ -3,7 +3,8 @@
 
 use nalgebra::{SMatrix, SVector};
 use pfaff_model::{
-    Actuator, ParameterizedModel, PfaffianSystem, Scalar, input_gain_accelerations, linalg,
+    Actuator, ParameterizedModel, PfaffianSystem, Scalar, StructuredReduction,
+    input_gain_accelerations, linalg,
 };
 
 use crate::mechanical::reduced_velocity_inertia_bias;
@@ -35,6 +36,26 @@ where
     }
 }
 
+impl<Sys, Act, const N: usize, const M: usize, const K: usize>
+    UnknownInputGains<'_, Sys, Act, N, M, K>
+where
+    Sys: PfaffianSystem<N, M, K>,
+    Act: Actuator<K>,
+{
+    /// The bias `C₂ v + G₂ = Sᵀ (M Ṡ v + C q̇ + G) + B̄₁ K_v v` (eq. 7) of a structured
+    /// reduction, in the dense route's order.
+    #[inline(always)]
+    fn bias<T: Scalar>(&self, r: &StructuredReduction<T, K>, v: &SVector<T, K>) -> SVector<T, K> {
+        r.forces + r.b1 * (pfaff_model::lift::<T, K, K>(&self.actuator.velocity_gain()) * v)
+    }
+
+    /// `B₂ = B̄₁ K_u` (eq. 7) of a structured reduction.
+    #[inline(always)]
+    fn input<T: Scalar>(&self, r: &StructuredReduction<T, K>) -> SMatrix<T, K, K> {
+        r.b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain())
+    }
+}
+
 impl<Sys, Act, const N: usize, const M: usize, const K: usize> ParameterizedModel<N, K, K>
     for UnknownInputGains<'_, Sys, Act, N, M, K>
 where
@@ -51,8 +72,15 @@ where
         q: &SVector<T, N>,
         v: &SVector<T, K>,
     ) -> SVector<T, K> {
-        let (m2, bias) =
-            reduced_inertia_and_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
+        let (m2, bias) = match self.system.structured_reduction(q, v) {
+            Some(r) => {
+                let bias = self.bias(&r, v);
+                (r.m2, bias)
+            }
+            None => {
+                reduced_inertia_and_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v)
+            }
+        };
         linalg::solve_spd(&m2, &bias)
             .map(|a| -a)
             .unwrap_or_else(|| SVector::from_element(T::from(f64::NAN)))
@@ -64,14 +92,21 @@ where
         q: &SVector<T, N>,
     ) -> SMatrix<T, K, K> {
         // M₂ and B₂ only: no Ṡ, C or G.
-        let g = reduced_input_acceleration::<T, Sys, Act, N, M, K>(self.system, self.actuator, q)
-            .unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
+        let g = match self.system.structured_inertia_input(q) {
+            Some(r) => linalg::solve_spd(&r.m2, &self.input(&r)),
+            None => {
+                reduced_input_acceleration::<T, Sys, Act, N, M, K>(self.system, self.actuator, q)
+            }
+        }
+        .unwrap_or_else(|| SMatrix::from_element(T::from(f64::NAN)));
         SMatrix::from_fn(|i, j| theta[i] * g[(i, j)])
     }
 
     /// Both accelerations from one reduction (`S`, `M₂`, `C₂ v + G₂`) and one `L D Lᵀ`
     /// factorization of the SPD `M₂ = Sᵀ M S` (eq. 7): `M` is evaluated once, not once per
-    /// acceleration. NaN where `M₂` is not positive definite.
+    /// acceleration. The reduction is the robot's own where it knows the structure of `S`
+    /// ([`PfaffianSystem::structured_reduction`]), else the dense one. NaN where `M₂` is not
+    /// positive definite.
     #[inline(always)]
     fn accelerations<T: Scalar>(
         &self,
@@ -79,6 +114,9 @@ where
         q: &SVector<T, N>,
         v: &SVector<T, K>,
     ) -> (SVector<T, K>, SMatrix<T, K, K>) {
+        if let Some(r) = self.system.structured_reduction(q, v) {
+            return input_gain_accelerations(theta, &r.m2, &self.bias(&r, v), &self.input(&r));
+        }
         let parts =
             reduced_velocity_inertia_bias::<T, Sys, Act, N, M, K>(self.system, self.actuator, q, v);
         let b2 = parts.b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain());

@@ -51,7 +51,7 @@ pub use elimination::{null_space_basis_by_elimination, null_space_by_elimination
 pub use error::{DependentVelocities, ModelError};
 pub use null_space::{check_null_space_basis, orthonormal_null_space};
 pub use parameterized::{AtTheta, ParameterizedModel, input_gain_accelerations};
-pub use reduction::{ReducedMatrices, reduce};
+pub use reduction::{NullSpacePattern, ReducedMatrices, StructuredReduction, reduce};
 pub use regressor::Regressor;
 pub use scalar::{DualNum, DualStruct, MinMax, Scalar, c, lift, lift_vec, real_part};
 pub use system::{Disturbance, Holonomic, NoDisturbance, PfaffianSystem};

@@ -97,3 +97,96 @@ pub fn reduce<T: Scalar, A: Actuator<K>, const N: usize, const K: usize>(
     let g2 = reduced_generalized_forces(s, g);
     ReducedMatrices { m2, c2, b2, b1, g2 }
 }
+
+/// The structure of a null-space basis `S(q)` (eqs. 3–4) known when the robot is built: which
+/// columns are a constant unit vector `e_r` (a coordinate that is its own pseudo-velocity, as
+/// the joints of an arm, whose velocity no constraint involves).
+///
+/// It turns the `N × N × K` product `M₂ = Sᵀ M S` of eqs. (5) and (7) into `M S_j` for the
+/// other columns only, the unit columns' entries being entries of `M` and `M S` themselves
+/// ([`Self::reduced_inertia`]); `Sᵀ f` likewise ([`Self::reduced_forces`]). The other columns
+/// stay dense products over all `N` rows: at these sizes the vectorised dense loop is cheaper
+/// than one indexed by their few non-zero rows. The factors left out are exact ones and the
+/// terms left out exact zeros, so the values are the dense products' up to the order of the
+/// sums (rounding).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NullSpacePattern<const K: usize> {
+    /// `Some(r)` where column `k` is the constant `e_r`.
+    unit: [Option<usize>; K],
+}
+
+impl<const K: usize> NullSpacePattern<K> {
+    /// The pattern whose column `k` is the constant `e_r` where `unit[k] = Some(r)` (`r < N`
+    /// of the basis it is used with, else [`Self::reduced_inertia`] and
+    /// [`Self::reduced_forces`] read the column densely).
+    pub fn new(unit: [Option<usize>; K]) -> Self {
+        Self { unit }
+    }
+
+    /// Column `k`'s row if it is a constant unit vector.
+    pub fn unit_column(&self, k: usize) -> Option<usize> {
+        self.unit.get(k).copied().flatten()
+    }
+
+    /// `Sᵀ f` (eqs. 5, 7: the reduced forces `Sᵀ (M Ṡ v + C q̇ + G)`, `d₂ = Sᵀ d`): `f_r` for a
+    /// unit column `e_r`, the dense dot product otherwise.
+    #[inline(always)]
+    pub fn reduced_forces<T: Scalar, const N: usize>(
+        &self,
+        s: &SMatrix<T, N, K>,
+        f: &SVector<T, N>,
+    ) -> SVector<T, K> {
+        SVector::from_fn(|k, _| match self.unit[k].filter(|&r| r < N) {
+            Some(r) => f[r],
+            None => s.column(k).dot(f),
+        })
+    }
+
+    /// `M₂ = Sᵀ M S` (eqs. 5, 7): `U_j = M S_j` for the columns that are not unit vectors, then
+    /// the lower triangle of `Sᵀ U` with `(e_a, e_b) ↦ M_ab`, `(e_a, S_j) ↦ U_aj`, mirrored (the
+    /// dense product is symmetric up to rounding; [`crate::linalg::Ldlt`] reads the lower
+    /// triangle).
+    #[inline(always)]
+    pub fn reduced_inertia<T: Scalar, const N: usize>(
+        &self,
+        m: &SMatrix<T, N, N>,
+        s: &SMatrix<T, N, K>,
+    ) -> SMatrix<T, K, K> {
+        let unit: [Option<usize>; K] = core::array::from_fn(|k| self.unit[k].filter(|&r| r < N));
+        let mut u = SMatrix::<T, N, K>::zeros();
+        for j in 0..K {
+            if unit[j].is_none() {
+                u.set_column(j, &(m * s.column(j)));
+            }
+        }
+        let mut m2 = SMatrix::<T, K, K>::zeros();
+        for i in 0..K {
+            for j in 0..=i {
+                let value = match (unit[i], unit[j]) {
+                    (Some(a), Some(b)) => m[(a, b)],
+                    (Some(a), None) => u[(a, j)],
+                    (None, Some(b)) => u[(b, i)],
+                    (None, None) => s.column(i).dot(&u.column(j)),
+                };
+                m2[(i, j)] = value;
+                m2[(j, i)] = value;
+            }
+        }
+        m2
+    }
+}
+
+/// What a robot that knows the structure of its `S(q)` hands the reduction at `(q, v)`
+/// ([`crate::PfaffianSystem::structured_reduction`]): eq. (7)'s `M₂ = Sᵀ M S`, the reduced
+/// forces `Sᵀ (M Ṡ v + C(q, q̇) q̇ + G)` with `q̇ = S v` (the bias `C₂ v + G₂` without the
+/// actuator's `B̄₁ K_v v`) and `B̄₁ = Sᵀ B` (eq. 5). `forces` is zero where only `q` was given
+/// ([`crate::PfaffianSystem::structured_inertia_input`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StructuredReduction<T: Scalar, const K: usize> {
+    /// `M₂ = Sᵀ M S` (eqs. 5, 7).
+    pub m2: SMatrix<T, K, K>,
+    /// `Sᵀ (M Ṡ v + C(q, q̇) q̇ + G(q, q̇))` (eqs. 5, 7).
+    pub forces: SVector<T, K>,
+    /// `B̄₁ = Sᵀ B` (eq. 5).
+    pub b1: SMatrix<T, K, K>,
+}

@@ -96,6 +96,36 @@ pub trait PfaffianSystem<const N: usize, const M: usize, const K: usize> {
         core::array::from_fn(|k| N - K.min(N) + k)
     }
 
+    /// `M₂ = Sᵀ M S`, `Sᵀ (M Ṡ v + C(q, q̇) q̇ + G)` and `B̄₁ = Sᵀ B` (eqs. 5, 7, with
+    /// `q̇ = S v`, eq. 4) at `(q, v)` from what the robot knows of its own `S` (eqs. 3–4): its
+    /// unit columns ([`crate::reduction::NullSpacePattern`]), a closed-form `Ṡ v`, one
+    /// inverse-dynamics pass for `M Ṡ v + C q̇ + G`. The same values as the dense reduction
+    /// up to rounding.
+    ///
+    /// Default `None`: the reduction forms them densely from [`Self::inertia_matrix`],
+    /// [`Self::bias_forces`], [`Self::input_matrix`] and `S`, `Ṡ` by AD. Read by
+    /// `pfaff_control::UnknownInputGains`.
+    #[inline(always)]
+    fn structured_reduction<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> Option<crate::reduction::StructuredReduction<T, K>> {
+        let _ = (q, v);
+        None
+    }
+
+    /// [`Self::structured_reduction`] for `M₂` and `B̄₁` only (eqs. 5, 7: the input
+    /// acceleration `M₂⁻¹ B₂` of eq. 8 needs no velocity), with `forces` zero. Default `None`.
+    #[inline(always)]
+    fn structured_inertia_input<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+    ) -> Option<crate::reduction::StructuredReduction<T, K>> {
+        let _ = q;
+        None
+    }
+
     /// Known generalized forces `G(q, q̇)` of eq. (1) extended, `N`-vector, on the left-hand
     /// side: `M q̈ + C q̇ + G + d = B τ − Aᵀ λ`. Gravity `∂V/∂q`, springs, known viscous
     /// friction. The paper's form is `G = 0`, the default.

@@ -2,6 +2,7 @@
 //! output `h(q)` (eq. 9).
 
 use nalgebra::{SMatrix, SVector, Vector2};
+use pfaff_model::reduction::{NullSpacePattern, StructuredReduction};
 use pfaff_model::{OutputMap, PfaffianSystem, Scalar, christoffel_coriolis};
 
 use super::{RowKind, Wheel, WheelError, WheeledModel, wheel_row};
@@ -53,8 +54,14 @@ pub struct WheeledSystem<const N: usize, const M: usize, const K: usize> {
 enum NullSpace<const N: usize, const K: usize> {
     /// No joint but the root's and the wheels' own spins moves a wheel: `S_b` is constant,
     /// computed once, and `S(q)` costs one `sin_cos` (what a hand-written differential drive
-    /// does).
-    Constant(SMatrix<f64, N, K>),
+    /// does). Its unit columns are known too ([`NullSpacePattern`]), and the reduction uses
+    /// them ([`PfaffianSystem::structured_reduction`]).
+    Constant {
+        /// `S_b`.
+        s_b: SMatrix<f64, N, K>,
+        /// The unit columns of `S(q) = T(q)⁻¹ S_b`.
+        pattern: NullSpacePattern<K>,
+    },
     /// Hinges (steering, castor swivels, hitches) move wheels: `S_b(q)` by elimination of
     /// `A_b(q)`, then turned.
     BodyFrame,
@@ -134,7 +141,10 @@ impl WheeledModel {
             } else {
                 let a_b = system.constraint_matrix(&SVector::<f64, N>::zeros());
                 match pfaff_model::null_space_by_elimination(&a_b, &system.independent) {
-                    Ok(s_b) => NullSpace::Constant(s_b),
+                    Ok(s_b) => NullSpace::Constant {
+                        pattern: constant_pattern(&s_b),
+                        s_b,
+                    },
                     // Left to the default, which reports it where it is used.
                     Err(_) => NullSpace::Elimination,
                 }
@@ -144,7 +154,54 @@ impl WheeledModel {
     }
 }
 
+/// The structure of `S(q) = T(q)⁻¹ S_b` (eqs. 3–4) for a constant `S_b`: a column of `S_b`
+/// that is `e_r` with `r` not `x` or `y` (an arm joint) is that unit vector at every `q` (the
+/// turn mixes rows `x`, `y` only).
+fn constant_pattern<const N: usize, const K: usize>(
+    s_b: &SMatrix<f64, N, K>,
+) -> NullSpacePattern<K> {
+    NullSpacePattern::new(core::array::from_fn(|k| {
+        let column = s_b.column(k);
+        let r = column.iter().position(|&x| x != 0.0)?;
+        let only = column.iter().enumerate().all(|(i, &x)| i == r || x == 0.0);
+        (r >= 2 && only && column[r] == 1.0).then_some(r)
+    }))
+}
+
 impl<const N: usize, const M: usize, const K: usize> WheeledSystem<N, M, K> {
+    /// The structure of `S(q)` (eqs. 3–4) where it is known when the robot is sized (no hinge
+    /// moves a wheel, so `S = T(q)⁻¹ S_b` with `S_b` constant); `None` otherwise.
+    pub fn null_space_pattern(&self) -> Option<&NullSpacePattern<K>> {
+        match &self.null_space {
+            NullSpace::Constant { pattern, .. } => Some(pattern),
+            _ => None,
+        }
+    }
+
+    /// `S_b(q)`: the elimination (eqs. 3–4) of the rows at `x = y = ψ = 0`; `None` where the
+    /// independent velocities are not independent.
+    #[inline(never)]
+    fn body_frame_basis<T: Scalar>(&self, q: &SVector<T, N>) -> Option<SMatrix<T, N, K>> {
+        let mut q_b = *q;
+        for c in 0..3 {
+            q_b[c] = T::zero();
+        }
+        pfaff_model::null_space_by_elimination(&self.constraint_matrix(&q_b), &self.independent)
+            .ok()
+    }
+
+    /// `B̄₁ = Sᵀ B` (eq. 5) with `B = [e_{a₁} … e_{a_K}]`: column `k` is row `a_k` of `S`.
+    #[inline(always)]
+    fn reduced_input<T: Scalar>(&self, s: &SMatrix<T, N, K>) -> SMatrix<T, K, K> {
+        let mut b1 = SMatrix::<T, K, K>::zeros();
+        for (k, &a) in self.actuated.iter().enumerate() {
+            for i in 0..K {
+                b1[(i, k)] = s[(a, i)];
+            }
+        }
+        b1
+    }
+
     /// The rigid-body tree (planar root, idealised axes).
     pub fn multibody(&self) -> &MultibodyModel {
         &self.model
@@ -250,21 +307,13 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
     /// singular `A_d` gives NaN, as the default does.
     #[inline]
     fn null_space_basis<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K> {
+        // The rarer forms out of line: the constant one stays a copy and a turn.
         let s_b = match &self.null_space {
-            NullSpace::Constant(s_b) => s_b.map(T::from),
-            NullSpace::BodyFrame => {
-                let mut q_b = *q;
-                for c in 0..3 {
-                    q_b[c] = T::zero();
-                }
-                match pfaff_model::null_space_by_elimination(
-                    &self.constraint_matrix(&q_b),
-                    &self.independent,
-                ) {
-                    Ok(s_b) => s_b,
-                    Err(_) => return SMatrix::repeat(T::from(f64::NAN)),
-                }
-            }
+            NullSpace::Constant { s_b, .. } => s_b.map(T::from),
+            NullSpace::BodyFrame => match self.body_frame_basis(q) {
+                Some(s_b) => s_b,
+                None => return SMatrix::repeat(T::from(f64::NAN)),
+            },
             NullSpace::Elimination => {
                 return pfaff_model::null_space_by_elimination(
                     &self.constraint_matrix(q),
@@ -282,6 +331,48 @@ impl<const N: usize, const M: usize, const K: usize> PfaffianSystem<N, M, K>
             s[(1, k)] = sn * u + cs * w;
         }
         s
+    }
+
+    /// With a constant `S_b` ([`Self::null_space_pattern`]): `M₂ = Sᵀ M S` and
+    /// `Sᵀ (M Ṡ v + C q̇ + G)` with the unit columns of `S` read off, the latter from one RNEA
+    /// pass at `(q, q̇ = S v, q̈ = Ṡ v)`, and `B̄₁ = Sᵀ B` as rows of `S` (eqs. 5, 7). `Ṡ v` in
+    /// closed form: only the turned rows move, `d/dt [ẋ; ẏ] = ψ̇ [−ẏ; ẋ]` with `v` held. `None`
+    /// (the dense reduction) otherwise.
+    #[inline(always)]
+    fn structured_reduction<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+        v: &SVector<T, K>,
+    ) -> Option<StructuredReduction<T, K>> {
+        let pattern = self.null_space_pattern()?;
+        let s = self.null_space_basis(q);
+        let q_dot = s * v;
+        let mut sdot_v = SVector::<T, N>::zeros();
+        sdot_v[0] = -(q_dot[2] * q_dot[1]);
+        sdot_v[1] = q_dot[2] * q_dot[0];
+        let tree = self.model.with_dof_at_least::<N>();
+        let m2 = pattern.reduced_inertia(&self.inertia_matrix(q), &s);
+        let tau = tree.inverse_dynamics(q, &q_dot, &sdot_v, true);
+        Some(StructuredReduction {
+            m2,
+            forces: pattern.reduced_forces(&s, &tau),
+            b1: self.reduced_input(&s),
+        })
+    }
+
+    /// [`Self::structured_reduction`]'s `M₂` and `B̄₁` (eqs. 5, 7), `forces` zero.
+    #[inline(always)]
+    fn structured_inertia_input<T: Scalar>(
+        &self,
+        q: &SVector<T, N>,
+    ) -> Option<StructuredReduction<T, K>> {
+        let pattern = self.null_space_pattern()?;
+        let s = self.null_space_basis(q);
+        Some(StructuredReduction {
+            m2: pattern.reduced_inertia(&self.inertia_matrix(q), &s),
+            forces: SVector::zeros(),
+            b1: self.reduced_input(&s),
+        })
     }
 
     /// The actuated joints (the default `S` eliminates the others).
@@ -358,9 +449,13 @@ impl<const N: usize, const K: usize> WheeledOutput<N, K> {
 }
 
 impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
+    /// The parts in order; the body points' poses from one forward-kinematics pass for all
+    /// of them, out of line.
+    #[inline]
     fn output<T: Scalar>(&self, q: &SVector<T, N>) -> SVector<T, K> {
         let mut y = SVector::<T, K>::zeros();
         let mut i = 0;
+        let mut body_points = false;
         for part in &self.parts {
             match *part {
                 OutputPart::RootPoint(p) => {
@@ -374,8 +469,30 @@ impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
                     y[i] = q[j];
                     i += 1;
                 }
+                OutputPart::BodyPoint { .. } => {
+                    body_points = true;
+                    i += 2;
+                }
+            }
+        }
+        if body_points {
+            self.body_points(q, &mut y);
+        }
+        y
+    }
+}
+
+impl<const N: usize, const K: usize> WheeledOutput<N, K> {
+    /// The world `x`, `y` of every [`OutputPart::BodyPoint`] into its place in `y`.
+    #[inline(never)]
+    fn body_points<T: Scalar>(&self, q: &SVector<T, N>, y: &mut SVector<T, K>) {
+        let poses = body_poses(&self.model, q);
+        let mut i = 0;
+        for part in &self.parts {
+            match *part {
+                OutputPart::Joint(_) => i += 1,
+                OutputPart::RootPoint(_) => i += 2,
                 OutputPart::BodyPoint { body, offset } => {
-                    let poses = body_poses(&self.model, q);
                     let p = poses[body].pos + poses[body].rot * offset.map(T::from);
                     y[i] = p.x;
                     y[i + 1] = p.y;
@@ -383,7 +500,6 @@ impl<const N: usize, const K: usize> OutputMap<N, K> for WheeledOutput<N, K> {
                 }
             }
         }
-        y
     }
 }
 
