@@ -15,4 +15,5 @@ mod urdf_corpus;
 mod urdf_input;
 mod urdf_reader;
 mod wheeled;
+mod wheeled_structured;
 mod xacro;
