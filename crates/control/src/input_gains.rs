@@ -43,17 +43,53 @@ where
     Act: Actuator<K>,
 {
     /// The bias `C₂ v + G₂ = Sᵀ (M Ṡ v + C q̇ + G) + B̄₁ K_v v` (eq. 7) of a structured
-    /// reduction, in the dense route's order.
+    /// reduction; `K_v = 0` (direct torque) adds nothing, exactly, and is not multiplied out.
     #[inline(always)]
     fn bias<T: Scalar>(&self, r: &StructuredReduction<T, K>, v: &SVector<T, K>) -> SVector<T, K> {
-        r.forces + r.b1 * (pfaff_model::lift::<T, K, K>(&self.actuator.velocity_gain()) * v)
+        let kv = self.actuator.velocity_gain();
+        if is_zero(&kv) {
+            r.forces
+        } else {
+            r.forces + r.b1 * (pfaff_model::lift::<T, K, K>(&kv) * v)
+        }
     }
 
-    /// `B₂ = B̄₁ K_u` (eq. 7) of a structured reduction.
+    /// `B₂ = B̄₁ K_u` (eq. 7) of a structured reduction; `K_u = I` (direct torque) is `B̄₁`
+    /// itself, exactly, and is not multiplied out.
     #[inline(always)]
     fn input<T: Scalar>(&self, r: &StructuredReduction<T, K>) -> SMatrix<T, K, K> {
-        r.b1 * pfaff_model::lift::<T, K, K>(&self.actuator.input_gain())
+        let ku = self.actuator.input_gain();
+        if is_identity(&ku) {
+            r.b1
+        } else {
+            r.b1 * pfaff_model::lift::<T, K, K>(&ku)
+        }
     }
+}
+
+/// `true` if every entry of `a` is zero (a plain indexed loop: a constant `a`, as
+/// [`pfaff_model::DirectTorque`]'s, folds away).
+#[inline(always)]
+fn is_zero<const K: usize>(a: &SMatrix<f64, K, K>) -> bool {
+    let mut zero = true;
+    for j in 0..K {
+        for i in 0..K {
+            zero &= a[(i, j)] == 0.0;
+        }
+    }
+    zero
+}
+
+/// `true` if `a` is the identity (as [`is_zero`]).
+#[inline(always)]
+fn is_identity<const K: usize>(a: &SMatrix<f64, K, K>) -> bool {
+    let mut identity = true;
+    for j in 0..K {
+        for i in 0..K {
+            identity &= a[(i, j)] == if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    identity
 }
 
 impl<Sys, Act, const N: usize, const M: usize, const K: usize> ParameterizedModel<N, K, K>

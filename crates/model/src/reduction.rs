@@ -154,15 +154,15 @@ impl<const K: usize> NullSpacePattern<K> {
     ) -> SMatrix<T, K, K> {
         let unit: [Option<usize>; K] = core::array::from_fn(|k| self.unit[k].filter(|&r| r < N));
         let mut u = SMatrix::<T, N, K>::zeros();
-        for j in 0..K {
-            if unit[j].is_none() {
+        for (j, uj) in unit.iter().enumerate() {
+            if uj.is_none() {
                 u.set_column(j, &(m * s.column(j)));
             }
         }
         let mut m2 = SMatrix::<T, K, K>::zeros();
-        for i in 0..K {
-            for j in 0..=i {
-                let value = match (unit[i], unit[j]) {
+        for (i, &ui) in unit.iter().enumerate() {
+            for (j, &uj) in unit.iter().enumerate().take(i + 1) {
+                let value = match (ui, uj) {
                     (Some(a), Some(b)) => m[(a, b)],
                     (Some(a), None) => u[(a, j)],
                     (None, Some(b)) => u[(b, i)],
