@@ -356,16 +356,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     // The same controller with its Lie derivatives from generated code (GeneratedMmLie:
     // src/generated/mm_controller_lie.rs), paired with the AD one; one step's values first.
-    let mm_ctl_ad = AdaptiveController::<_, _, _, 7, 6, 6, 13>::new(
-        &mm,
-        &mm_out,
-        InputGainRegressor {
-            robot: &mm,
-            output: &mm_out,
-        },
-        mm_scenario.config,
-        ones,
-    )?;
+    let mm_ctl_ad = mm_ctl.clone();
     let mm_ctl_gen = mm_ctl_ad
         .clone()
         .with_lie_source(pfaff::generated::GeneratedMmLie::new(&mm, &mm_out)?);

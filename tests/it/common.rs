@@ -81,3 +81,12 @@ pub(crate) fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
         .collect();
     (header, rows)
 }
+
+/// Asserts `a` equals `b` to `1e-12` of `max(|b|, 1)`, naming `what`.
+pub(crate) fn close_1e12(what: &str, a: f64, b: f64) {
+    assert!(
+        (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+        "{what}: {a:e} vs {b:e} (difference {:e})",
+        (a - b).abs()
+    );
+}

@@ -15,13 +15,7 @@ use pfaff::robots::mobile_manipulator::{
 };
 use pfaff::scenario::ControllerKind;
 
-fn close(what: &str, a: f64, b: f64) {
-    assert!(
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-        "{what}: {a:e} vs {b:e} (difference {:e})",
-        (a - b).abs()
-    );
-}
+use crate::common::close_1e12 as close;
 
 #[test]
 fn committed_module_is_what_regenerating_gives() {

@@ -18,15 +18,9 @@ use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng as StdRng;
 
-const ERRORS: [AdaptationError; 2] = [AdaptationError::SaturationAware, AdaptationError::Paper];
+use crate::common::close_1e12 as close;
 
-fn close(what: &str, a: f64, b: f64) {
-    assert!(
-        (a - b).abs() <= 1e-12 * b.abs().max(1.0),
-        "{what}: {a:e} vs {b:e} (difference {:e})",
-        (a - b).abs()
-    );
-}
+const ERRORS: [AdaptationError; 2] = [AdaptationError::SaturationAware, AdaptationError::Paper];
 
 #[test]
 fn committed_module_is_what_regenerating_gives() {
