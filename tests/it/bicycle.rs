@@ -378,6 +378,8 @@ fn pfaff_stability_writes_the_sweep_and_the_figure() {
             "{f}"
         );
     }
+    // Passed: nothing left behind (a failure keeps the folder to look at).
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -448,6 +450,7 @@ fn bad_rolling_arguments_are_refused_by_name() {
         assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
     }
     assert!(!x.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `linearize_nonholonomic` on a registered robot without holonomic constraints (the paper's

@@ -82,6 +82,7 @@ fn eval_with_the_paper_urdf_equals_the_built_in_robot() {
     for (x, y) in fa.iter().zip(&fb) {
         assert!((x - y).abs() <= 1e-10 * (1.0 + x.abs()), "{x} vs {y}");
     }
+    let sim_dir = std::env::temp_dir().join(format!("pfaff-urdf-sim-{}", std::process::id()));
     let sim = pfaff(&[
         "simulate",
         "--scenario",
@@ -91,16 +92,14 @@ fn eval_with_the_paper_urdf_equals_the_built_in_robot() {
         "--urdf",
         BURGER,
         "--out",
-        &std::env::temp_dir()
-            .join(format!("pfaff-urdf-sim-{}", std::process::id()))
-            .display()
-            .to_string(),
+        &sim_dir.display().to_string(),
     ]);
     assert!(
         sim.status.success(),
         "{}",
         String::from_utf8_lossy(&sim.stderr)
     );
+    let _ = std::fs::remove_dir_all(&sim_dir);
 }
 
 #[test]

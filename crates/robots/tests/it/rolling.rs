@@ -677,6 +677,7 @@ fn bad_input_is_refused_by_name() {
         matches!(&e, BicycleError::Params { reason } if reason.contains("missing.toml")),
         "{e}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
     let other = WhippleParams::from_toml_file(&repo("crates/robots/tests/data/whipple_other.toml"))
         .unwrap();
     assert_eq!(
