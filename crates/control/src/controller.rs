@@ -122,9 +122,9 @@ pub(crate) struct Equations<T, const K: usize, const P: usize> {
 /// The one implementation of the control step's equations, shared by
 /// [`AdaptiveController`] (`T = f64`) and [`crate::control_step_generic`] (any scalar, traced
 /// for generated code): from the Lie derivatives at `θ̂` and `J S` (`mech`: eqs. 11, 12, 15,
-/// from the controller's [`LieSource`] or the mechanical engine), `e`, `ė`, `η` and `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eqs. 14, 20), the saturation
-/// `clip(u_cmd, ±u_max)`, `W` at the applied input (eq. 19), the adaptation error (eq. 22 or
-/// spec S-7.2) and `θ̂̇` (eq. 13).
+/// from the controller's [`LieSource`] or the mechanical engine), `e`, `ė`, `η` and
+/// `u_cmd = D̂⁻¹ (η − L_f²ĥ)` (eqs. 14, 20), the saturation `clip(u_cmd, ±u_max)`, `W` at the
+/// applied input (eq. 19), the adaptation error (eq. 22 or spec S-7.2) and `θ̂̇` (eq. 13).
 ///
 /// The caller supplies the three numerical kernels that differ between a checked `f64` loop
 /// and a traceable step: `invert` (`D̂⁻¹`, or the caller's error), `regress` (`W` from `u_sat`
@@ -195,6 +195,10 @@ pub(crate) fn zeta_step<T: Scalar, const K: usize>(
 
 /// The adaptive tracking controller of eq. (13) for a [`ParameterizedModel`] with output
 /// `h(q)` and a [`Regressor`], state `x = [q; v]` (`NX = N + K`).
+///
+/// The Lie derivatives at `θ̂` (eq. 15) come from `L`, a [`LieSource`]: by default [`AdLie`]
+/// (forward AD on the model and output); [`Self::with_lie_source`] sets another (generated
+/// code for a robot fixed at build time).
 ///
 /// State: `θ̂` and the saturation filter `(ζ, ζ̇)`. [`Self::step`] performs spec S-6 steps 2–5
 /// (measure → control → W at the applied input → error → `θ̂` update and projection) and
