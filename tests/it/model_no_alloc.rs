@@ -272,6 +272,15 @@ fn mobile_manipulator_lie_and_control_step_do_not_allocate() {
         allocations(|| black_box(ctl.step(1.0, &x, &reference, 0.01).is_ok())),
         0
     );
+    // The same step on the generated Lie derivatives (GeneratedMmLie).
+    let mut generated = ctl
+        .clone()
+        .with_lie_source(pfaff::generated::GeneratedMmLie::new(&mm, &out).unwrap());
+    assert_eq!(
+        allocations(|| black_box(generated.step(1.0, &x, &reference, 0.01).is_ok())),
+        0
+    );
+    assert!(generated.step(1.0, &x, &reference, 0.01).is_ok());
 }
 
 #[test]
