@@ -38,6 +38,7 @@ mod mechanical;
 mod mechanical_lie;
 mod reference;
 mod regressor;
+mod structure;
 
 pub use adapt::{AdaptiveLaw, BoxProjection, Modification};
 pub use bound::{UltimateBound, ultimate_bound};

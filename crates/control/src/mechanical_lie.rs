@@ -10,12 +10,24 @@
 //! ```
 //!
 //! `J S` is returned too: the AD regressor `W = J S Y` (eq. 19) reuses it.
+//!
+//! For a model with straight-line kinematics ([`ParameterizedModel::INLINE_KINEMATICS`], the
+//! WMR) the `f64` passes leave out the *structural* zeros of `S` (entries made from
+//! `T::zero()`, found by one evaluation of `S(q)` in [`Structure`]) and the constant entries'
+//! zero derivatives: their seeds carry no derivative part at all (num-dual's `DualVec` with an
+//! absent derivative), where a `0.0` seed would still cost a product `x · 0.0` for every
+//! operation along it (IEEE arithmetic does not let the optimizer drop `x · 0.0`). The values
+//! are those of the dense passes, which other models and scalars (tracing, nested AD) take:
+//! only terms `x · 0` with finite `x` are left out, so the two agree to the sign of a zero.
 
-use nalgebra::{SMatrix, SVector};
-use num_dual::Dual;
+use std::any::TypeId;
+
+use nalgebra::{Const, SMatrix, SVector, U1};
+use num_dual::{Derivative, Dual, DualSVec, DualStruct};
 use pfaff_model::{OutputMap, ParameterizedModel, Scalar};
 
 use crate::LieDerivatives;
+use crate::structure::Structure;
 
 /// [`LieDerivatives`] and the output-velocity Jacobian `J S = ∂ẏ/∂v`, in the scalar `T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +45,50 @@ pub struct MechanicalLie<const NY: usize, const K: usize, T = f64> {
 /// rounding, which the tests check).
 #[inline(always)]
 pub fn lie_derivatives_mechanical<
+    T,
+    Mdl,
+    H,
+    const N: usize,
+    const K: usize,
+    const P: usize,
+    const NY: usize,
+>(
+    model: &Mdl,
+    theta: &SVector<T, P>,
+    output: &H,
+    q: &SVector<T, N>,
+    v: &SVector<T, K>,
+) -> MechanicalLie<NY, K, T>
+where
+    T: Scalar,
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, NY>,
+{
+    if Mdl::INLINE_KINEMATICS && TypeId::of::<T>() == TypeId::of::<f64>() {
+        // T is f64: the conversions below are the identity.
+        let r = sparse_mechanical_lie::<Mdl, H, N, K, P, NY>(
+            model,
+            &theta.map(|x| x.re()),
+            output,
+            &q.map(|x| x.re()),
+            &v.map(|x| x.re()),
+        );
+        return MechanicalLie {
+            lie: LieDerivatives {
+                h: r.lie.h.map(T::from),
+                lie_f_h: r.lie.lie_f_h.map(T::from),
+                lie_f2_h: r.lie.lie_f2_h.map(T::from),
+                decoupling: r.lie.decoupling.map(T::from),
+            },
+            js: r.js.map(T::from),
+        };
+    }
+    dense_mechanical_lie(model, theta, output, q, v)
+}
+
+/// [`lie_derivatives_mechanical`] with every seed carrying a derivative (any scalar).
+#[inline(always)]
+fn dense_mechanical_lie<
     T,
     Mdl,
     H,
@@ -89,6 +145,135 @@ where
             decoupling: js * g,
         },
         js,
+    }
+}
+
+/// A dual number with one direction whose derivative may be absent (`None`: no derivative
+/// arithmetic at all along it).
+type Sparse<T> = DualSVec<T, 1>;
+
+#[inline(always)]
+fn seed<T: Scalar>(d: T) -> Derivative<T, Const<1>, U1> {
+    Derivative::some(SVector::<T, 1>::new(d))
+}
+
+#[inline(always)]
+fn seeded<T: Scalar>(x: T, d: Option<T>) -> Sparse<T> {
+    match d {
+        Some(d) => Sparse::new(x, seed(d)),
+        None => Sparse::from_re(x),
+    }
+}
+
+#[inline(always)]
+fn derivative<T: Scalar>(d: &Sparse<T>) -> Option<T> {
+    d.eps.0.map(|e| e[0])
+}
+
+/// `Σ_k a_k b_k` over the present `a_k` (in order of `k`); `None` if none is.
+#[inline(always)]
+fn sparse_dot<T: Scalar, const K: usize>(
+    a: impl Fn(usize) -> Option<T>,
+    b: impl Fn(usize) -> T,
+) -> Option<T> {
+    let mut acc: Option<T> = None;
+    for k in 0..K {
+        if let Some(ak) = a(k) {
+            let t = ak * b(k);
+            acc = Some(match acc {
+                None => t,
+                Some(s) => s + t,
+            });
+        }
+    }
+    acc
+}
+
+/// The `f64` engine: [`dense_mechanical_lie`]'s passes without the structural zeros of `S`
+/// and without the zero derivatives of its constant entries.
+///
+/// Only the passes through the output map `h` use absent derivatives; `S(q)` and `Ṡ` are
+/// evaluated with plain duals (a model's kinematics may run loops, and a loop the optimizer
+/// does not unroll would test each absent derivative at run time).
+#[inline(always)]
+fn sparse_mechanical_lie<Mdl, H, const N: usize, const K: usize, const P: usize, const NY: usize>(
+    model: &Mdl,
+    theta: &SVector<f64, P>,
+    output: &H,
+    q: &SVector<f64, N>,
+    v: &SVector<f64, K>,
+) -> MechanicalLie<NY, K, f64>
+where
+    Mdl: ParameterizedModel<N, K, P>,
+    H: OutputMap<N, NY>,
+{
+    // S(q) and which entries are structural zeros (known at compile time once inlined).
+    let pattern = model.kinematics(&q.map(Structure::variable));
+    let s = pattern.map(|x| x.re());
+    let present = |i: usize, k: usize| (!pattern[(i, k)].is_structural_zero()).then(|| s[(i, k)]);
+    let (a, g) = model.accelerations(theta, q, v);
+    // J S, column by column (eq. 11: ẏ = J S v), h seeded along S_k's present entries.
+    let mut js = SMatrix::<Option<f64>, NY, K>::from_element(None);
+    let mut h = SVector::<f64, NY>::zeros();
+    for k in 0..K {
+        let qs = SVector::<Sparse<f64>, N>::from_fn(|i, _| seeded(q[i], present(i, k)));
+        let hk = output.output(&qs);
+        for r in 0..NY {
+            js[(r, k)] = derivative(&hk[r]);
+        }
+        h = hk.map(|d| d.re);
+    }
+    if K == 0 {
+        h = output.output(q);
+    }
+    let lie_f_h = SVector::<f64, NY>::from_fn(|r, _| {
+        sparse_dot::<f64, K>(|k| js[(r, k)], |k| v[k]).unwrap_or(0.0)
+    });
+    // q̇ = S v over the present entries; then S(q + ε q̇) gives Ṡ v over the entries of S
+    // that vary (one dual pass of S, as in the dense engine: S's own code may run loops,
+    // where absent derivatives would cost a test per operation).
+    let q_dot = SVector::<Option<f64>, N>::from_fn(|i, _| {
+        sparse_dot::<f64, K>(|k| present(i, k), |k| v[k])
+    });
+    let qd = SVector::<Dual<f64>, N>::from_fn(|i, _| Dual::new(q[i], q_dot[i].unwrap_or(0.0)));
+    let so = model.kinematics(&qd);
+    let sdot_v = SVector::<Option<f64>, N>::from_fn(|i, _| {
+        sparse_dot::<f64, K>(
+            |k| pattern[(i, k)].varies().then(|| so[(i, k)].eps),
+            |k| v[k],
+        )
+    });
+    let qo = SVector::<Sparse<f64>, N>::from_fn(|i, _| seeded(q[i], q_dot[i]));
+    // ∂(J S v)/∂q · q̇ + J Ṡ v: the outer dual moves q along q̇, the inner one along S(q_outer) v
+    // (value q̇, derivative Ṡ v).
+    let qi = SVector::<Dual<Sparse<f64>>, N>::from_fn(|i, _| {
+        Dual::new(qo[i], seeded(q_dot[i].unwrap_or(0.0), sdot_v[i]))
+    });
+    let hi = output.output(&qi);
+    let lie_f2_h = SVector::<f64, NY>::from_fn(|r, _| {
+        let curvature = derivative(&hi[r].eps);
+        let ja = sparse_dot::<f64, K>(|k| js[(r, k)], |k| a[k]);
+        match (curvature, ja) {
+            (Some(c), Some(x)) => c + x,
+            (c, x) => c.or(x).unwrap_or(0.0),
+        }
+    });
+    let decoupling = SMatrix::<f64, NY, K>::from_fn(|r, c| {
+        sparse_dot::<f64, K>(|k| js[(r, k)], |k| g[(k, c)]).unwrap_or(0.0)
+    });
+    MechanicalLie {
+        lie: LieDerivatives {
+            h,
+            lie_f_h,
+            lie_f2_h,
+            decoupling,
+        },
+        // `+ 0.0` changes no value (only −0 becomes +0). It is there because on the WMR the
+        // first column of J S *is* `(cos φ, sin φ)`: without it the optimizer lets `sincos`
+        // write straight into the caller's result and then reloads the pair with one 16-byte
+        // load from two 8-byte stores, which store forwarding cannot serve (measured: the
+        // engine 1.39× the closed form with the stall, 1.12× without, in `bench_report`).
+        js: js.map(|x| x.map_or(0.0, |v| v + 0.0)),
     }
 }
 

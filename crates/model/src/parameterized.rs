@@ -13,6 +13,14 @@ use crate::{ControlAffine, Scalar, join_state, split_state};
 /// differentiates `v̇` with respect to `θ` (`Y = ∂v̇/∂θ`, `W = J S Y`, eq. 19). For the
 /// adaptive law to be exact, `v̇` must be affine in `θ` (checked by `pfaff-control`).
 pub trait ParameterizedModel<const N: usize, const K: usize, const P: usize> {
+    /// `true` if [`Self::kinematics`] is short straight-line code (no loops, no solves) whose
+    /// zero entries are written as `T::zero()`, like the WMR's `[[cos φ, 0], [sin φ, 0],
+    /// [0, 1]]`. Once it is inlined the optimizer then knows which entries are zero, and
+    /// `pfaff-control`'s `f64` Lie engine leaves them out of its derivative passes (the same
+    /// values, fewer products `x · 0`). Default `false`: for kinematics computed by loops the
+    /// pattern would be tested at run time, which costs more than it saves (measured 1.1–1.2×
+    /// slower on the mobile manipulator and on a castor robot).
+    const INLINE_KINEMATICS: bool = false;
     /// `S(q)` (eq. 4).
     fn kinematics<T: Scalar>(&self, q: &SVector<T, N>) -> SMatrix<T, N, K>;
     /// Drift acceleration `a(q, v; θ) = −M₂⁻¹ (C₂ v + G₂)` (eq. 8; `G₂ = 0` in the paper).

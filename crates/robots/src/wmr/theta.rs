@@ -59,6 +59,9 @@ impl WmrTheta {
 }
 
 impl ParameterizedModel<3, 2, 6> for WmrTheta {
+    /// `S(q) = [[cos φ, 0], [sin φ, 0], [0, 1]]`, straight-line code.
+    const INLINE_KINEMATICS: bool = true;
+
     #[inline(always)]
     fn kinematics<T: Scalar>(&self, q: &SVector<T, 3>) -> Matrix3x2<T> {
         kinematics(q)
@@ -109,6 +112,9 @@ impl WmrThetaP5 {
 }
 
 impl ParameterizedModel<3, 2, 5> for WmrThetaP5 {
+    /// `S(q) = [[cos φ, 0], [sin φ, 0], [0, 1]]`, straight-line code.
+    const INLINE_KINEMATICS: bool = true;
+
     fn kinematics<T: Scalar>(&self, q: &SVector<T, 3>) -> Matrix3x2<T> {
         kinematics(q)
     }

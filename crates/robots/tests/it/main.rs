@@ -9,6 +9,7 @@ mod fuzz_urdf;
 mod mobile_manipulator;
 mod multibody;
 mod rolling;
+mod sparse_engine;
 mod trailers;
 mod urdf;
 mod urdf_corpus;

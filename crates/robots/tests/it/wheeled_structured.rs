@@ -126,6 +126,12 @@ fn check<const N: usize, const M: usize, const K: usize, const NX: usize, Act: A
         close(&format!("Lf h, {at}"), &fast.lie.lie_f_h, &slow.lie_f_h);
         close(&format!("Lf2 h, {at}"), &fast.lie.lie_f2_h, &slow.lie_f2_h);
         close(&format!("D, {at}"), &fast.lie.decoupling, &slow.decoupling);
+        // Without the structural zeros of S (f64) as with them (Dual64); at θ = 1 and θ.
+        let inline = crate::sparse_engine::Inline(&uig);
+        crate::sparse_engine::assert_sparse_equals_dense(file, 1e-13, &inline, &ones, &out, &q, &v);
+        crate::sparse_engine::assert_sparse_equals_dense(
+            file, 1e-13, &inline, &theta, &out, &q, &v,
+        );
     }
 }
 
