@@ -19,17 +19,7 @@ use pfaff_robots::mobile_manipulator::{
 };
 use pfaff_robots::wmr::{LookAhead, WmrParams, WmrTheta, WmrThetaP5};
 
-/// A small deterministic generator (xorshift), values in `[lo, hi)`.
-pub(crate) struct Rng(pub(crate) u64);
-
-impl Rng {
-    pub(crate) fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use crate::wheeled_structured::Rng;
 
 /// `model` with `INLINE_KINEMATICS` declared: the `f64` engine takes its sparse passes on it.
 pub(crate) struct Inline<'a, M>(pub(crate) &'a M);

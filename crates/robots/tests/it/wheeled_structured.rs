@@ -19,10 +19,10 @@ use pfaff_robots::urdf::UrdfDocument;
 use pfaff_robots::wheeled::{WheelOptions, WheeledModel, WheeledOutput};
 
 /// A small deterministic generator (xorshift), values in `[lo, hi)`.
-struct Rng(u64);
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn next(&mut self, lo: f64, hi: f64) -> f64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
