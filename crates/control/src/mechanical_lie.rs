@@ -42,7 +42,9 @@ pub struct MechanicalLie<const NY: usize, const K: usize, T = f64> {
 /// at `x = [q; v]`, for any scalar `T`: the one mechanical engine, run with `f64` by
 /// [`crate::AdaptiveController`] and traced by [`crate::control_step_generic`]. No finiteness
 /// checks (see [`crate::lie_derivatives`] for the checked, fully general engine; both agree to
-/// rounding, which the tests check).
+/// rounding, which the tests check). With `T = f64` and a model that declares
+/// [`ParameterizedModel::INLINE_KINEMATICS`] the passes skip the structural zeros of `S` (see
+/// the module docs); the values are the same.
 #[inline(always)]
 pub fn lie_derivatives_mechanical<
     T,
