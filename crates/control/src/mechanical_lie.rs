@@ -85,31 +85,7 @@ where
             js: r.js.map(T::from),
         };
     }
-    dense_mechanical_lie(model, theta, output, q, v)
-}
-
-/// [`lie_derivatives_mechanical`] with every seed carrying a derivative (any scalar).
-#[inline(always)]
-fn dense_mechanical_lie<
-    T,
-    Mdl,
-    H,
-    const N: usize,
-    const K: usize,
-    const P: usize,
-    const NY: usize,
->(
-    model: &Mdl,
-    theta: &SVector<T, P>,
-    output: &H,
-    q: &SVector<T, N>,
-    v: &SVector<T, K>,
-) -> MechanicalLie<NY, K, T>
-where
-    T: Scalar,
-    Mdl: ParameterizedModel<N, K, P>,
-    H: OutputMap<N, NY>,
-{
+    // The dense passes (every other model and scalar): every seed carries a derivative.
     let s = model.kinematics(q);
     let (a, g) = model.accelerations(theta, q, v);
     // J S, column by column (eq. 11: ẏ = J S v).
@@ -191,7 +167,7 @@ fn sparse_dot<T: Scalar, const K: usize>(
     acc
 }
 
-/// The `f64` engine: [`dense_mechanical_lie`]'s passes without the structural zeros of `S`
+/// The `f64` engine: [`lie_derivatives_mechanical`]'s dense passes without the structural zeros of `S`
 /// and without the zero derivatives of its constant entries.
 ///
 /// Only the passes through the output map `h` use absent derivatives; `S(q)` and `Ṡ` are
