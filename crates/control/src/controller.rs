@@ -523,6 +523,19 @@ fn invert_decoupling_hot<const K: usize>(
     which: &'static str,
     max_condition: f64,
 ) -> Result<SMatrix<f64, K, K>, ControlError> {
+    // K = 2 with ‖D‖²_F in [2⁻⁵⁰⁰, 2⁵⁰⁰] (every D̂ of a working loop): no product below can
+    // overflow, and a determinant that passes the test is normal, so D is inverted as it is.
+    // Scaling by a power of two is exact, so it would change the rounding only of products
+    // that are subnormal in one of the two forms; it would lengthen the step's critical path
+    // (the largest entry, its exponent, the scaled copy: the WMR step went from 181 to 147
+    // cycles in `llvm-mca`'s model of one step, and measured ~2 ns, 2.5 %, faster). A NaN
+    // norm fails the range test and takes the scaled path, which reports it.
+    if K == 2
+        && (UNSCALED_NORM_SQ.0..=UNSCALED_NORM_SQ.1).contains(&d.norm_squared())
+        && let Some(inv) = inverse2_accepted(d, max_condition)
+    {
+        return Ok(inv);
+    }
     // The exponent of the largest |entry|, by plain comparisons (one `maxsd` each: `amax`'s
     // NaN handling was 29 instructions for the 2 × 2 D̂, an integer maximum of the bit
     // patterns 39 without 64-bit vector compares). A NaN entry is passed over here, but it
@@ -550,6 +563,14 @@ fn invert_decoupling_hot<const K: usize>(
     }
     invert_decoupling_cold(d, which, max_condition)
 }
+
+/// The range of `‖D‖²_F` in which [`invert_decoupling_hot`] inverts a `2 × 2` `D` unscaled:
+/// `[2⁻⁵⁰⁰, 2⁵⁰⁰]`, so every entry is below `2²⁵⁰` (no product overflows) and an accepted
+/// `|det D| ≥ ‖D‖²_F / max_condition` is either normal or refused by the `MIN_POSITIVE` test.
+const UNSCALED_NORM_SQ: (f64, f64) = (
+    f64::from_bits((1023 - 500) << 52),
+    f64::from_bits((1023 + 500) << 52),
+);
 
 /// `U⁻¹` of a `2 × 2` matrix `U` whose largest entry lies in `[1, 2)` (the scaled `D̂`), if it
 /// passes [`invert_decoupling`]'s condition test with room to spare; `None` sends the caller
@@ -605,7 +626,11 @@ mod tests {
     #[test]
     fn hot_inversion_matches_the_reference() {
         let base = Matrix2::new(1.0, 0.3, 0.2, -0.8);
-        for scale in [1e-300, 1e-200, 1e-20, 3e-3, 1.0, 7.0, 1e20, 1e200, 1e300] {
+        // Both edges of the unscaled range `UNSCALED_NORM_SQ`: ‖base‖²_F = 1.77, so the scales
+        // 2⁻²⁵⁰ and 2²⁴⁹ put ‖D‖²_F just inside it, 2⁻²⁵¹ and 2²⁵⁰ just outside.
+        let edges = [2f64.powi(-251), 2f64.powi(-250), 2f64.powi(249), 2f64.powi(250)];
+        let scales = [1e-300, 1e-200, 1e-20, 3e-3, 1.0, 7.0, 1e20, 1e200, 1e300];
+        for scale in scales.into_iter().chain(edges) {
             let d = base * scale;
             let a = invert_decoupling_hot(&d, "D", 1e12).unwrap();
             let b = invert_decoupling(&d, "D", 1e12).unwrap();
