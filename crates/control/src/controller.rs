@@ -628,7 +628,12 @@ mod tests {
         let base = Matrix2::new(1.0, 0.3, 0.2, -0.8);
         // Both edges of the unscaled range `UNSCALED_NORM_SQ`: ‖base‖²_F = 1.77, so the scales
         // 2⁻²⁵⁰ and 2²⁴⁹ put ‖D‖²_F just inside it, 2⁻²⁵¹ and 2²⁵⁰ just outside.
-        let edges = [2f64.powi(-251), 2f64.powi(-250), 2f64.powi(249), 2f64.powi(250)];
+        let edges = [
+            2f64.powi(-251),
+            2f64.powi(-250),
+            2f64.powi(249),
+            2f64.powi(250),
+        ];
         let scales = [1e-300, 1e-200, 1e-20, 3e-3, 1.0, 7.0, 1e20, 1e200, 1e300];
         for scale in scales.into_iter().chain(edges) {
             let d = base * scale;
