@@ -516,14 +516,16 @@ fn non_finite_input<const R: usize>(what: &'static str, x: &SVector<f64, R>) -> 
 /// The difference is the scaling: `D` is scaled by the power of two `2⁻ᵉ` just below its
 /// largest entry instead of by the entry itself. Multiplying by a power of two is exact, so
 /// the two divisions per entry (`D / s`, then `D̂⁻¹ / s`) become multiplications that are
-/// off the critical path; on the WMR step this removed ~60 % of the inversion's time.
+/// off the critical path; on the WMR step this removed ~60 % of the inversion's time. A
+/// `2 × 2` `D` whose `‖D‖²_F` lies in [`UNSCALED_NORM_SQ`] is not scaled at all (the same
+/// test on `D` itself), which also takes the scaling off the critical path.
 #[inline(always)]
 fn invert_decoupling_hot<const K: usize>(
     d: &SMatrix<f64, K, K>,
     which: &'static str,
     max_condition: f64,
 ) -> Result<SMatrix<f64, K, K>, ControlError> {
-    // K = 2 with ‖D‖²_F in [2⁻⁵⁰⁰, 2⁵⁰⁰] (every D̂ of a working loop): no product below can
+    // K = 2 with ‖D‖²_F in [2⁻⁵⁰⁰, 2⁵⁰⁰] (every D̂ of the robots here): no product below can
     // overflow, and a determinant that passes the test is normal, so D is inverted as it is.
     // Scaling by a power of two is exact, so it would change the rounding only of products
     // that are subnormal in one of the two forms; it would lengthen the step's critical path
@@ -572,7 +574,8 @@ const UNSCALED_NORM_SQ: (f64, f64) = (
     f64::from_bits((1023 + 500) << 52),
 );
 
-/// `U⁻¹` of a `2 × 2` matrix `U` whose largest entry lies in `[1, 2)` (the scaled `D̂`), if it
+/// `U⁻¹` of a `2 × 2` matrix `U` (the scaled `D̂`, whose largest entry lies in `[1, 2)`, or
+/// `D̂` itself when `‖D̂‖²_F` lies in [`UNSCALED_NORM_SQ`]), if it
 /// passes [`invert_decoupling`]'s condition test with room to spare; `None` sends the caller
 /// to the reference path, which then gives its exact answer (including every error).
 ///
