@@ -380,7 +380,7 @@ where
         dt: Option<f64>,
         next: &mut (SVector<f64, P>, SVector<f64, K>, SVector<f64, K>),
     ) -> Result<ControlStep<K, P>, ControlError> {
-        if !all_finite_by_sum([xm.as_slice()]) {
+        if !all_finite([xm.as_slice()]) {
             return failed(non_finite_input("measured state", xm));
         }
         let r = reference.sample(t);
@@ -409,9 +409,9 @@ where
         // (W only where a finite θ̂̇ does not already prove it finite); the error names the
         // first of them that is not finite.
         let finite = if law.rate_reflects_every_regressor_entry() {
-            all_finite_by_sum([eq.ua_cmd.as_slice(), eq.theta_hat_dot.as_slice()])
+            all_finite([eq.ua_cmd.as_slice(), eq.theta_hat_dot.as_slice()])
         } else {
-            all_finite_by_sum([
+            all_finite([
                 eq.ua_cmd.as_slice(),
                 eq.theta_hat_dot.as_slice(),
                 eq.w.as_slice(),
@@ -419,7 +419,7 @@ where
         };
         if !finite {
             return failed(ControlError::NonFinite {
-                what: if all_finite_by_sum([eq.ua_cmd.as_slice()]) {
+                what: if all_finite([eq.ua_cmd.as_slice()]) {
                     "adaptation rate theta_hat_dot (or W)"
                 } else {
                     "ua_cmd"
@@ -464,25 +464,21 @@ fn invalid_period(dt: f64) -> ControlError {
     }
 }
 
-/// Whether every value of the slices is finite, by arithmetic: `x · 0` is `±0` for a finite
-/// `x` and NaN for `±∞` or NaN, and a sum of signed zeros is a zero while NaN propagates, so
-/// `Σ x · 0 == 0` exactly when all are finite. Two independent lanes (vector instructions),
-/// one branch; about a third of the instructions of a per-entry exponent test (measured on
-/// the WMR step: 40 instructions for the 7 values of `x` and `u_cmd` tested that way).
+/// Whether every value of the slices is finite: `|x| < ∞` per entry (false for `±∞` and NaN),
+/// the answers combined by `&`, one branch for all. The comparisons are independent and the
+/// `&` is a tree of one-cycle mask operations, so the test adds little latency after the last
+/// value it reads (`θ̂̇`, at the end of the step's dependency chain). It replaced `Σ x · 0 == 0`
+/// (fewer instructions, but a chain of dependent additions): the WMR step at fixed inputs took
+/// ≈ 3.5 ns less, ≈ 1.5 ns with `θ̂` carried (`examples/casadi_pair.rs`, 2026-12-24).
 #[inline(always)]
-fn all_finite_by_sum<const S: usize>(slices: [&[f64]; S]) -> bool {
-    let mut acc = [0.0_f64; 2];
+fn all_finite<const S: usize>(slices: [&[f64]; S]) -> bool {
+    let mut ok = true;
     for chunk in slices {
-        let pairs = chunk.chunks_exact(2);
-        for (j, v) in pairs.remainder().iter().enumerate() {
-            acc[j] += v * 0.0;
-        }
-        for pair in pairs {
-            acc[0] += pair[0] * 0.0;
-            acc[1] += pair[1] * 0.0;
+        for v in chunk {
+            ok &= v.abs() < f64::INFINITY;
         }
     }
-    acc[0] + acc[1] == 0.0
+    ok
 }
 
 /// `Err(e)`, out of line. Every error exit of [`AdaptiveController::evaluate`] goes through
