@@ -10,7 +10,12 @@ Steps:
 3. Each peer script with --json, in its own process (each validates against
    wmr_reference.json first and exits non-zero on a miss).
 4. Print `implementation | ns/step | ratio vs pfaff AD` and write results.json.
-5. With --pinocchio: pinocchio_cpp.py (Pinocchio's C++ beside pfaff on three trees: values
+5. Unless --no-rust: examples/casadi_pair.rs, pfaff's step and the casadi peer's shared
+   library in one process (values compared first, then interleaved batches): prints
+   `ratio_pfaff_ad_over_casadi_c_fixed=` (every call at the same x, t, theta_hat: pfaff's
+   `evaluate` vs `wmr_step`) and `ratio_pfaff_ad_over_casadi_c_carried=` (theta_hat carried:
+   pfaff's `step` vs `wmr_step` plus the same update); results.json key "casadi_paired".
+6. With --pinocchio: pinocchio_cpp.py (Pinocchio's C++ beside pfaff on three trees: values
    compared, then paired timing; its ratio lines are printed and its results go into
    results.json under "pinocchio_cpp"). Opt-in: its first run compiles Pinocchio's headers
    (about 3 minutes); later runs take about 15 s.
@@ -241,6 +246,25 @@ def run_pinocchio_cpp(quick: bool) -> dict:
         return {"error": f"pinocchio_cpp.py wrote no readable {out}: {exc}"}
 
 
+def run_casadi_pair(so: str | None, quick: bool) -> dict:
+    """examples/casadi_pair.rs: pfaff's step and CasADi's generated C (the casadi peer's
+    shared library) in one process, values compared, then interleaved batches. Returns its
+    JSON, or {"error": ...}."""
+    if not so:
+        return {"error": "the casadi peer built no shared library"}
+    cmd = ["cargo", "run", "--release", "--quiet", "--example", "casadi_pair", "--",
+           "--so", so, "--json"] + (["--quick"] if quick else [])
+    print(f"run_all: paired: {' '.join(cmd)}", file=sys.stderr)
+    p = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        return {"error": f"casadi_pair exited {p.returncode}: {p.stderr.strip()[-400:]}"}
+    try:
+        res = last_json_line(p.stdout)
+    except ValueError as exc:
+        return {"error": f"casadi_pair: last stdout line is not JSON ({exc})"}
+    return {"command": " ".join(cmd), **res}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer timing repeats in the peers")
@@ -289,6 +313,22 @@ def main() -> None:
         print(f"\nSymPy: faster lambdify back end per scalar call: "
               f"modules={peers['sympy']['best_backend']!r}")
 
+    paired = None
+    if not a.no_rust and "error" not in peers["casadi"]:
+        paired = run_casadi_pair(peers["casadi"].get("so_path"), a.quick)
+        if "error" in paired:
+            print(f"\nERROR: paired CasADi timing: {paired['error']}")
+        else:
+            print("\npfaff AD step and CasADi SX -> C in one process (examples/casadi_pair.rs, "
+                  f"median of {paired['pairs']} interleaved pairs; values agree to "
+                  f"{paired['values_max_rel_diff']:.1e}):")
+            print(f"  fixed x, t, theta_hat: pfaff evaluate {paired['pfaff_fixed_ns']:.1f} ns, "
+                  f"CasADi {paired['casadi_c_fixed_ns']:.1f} ns")
+            print(f"  theta_hat carried:     pfaff step {paired['pfaff_carried_ns']:.1f} ns, "
+                  f"CasADi + update {paired['casadi_c_carried_ns']:.1f} ns")
+            print(f"ratio_pfaff_ad_over_casadi_c_fixed={paired['ratio_fixed']:.2f}")
+            print(f"ratio_pfaff_ad_over_casadi_c_carried={paired['ratio_carried']:.2f}")
+
     mb_rows = multibody_rows(a.no_rust)
     if mb_rows:
         print("\nMass matrix M(q), TurtleBot3 Waffle Pi + OpenMANIPULATOR-X (CRBA):")
@@ -302,11 +342,15 @@ def main() -> None:
     results = {"started_utc": started, "machine": machine, "timed_case":
                "C_near_reference_unsaturated", "rust": rust, **peers, "table": rows,
                "multibody_table": mb_rows}
+    if paired is not None:
+        results["casadi_paired"] = paired
     if pin_cpp is not None:
         results["pinocchio_cpp"] = pin_cpp
     Path(a.out).write_text(json.dumps(results, indent=1, sort_keys=True) + "\n")
     print(f"\nrun_all: wrote {a.out}")
 
+    if paired is not None and "error" in paired:
+        peers["casadi_paired"] = paired
     if pin_cpp is not None and "error" in pin_cpp:
         peers["pinocchio_cpp"] = pin_cpp
     failed = [n for n, r in peers.items() if "error" in r]

@@ -180,9 +180,17 @@ def run_harness(ref: dict, quick: bool) -> dict:
                [cc, "--version"], capture_output=True, text=True).stdout.splitlines()[0],
            "c_flags": "-O3", "c_iters_per_repeat": iters}
 
-    # the same generated C as a shared library, called back from Python
+    # the same generated C as a shared library, called back from Python and timed in one
+    # process beside pfaff's step by examples/casadi_pair.rs (run_all.py). Without
+    # -fno-semantic-interposition GCC may not inline the generated file's global helpers
+    # (casadi_sq, casadi_fmin, casadi_fmax) in a -fPIC build, and each becomes a PLT call:
+    # 75.5 ns per call against 68 ns for the harness's static build (2026-12-24); with the
+    # flag the library is as fast as the static build.
     so = BUILD / "wmr_casadi_gen.so"
-    subprocess.run([cc, "-O3", "-shared", "-fPIC", "-o", str(so), str(src), "-lm"], check=True)
+    subprocess.run([cc, "-O3", "-shared", "-fPIC", "-fno-semantic-interposition", "-o", str(so),
+                    str(src), "-lm"], check=True)
+    res["so_path"] = str(so)
+    res["so_flags"] = "-O3 -shared -fPIC -fno-semantic-interposition"
     ext = ca.external("wmr_step", str(so))
     res["so_validation"] = validate_function(ext, ref, "casadi external .so")
     res["so_python_call_ns"] = time_python_call(ext, ref, quick, "DM")
