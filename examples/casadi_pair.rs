@@ -108,16 +108,23 @@ impl Casadi {
         }
     }
 
-    /// One call; `out` receives the 22 outputs in CasADi's order.
+    /// One call; `out` receives the 22 outputs in CasADi's order. Returns the function's
+    /// status (0 on success), checked where values are compared.
     #[inline(always)]
-    fn call(&mut self, x: &[f64; 5], t: &f64, th: &[f64; 6], sigma: &f64, out: &mut [f64; 22]) {
+    fn call(
+        &mut self,
+        x: &[f64; 5],
+        t: &f64,
+        th: &[f64; 6],
+        sigma: &f64,
+        out: &mut [f64; 22],
+    ) -> c_int {
         let arg: [*const f64; 4] = [x.as_ptr(), t, th.as_ptr(), sigma];
         let o = out.as_mut_ptr();
         // SAFETY: the output blocks are disjoint slices of `out` (2 + 2 + 12 + 6 = 22).
         let res: [*mut f64; 4] = unsafe { [o, o.add(2), o.add(4), o.add(16)] };
         // SAFETY: pointers to live arrays of the sizes the function's sparsity declares; work
-        // arrays of the sizes `wmr_step_work` returned. The status is 0 for this function
-        // (no solver inside); it is checked where values are compared.
+        // arrays of the sizes `wmr_step_work` returned.
         unsafe {
             (self.step)(
                 arg.as_ptr(),
@@ -126,7 +133,7 @@ impl Casadi {
                 self.w.as_mut_ptr(),
                 0,
             )
-        };
+        }
     }
 
     fn outputs(out: &[f64; 22]) -> Outputs {
@@ -230,7 +237,10 @@ fn run() -> Result<(), String> {
     let xs: [f64; 5] = x.into();
     let th0: [f64; 6] = th_hat.into();
     let mut buf = [0.0; 22];
-    casadi.call(&xs, &t, &th0, &sigma, &mut buf);
+    let status = casadi.call(&xs, &t, &th0, &sigma, &mut buf);
+    if status != 0 {
+        return Err(format!("{so}: wmr_step returned status {status}"));
+    }
     let (ua_cmd, ua_sat, w, th_dot) = Casadi::outputs(&buf);
     let ctl = new_ctl()?;
     let s = ctl.evaluate(t, &x, &reference).map_err(|e| e.to_string())?;
@@ -272,13 +282,13 @@ fn run() -> Result<(), String> {
             black_box(&ctl.evaluate(black_box(t), black_box(&x), &reference));
         },
         || {
-            casadi.call(
+            black_box(casadi.call(
                 black_box(&xs),
                 black_box(&t),
                 black_box(&th0),
                 black_box(&sigma),
                 &mut buf,
-            );
+            ));
             black_box(&buf);
         },
         pairs,
@@ -292,13 +302,13 @@ fn run() -> Result<(), String> {
             black_box(&ctl_s.step(black_box(t), black_box(&x), &reference, dt));
         },
         || {
-            casadi.call(
+            black_box(casadi.call(
                 black_box(&xs),
                 black_box(&t),
                 &th_c,
                 black_box(&sigma),
                 &mut buf,
-            );
+            ));
             let rate: [f64; 6] = std::array::from_fn(|i| buf[16 + i]);
             update(&mut th_c, &rate);
             black_box(&buf);
