@@ -171,6 +171,10 @@ def headline_ratios(rust: dict, casadi: dict, sympy: dict) -> list[str]:
         lines.append(f"ratio_pfaff_fastest_over_casadi_c={best / c:.2f}")
         if rust.get("control_step_ad_ns"):
             lines.append(f"ratio_pfaff_ad_over_casadi_c={rust['control_step_ad_ns'] / c:.2f}")
+            lines.append("  (unpaired: two processes, and pfaff's step carries and projects "
+                         "theta_hat while the C loop does not; the paired "
+                         "ratio_pfaff_ad_over_casadi_c_fixed/_carried lines below compare the "
+                         "same work in one process)")
     fastest_sympy = min((v for k, v in sympy.items()
                          if k in ("math_call_ns", "numpy_call_ns") and v), default=None)
     if fastest_sympy:
