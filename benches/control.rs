@@ -8,7 +8,7 @@ use std::hint::black_box;
 
 use harness::Criterion;
 
-use nalgebra::{SVector, Vector5, Vector6};
+use nalgebra::SVector;
 use pfaff::control::{
     AdRegressor, AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
 };
@@ -27,10 +27,7 @@ fn control_step(c: &mut Criterion) {
         k2: p.k2,
         l: out.l,
     };
-    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
-    let th_hat = p
-        .theta()
-        .component_mul(&Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05));
+    let (x, _, th_hat) = pfaff::bench::wmr_timing_case();
     let cfg = pfaff::paper::controller_config(0.1, AdaptationError::Paper, true).unwrap();
     let mut ctl = AdaptiveController::<_, _, _, 3, 2, 6, 5>::new(
         &model,

@@ -11,7 +11,7 @@
 use std::hint::black_box;
 
 use nalgebra::{SVector, Vector5, Vector6};
-use pfaff::bench::{ns_per_call, paired};
+use pfaff::bench::{ns_per_call, paired, wmr_timing_case};
 use pfaff::control::{
     AdaptationError, AdaptiveController, Lissajous, Reference, SparseAdRegressor,
     lie_derivatives_generic, lie_derivatives_mechanical,
@@ -68,9 +68,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let theta = p.theta();
     // Case C of the spec's reference file.
-    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
-    let t = 2.0;
-    let th_hat = theta.component_mul(&Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05));
+    let (x, t, th_hat) = wmr_timing_case();
 
     // Model evaluation f, g.
     let sys = AtTheta::<_, 3, 6>::new(&model, theta);

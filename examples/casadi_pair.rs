@@ -26,8 +26,7 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_longlong, c_void};
 use std::hint::black_box;
 
-use nalgebra::{Vector5, Vector6};
-use pfaff::bench::paired;
+use pfaff::bench::{paired, wmr_timing_case};
 use pfaff::control::{AdaptationError, AdaptiveController, Lissajous, SparseAdRegressor};
 use pfaff::robots::wmr::{LookAhead, WmrParams, WmrTheta};
 
@@ -211,11 +210,7 @@ fn run() -> Result<(), String> {
     let p = WmrParams::PAPER;
     let out = LookAhead::PAPER;
     let model = WmrTheta::new(&p);
-    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
-    let t = 2.0;
-    let th_hat = p
-        .theta()
-        .component_mul(&Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05));
+    let (x, t, th_hat) = wmr_timing_case();
     let sigma = pfaff::paper::SIGMA;
     let dt = 0.02;
     let cfg = pfaff::paper::controller_config(sigma, AdaptationError::Paper, true)

@@ -4,6 +4,20 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use nalgebra::{Vector5, Vector6};
+
+use crate::robots::wmr::WmrParams;
+
+/// The WMR state the control-step benchmarks time: spec case C
+/// (`C_near_reference_unsaturated` in `tests/data/wmr_reference.json`, the case the peers in
+/// `bench/peers/` time too): `(x, t, θ̂)` with `θ̂ = θ ∘ theta_hat_factors` for the paper's
+/// parameters. `tests/it/wmr_reference_control.rs` checks it against the file.
+pub fn wmr_timing_case() -> (Vector5<f64>, f64, Vector6<f64>) {
+    let x = Vector5::new(11.45, 25.70, 0.47, 0.82, 0.02);
+    let factors = Vector6::new(0.9, 1.1, 0.95, 1.2, 0.8, 1.05);
+    (x, 2.0, WmrParams::PAPER.theta().component_mul(&factors))
+}
+
 /// Nanoseconds per call of `f`: the median over `batches` batches of a calibrated size
 /// (each batch ≈ `target_ms`).
 pub fn ns_per_call(mut f: impl FnMut(), batches: usize, target_ms: f64) -> f64 {

@@ -50,3 +50,17 @@ fn control_quantities_match_reference_at_all_cases() {
         }
     }
 }
+
+/// The state every control-step benchmark times (`pfaff::bench::wmr_timing_case`) is the
+/// reference file's case C, which the peers in `bench/peers/` time.
+#[test]
+fn the_benchmarks_time_the_reference_files_case_c() {
+    let r = reference();
+    let case = &r["test_cases"][2];
+    assert_eq!(case["name"].as_str(), Some("C_near_reference_unsaturated"));
+    let (x, t, th) = pfaff::bench::wmr_timing_case();
+    assert_close("x", x.as_slice(), &numbers(&case["inputs"]["x"]), 0.0, 0.0);
+    assert_eq!(Some(t), case["inputs"]["t"].as_f64());
+    let th_ref = numbers(&case["inputs"]["theta_hat"]);
+    assert_close("theta_hat", th.as_slice(), &th_ref, 1e-15, 0.0);
+}
