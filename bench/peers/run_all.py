@@ -250,12 +250,10 @@ def run_pinocchio_cpp(quick: bool) -> dict:
         return {"error": f"pinocchio_cpp.py wrote no readable {out}: {exc}"}
 
 
-def run_casadi_pair(so: str | None, quick: bool) -> dict:
+def run_casadi_pair(so: str, quick: bool) -> dict:
     """examples/casadi_pair.rs: pfaff's step and CasADi's generated C (the casadi peer's
     shared library) in one process, values compared, then interleaved batches. Returns its
     JSON, or {"error": ...}."""
-    if not so:
-        return {"error": "the casadi peer built no shared library"}
     cmd = ["cargo", "run", "--release", "--quiet", "--example", "casadi_pair", "--",
            "--so", so, "--json"] + (["--quick"] if quick else [])
     print(f"run_all: paired: {' '.join(cmd)}", file=sys.stderr)
@@ -318,7 +316,12 @@ def main() -> None:
               f"modules={peers['sympy']['best_backend']!r}")
 
     paired = None
-    if not a.no_rust and "error" not in peers["casadi"]:
+    if not a.no_rust and "error" not in peers["casadi"] and not peers["casadi"].get("so_path"):
+        # no `cc`: the casadi peer skipped its C build (its rows say so), so there is nothing
+        # to pair with; a skip, as for the C-loop row, not a failure
+        print("\nNOTE: paired CasADi timing skipped: the casadi peer built no shared library "
+              f"({peers['casadi'].get('c_validation', 'no C build')})")
+    elif not a.no_rust and "error" not in peers["casadi"]:
         paired = run_casadi_pair(peers["casadi"].get("so_path"), a.quick)
         if "error" in paired:
             print(f"\nERROR: paired CasADi timing: {paired['error']}")
