@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use super::model::{Body, JointCoord, JointKind, Link, MultibodyModel};
@@ -269,6 +269,13 @@ fn build_unlocated(
     let mut link_body = vec![root_body; n_links];
     let mut link_pose = vec![Isometry3::identity(); n_links];
     link_pose[base] = root_offset;
+    // A locked joint's value: its own, or its mimic leader's through the mimic law.
+    let locked_at = |j: usize| {
+        locked.get(&j).copied().or_else(|| {
+            let &(leader, multiplier, offset) = mimic.get(&j)?;
+            locked.get(&leader).map(|&v| multiplier * v + offset)
+        })
+    };
     let mut joint_body: HashMap<usize, usize> = HashMap::new();
     let mut stack: Vec<usize> = tree.child_joints(base).iter().rev().copied().collect();
     while let Some(j) = stack.pop() {
@@ -278,15 +285,28 @@ fn build_unlocated(
         if joint.joint_type == JointType::Fixed {
             link_body[c] = link_body[p];
             link_pose[c] = in_parent_body;
+        } else if let Some(v) = locked_at(j) {
+            // Held at `v`: a fixed joint placed at its motion by `v` (Pinocchio's
+            // `buildReducedModel` merges locked joints the same way).
+            let axis = unit_axis(doc, j, &mut warnings)?;
+            let motion = match joint.joint_type {
+                JointType::Prismatic => {
+                    Isometry3::from_parts(Translation3::from(axis * v), UnitQuaternion::identity())
+                }
+                _ => Isometry3::from_parts(
+                    Translation3::identity(),
+                    UnitQuaternion::from_axis_angle(&Unit::new_unchecked(axis), v),
+                ),
+            };
+            link_body[c] = link_body[p];
+            link_pose[c] = in_parent_body * motion;
         } else {
             let axis = unit_axis(doc, j, &mut warnings)?;
             let kind = match joint.joint_type {
                 JointType::Prismatic => JointKind::Prismatic(axis),
                 _ => JointKind::Revolute(axis),
             };
-            let coord = if let Some(&v) = locked.get(&j) {
-                JointCoord::Locked(v)
-            } else if mimic.contains_key(&j) {
+            let coord = if mimic.contains_key(&j) {
                 JointCoord::None // resolved below, once every leader has its coordinate
             } else {
                 coordinates.push(joint.name.clone());
@@ -314,12 +334,8 @@ fn build_unlocated(
         let Some(&b) = joint_body.get(&j) else {
             continue;
         };
-        if bodies[b].coord != JointCoord::None {
-            continue; // locked
-        }
         bodies[b].coord = match joint_body.get(&leader).map(|&lb| bodies[lb].coord) {
             Some(JointCoord::Free(k)) => JointCoord::Free(k).mimic(multiplier, offset),
-            Some(JointCoord::Locked(v)) => JointCoord::Locked(multiplier * v + offset),
             _ => {
                 return Err(MultibodyError::InvalidMimicLeader {
                     joint: joints[j].name.clone(),

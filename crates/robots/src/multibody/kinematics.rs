@@ -49,7 +49,6 @@ pub(crate) fn joint_value<T: Scalar, const NV: usize>(body: &Body, q: &SVector<T
             multiplier,
             offset,
         } => q[leader] * multiplier + offset,
-        JointCoord::Locked(v) => T::from(v),
         JointCoord::Ackermann { leader, law } => law.eval(q[leader]).0,
     }
 }

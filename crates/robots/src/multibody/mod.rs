@@ -28,8 +28,10 @@
 //!   `multiplier · q̇_leader`, and the dynamics are projected, `M = Jᵀ M_bodies J`,
 //!   `τ = Jᵀ τ_bodies`. A leader that is missing, fixed, or itself a mimic follower is an error.
 //! * **Locked joints** ([`MultibodyOptions::locked_joints`]) are held at the given value: they
-//!   keep their body, have no coordinate, and their rate is 0. A follower of a locked leader is
-//!   locked at `multiplier · value + offset`.
+//!   have no coordinate and their rate is 0. Like a fixed joint, a locked one merges its child
+//!   link into the parent's body, placed at the joint's motion by the value (as Pinocchio's
+//!   `buildReducedModel` does). A follower of a locked leader is locked at
+//!   `multiplier · value + offset`.
 //! * **Root**: the base link ([`MultibodyOptions::base_link`], or the unique root link) is
 //!   either fixed ([`RootJoint::Fixed`]: the root body does not move; its mass counts for
 //!   [`MultibodyModel::total_mass`] and [`Multibody::center_of_mass`] only) or on a planar

@@ -34,8 +34,6 @@ pub(crate) enum JointCoord {
         /// `offset`.
         offset: f64,
     },
-    /// A locked joint, held at this value.
-    Locked(f64),
     /// A steering hinge that follows another through the exact Ackermann relation:
     /// `q_f = φ(q[leader])` ([`AckermannLaw`]), `q̇_f = φ'(q_l) q̇_l`.
     Ackermann {
@@ -112,7 +110,7 @@ impl JointCoord {
         match *self {
             Self::Free(k) => Some(k),
             Self::Mimic { leader, .. } | Self::Ackermann { leader, .. } => Some(leader),
-            Self::None | Self::Locked(_) => None,
+            Self::None => None,
         }
     }
 
@@ -129,7 +127,7 @@ impl JointCoord {
                 leader, multiplier, ..
             } => Some((leader, T::from(multiplier))),
             Self::Ackermann { leader, law } => Some((leader, law.eval(q[leader]).1)),
-            Self::None | Self::Locked(_) => None,
+            Self::None => None,
         }
     }
 
@@ -151,7 +149,7 @@ impl JointCoord {
                 let (_, w, w1) = law.eval(q[leader]);
                 w * q_ddot[leader] + w1 * q_dot[leader] * q_dot[leader]
             }
-            Self::None | Self::Locked(_) => T::zero(),
+            Self::None => T::zero(),
         }
     }
 }
@@ -308,8 +306,9 @@ impl MultibodyModel {
         self.links.iter().position(|l| l.name == name)
     }
 
-    /// The number of rigid bodies (movable joints' bodies, mimic followers and locked joints
-    /// included, plus the root body; a planar root adds two massless bodies).
+    /// The number of rigid bodies (movable joints' bodies, mimic followers included, plus the
+    /// root body; a planar root adds two massless bodies). A locked joint, like a fixed one,
+    /// merges its child link into its parent's body.
     pub fn body_count(&self) -> usize {
         self.bodies.len()
     }

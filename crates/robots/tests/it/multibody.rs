@@ -8,7 +8,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use pfaff_model::christoffel_coriolis;
 use pfaff_model::num_dual::{Dual, Dual64, DualStruct};
 use pfaff_robots::multibody::{
-    Multibody, MultibodyError, MultibodyModel, MultibodyOptions, RootJoint,
+    FramePlacement, Multibody, MultibodyError, MultibodyModel, MultibodyOptions, RootJoint,
 };
 use pfaff_robots::urdf::UrdfError;
 
@@ -296,6 +296,69 @@ fn locked_joint_is_the_slice_of_the_full_model() {
     let vl = SVector::<f64, 1>::new(1.1);
     assert!((lm.coriolis(&ql, &vl)[0] - fm.coriolis(&q, &v)[0]).abs() < 1e-13);
     assert!((lm.center_of_mass(&ql) - fm.center_of_mass(&q)).norm() < 1e-15);
+}
+
+/// A tree with a locked prismatic joint on a tilted axis and a follower of it (a revolute mimic
+/// with offset): both merge into their parent's body at their values, so the model equals the
+/// free tree evaluated there — the free coordinate's row of `M`, gravity and Coriolis, and every
+/// link frame.
+#[test]
+fn locked_prismatic_and_its_follower_merge_at_their_values() {
+    let urdf = |mimic: &str| {
+        format!(
+            r#"<robot name="slider">
+  <link name="world"/>
+  <joint name="j1" type="revolute"><parent link="world"/><child link="l1"/>
+    <origin xyz="0 0 1" rpy="0.1 0 0"/><axis xyz="0 1 0"/></joint>
+  <link name="l1"><inertial><origin xyz="0.3 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial></link>
+  <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.7 0 0" rpy="0 0.2 0.3"/><axis xyz="1 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <link name="l2"><inertial><origin xyz="0.1 0.05 0"/><mass value="1.5"/>
+    <inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.03" iyz="0" izz="0.04"/></inertial></link>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.2 0 0.1"/><axis xyz="0 0 1"/>{mimic}
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="l3"><inertial><origin xyz="0.25 0 0"/><mass value="0.8"/>
+    <inertia ixx="0.01" ixy="0" ixz="0.002" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+</robot>"#
+        )
+    };
+    let (v2, mult, off) = (0.25, -2.0, 0.1);
+    let follower = format!(r#"<mimic joint="j2" multiplier="{mult}" offset="{off}"/>"#);
+    let opts = MultibodyOptions {
+        locked_joints: vec![("j2".into(), v2)],
+        ..MultibodyOptions::default()
+    };
+    let locked = MultibodyModel::from_urdf_str(&urdf(&follower), &opts).unwrap();
+    let full = MultibodyModel::from_urdf_str(&urdf(""), &MultibodyOptions::default()).unwrap();
+    assert_eq!(locked.coordinate_names(), ["j1"]);
+    assert_eq!(full.coordinate_names(), ["j1", "j2", "j3"]);
+    assert_eq!(locked.body_count() + 2, full.body_count());
+    assert!((locked.total_mass() - full.total_mass()).abs() < 1e-15);
+    let (lm, fm) = (
+        locked.with_dof::<1>().unwrap(),
+        full.with_dof::<3>().unwrap(),
+    );
+    for (q1, w1) in [(0.0, 0.0), (0.8, 1.1), (-1.3, -0.6)] {
+        let ql = SVector::<f64, 1>::new(q1);
+        let vl = SVector::<f64, 1>::new(w1);
+        let q = SVector::<f64, 3>::new(q1, v2, mult * v2 + off);
+        let v = SVector::<f64, 3>::new(w1, 0.0, 0.0);
+        assert!((lm.mass_matrix(&ql)[(0, 0)] - fm.mass_matrix(&q)[(0, 0)]).abs() < 1e-14);
+        assert!((lm.gravity(&ql)[0] - fm.gravity(&q)[0]).abs() < 1e-13);
+        assert!((lm.coriolis(&ql, &vl)[0] - fm.coriolis(&q, &v)[0]).abs() < 1e-13);
+        let mut a = vec![FramePlacement::identity(); locked.link_names().len()];
+        let mut b = vec![FramePlacement::identity(); full.link_names().len()];
+        lm.frame_placements(&ql, &mut a).unwrap();
+        fm.frame_placements(&q, &mut b).unwrap();
+        assert_eq!(locked.link_names(), full.link_names());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.rotation - y.rotation).abs().max() < 1e-15);
+            assert!((x.translation - y.translation).abs().max() < 1e-15);
+        }
+    }
 }
 
 #[test]
