@@ -3,7 +3,7 @@
 //! sparsity).
 
 use arrayvec::ArrayVec;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix3, SMatrix, SVector};
 use pfaff_model::Scalar;
 
 use super::kinematics::{BodyPose, Poses, body_pose, motion_subspace};
@@ -22,8 +22,24 @@ pub(crate) fn world_inertia<T: Scalar>(b: &Body, p: &BodyPose<T>) -> Inertia<T> 
         return Inertia::zero();
     }
     let c = p.pos + p.rot * lift_v::<T>(&b.com);
-    let i_c = p.rot * lift3::<T>(&b.inertia) * p.rot.transpose();
-    Inertia::from_body(b.mass, &c, &i_c)
+    // `R I_b Rᵀ + m (|c|² E − c cᵀ)` is symmetric: its upper triangle, mirrored.
+    let a = p.rot * lift3::<T>(&b.inertia);
+    let (m, cc) = (T::from(b.mass), c.dot(&c));
+    let mut i = Matrix3::zeros();
+    for r in 0..3 {
+        for s in r..3 {
+            let rot =
+                a[(r, 0)] * p.rot[(s, 0)] + a[(r, 1)] * p.rot[(s, 1)] + a[(r, 2)] * p.rot[(s, 2)];
+            let steiner = if r == s {
+                cc - c[r] * c[s]
+            } else {
+                -(c[r] * c[s])
+            };
+            i[(r, s)] = rot + steiner * m;
+            i[(s, r)] = i[(r, s)];
+        }
+    }
+    Inertia { m, h: c * m, i }
 }
 
 impl<const NV: usize> Multibody<'_, NV> {

@@ -123,14 +123,14 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
     // Joint frame in the parent body, then the joint motion.
     let (rot, pos) = match body.kind {
         JointKind::Rigid => (place_rot, place_pos),
-        // Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²`, with `[a]×` and
-        // `[a]×²` from load time (`Body::rot_k`, `Body::rot_k2`).
+        // Rodrigues' formula premultiplied by the placement `P`:
+        // `P R(a, q) = P + sin q · P [a]× + (1 − cos q) · P [a]×²`, with `P [a]×` and
+        // `P [a]×²` from load time (`Body::rot_k`, `Body::rot_k2`).
         JointKind::Revolute(_) => {
             let (s, c) = q_j.sin_cos();
-            let r = lift3::<T>(&Matrix3::identity())
-                + lift3::<T>(&body.rot_k) * s
-                + lift3::<T>(&body.rot_k2) * (T::one() - c);
-            (place_rot * r, place_pos)
+            let r =
+                place_rot + lift3::<T>(&body.rot_k) * s + lift3::<T>(&body.rot_k2) * (T::one() - c);
+            (r, place_pos)
         }
         JointKind::Prismatic(a) => (place_rot, place_pos + place_rot * lift_v::<T>(&a) * q_j),
     };

@@ -163,11 +163,13 @@ pub(crate) struct Body {
     pub(crate) placement: Isometry3<f64>,
     /// `placement` as a rotation matrix (for the scalar-generic products).
     pub(crate) placement_rot: Matrix3<f64>,
-    /// `[a]×` for a revolute joint of unit axis `a`, zero otherwise: with [`Self::rot_k2`]
-    /// `= [a]×²`, Rodrigues' formula `R(a, q) = E + sin q [a]× + (1 − cos q) [a]×²` without
-    /// forming `[a]×²` per call (the same numbers as forming it, so the same rounding).
+    /// `P [a]×` for a revolute joint of unit axis `a` (`P` = [`Self::placement_rot`]), zero
+    /// otherwise: with [`Self::rot_k2`] `= P [a]×²`, the joint frame's rotation in the parent
+    /// body is Rodrigues' formula premultiplied at load,
+    /// `P R(a, q) = P + sin q · P [a]× + (1 − cos q) · P [a]×²` (18 products per call instead
+    /// of 45).
     pub(crate) rot_k: Matrix3<f64>,
-    /// `[a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
+    /// `P [a]×²` for a revolute joint, zero otherwise (see [`Self::rot_k`]).
     pub(crate) rot_k2: Matrix3<f64>,
     /// Which cheaper form of the pose product applies (from `placement_rot` and the axis).
     pub(crate) shape: PoseShape,
@@ -216,7 +218,7 @@ impl Body {
         (self.rot_k, self.rot_k2) = match self.kind {
             JointKind::Revolute(a) => {
                 let k = a.cross_matrix();
-                (k, k * k)
+                (rot * k, rot * (k * k))
             }
             JointKind::Rigid | JointKind::Prismatic(_) => (Matrix3::zeros(), Matrix3::zeros()),
         };

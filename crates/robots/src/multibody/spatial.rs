@@ -91,18 +91,6 @@ impl<T: Scalar> Inertia<T> {
         }
     }
 
-    /// A body of mass `m` with centre of mass `c` and inertia `i_c` about it, both in world
-    /// coordinates.
-    pub(crate) fn from_body(m: f64, c: &Vector3<T>, i_c: &Matrix3<T>) -> Self {
-        let mt = T::from(m);
-        let steiner = Matrix3::identity() * c.dot(c) - c * c.transpose();
-        Self {
-            m: mt,
-            h: c * mt,
-            i: i_c + steiner * mt,
-        }
-    }
-
     pub(crate) fn add(&self, o: &Self) -> Self {
         Self {
             m: self.m + o.m,
