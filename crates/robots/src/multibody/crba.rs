@@ -76,28 +76,28 @@ impl<const NV: usize> Multibody<'_, NV> {
             column.push(body.coord.rate_column(q));
             poses.push(pose);
         }
+        // One backward pass: bodies come parents first, so when body `i` is reached every
+        // descendant has been added into `composite[i]`, which is then final; it is added into
+        // its parent's afterwards (the same sums in the same order as a separate pass).
+        let mut m = SMatrix::<T, NV, NV>::zeros();
         for i in (0..bodies.len()).rev() {
+            if let Some((ki, wi)) = column[i] {
+                let f = composite[i].apply(&subspace[i]);
+                let mut j = Some(i);
+                while let Some(jj) = j {
+                    if let Some((kj, wj)) = column[jj] {
+                        let v = subspace[jj].dot(&f) * (wi * wj);
+                        m[(ki, kj)] += v;
+                        if jj != i {
+                            m[(kj, ki)] += v;
+                        }
+                    }
+                    j = bodies[jj].parent;
+                }
+            }
             if let Some(p) = bodies[i].parent {
                 let ci = composite[i];
                 composite[p] = composite[p].add(&ci);
-            }
-        }
-        let mut m = SMatrix::<T, NV, NV>::zeros();
-        for i in 0..bodies.len() {
-            let Some((ki, wi)) = column[i] else {
-                continue;
-            };
-            let f = composite[i].apply(&subspace[i]);
-            let mut j = Some(i);
-            while let Some(jj) = j {
-                if let Some((kj, wj)) = column[jj] {
-                    let v = subspace[jj].dot(&f) * (wi * wj);
-                    m[(ki, kj)] += v;
-                    if jj != i {
-                        m[(kj, ki)] += v;
-                    }
-                }
-                j = bodies[jj].parent;
             }
         }
         m

@@ -146,6 +146,7 @@ pub(crate) fn body_pose<T: Scalar, const NV: usize>(
 /// The joint's motion subspace `S` in world coordinates (Featherstone §3.5, ground
 /// coordinates): a revolute axis `u = R a` through the body origin `p` gives `(u, p × u)`, a
 /// prismatic one `(0, u)`.
+#[inline(always)]
 pub(crate) fn motion_subspace<T: Scalar>(body: &Body, pose: &BodyPose<T>) -> Motion<T> {
     match body.kind {
         JointKind::Rigid => Motion::zero(),
