@@ -285,42 +285,44 @@ fn build_unlocated(
         if joint.joint_type == JointType::Fixed {
             link_body[c] = link_body[p];
             link_pose[c] = in_parent_body;
-        } else if let Some(v) = locked_at(j) {
-            // Held at `v`: a fixed joint placed at its motion by `v` (Pinocchio's
-            // `buildReducedModel` merges locked joints the same way).
-            let axis = unit_axis(doc, j, &mut warnings)?;
-            let motion = match joint.joint_type {
-                JointType::Prismatic => {
-                    Isometry3::from_parts(Translation3::from(axis * v), UnitQuaternion::identity())
-                }
-                _ => Isometry3::from_parts(
-                    Translation3::identity(),
-                    UnitQuaternion::from_axis_angle(&Unit::new_unchecked(axis), v),
-                ),
-            };
-            link_body[c] = link_body[p];
-            link_pose[c] = in_parent_body * motion;
         } else {
             let axis = unit_axis(doc, j, &mut warnings)?;
             let kind = match joint.joint_type {
                 JointType::Prismatic => JointKind::Prismatic(axis),
                 _ => JointKind::Revolute(axis),
             };
-            let coord = if mimic.contains_key(&j) {
-                JointCoord::None // resolved below, once every leader has its coordinate
+            if let Some(v) = locked_at(j) {
+                // Held at `v`: a fixed joint placed at its motion by `v` (Pinocchio's
+                // `buildReducedModel` merges locked joints the same way).
+                let motion = match kind {
+                    JointKind::Prismatic(_) => Isometry3::from_parts(
+                        Translation3::from(axis * v),
+                        UnitQuaternion::identity(),
+                    ),
+                    _ => Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&Unit::new_unchecked(axis), v),
+                    ),
+                };
+                link_body[c] = link_body[p];
+                link_pose[c] = in_parent_body * motion;
             } else {
-                coordinates.push(joint.name.clone());
-                JointCoord::Free(coordinates.len() - 1)
-            };
-            joint_body.insert(j, bodies.len());
-            bodies.push(body(
-                Some(link_body[p]),
-                in_parent_body,
-                kind,
-                coord,
-                &joint.name,
-            ));
-            link_body[c] = bodies.len() - 1;
+                let coord = if mimic.contains_key(&j) {
+                    JointCoord::None // resolved below, once every leader has its coordinate
+                } else {
+                    coordinates.push(joint.name.clone());
+                    JointCoord::Free(coordinates.len() - 1)
+                };
+                joint_body.insert(j, bodies.len());
+                bodies.push(body(
+                    Some(link_body[p]),
+                    in_parent_body,
+                    kind,
+                    coord,
+                    &joint.name,
+                ));
+                link_body[c] = bodies.len() - 1;
+            }
         }
         stack.extend(tree.child_joints(c).iter().rev());
     }
