@@ -6,6 +6,7 @@
 //! cargo run --release --example pinocchio_peer -- describe-mm
 //! cargo run --release --example pinocchio_peer -- values mm|urdf <job.txt>
 //! cargo run --release --example pinocchio_peer -- time   mm|urdf <job.txt>
+//! cargo run --release --example pinocchio_peer -- paired mm|urdf <job.txt> <libpfaff_pin.so> <pairs>
 //! ```
 //!
 //! * `describe-mm`: the mobile manipulator's tree (TurtleBot3 + OpenMANIPULATOR-X, as
@@ -22,10 +23,19 @@
 //!   allocation-free [`Multibody::frame_placements`] and `aba` the forward dynamics; with
 //!   `mm` also `mm_lie`, the mobile manipulator's `L_f h, L_f²h, D` by
 //!   [`lie_derivatives_mechanical`] as `examples/bench_report.rs` times it.
+//! * `paired`: the same calls, timed in one process beside Pinocchio's: the driver's build of
+//!   `bench.cpp` as a shared library is loaded with `dlopen`, and for each algorithm batches of
+//!   pfaff's calls and of Pinocchio's (the C++ loop of its `time` mode, one library call per
+//!   batch) alternate, the order flipped every pair. JSON of each algorithm's median pfaff and
+//!   Pinocchio ns/call and the median per-pair ratio (`mm_lie` against
+//!   `computeABADerivatives`). Separate processes do not share a moment of the machine's load,
+//!   nor a process's own slow or fast mode; a pair of batches in one process does.
 
 use std::error::Error;
+use std::ffi::{CStr, CString, c_char, c_int, c_long, c_void};
 use std::hint::black_box;
 use std::path::Path;
+use std::time::Instant;
 
 use nalgebra::{SMatrix, SVector};
 use pfaff::bench::ns_per_call;
@@ -202,7 +212,13 @@ fn forward_dynamics<const NV: usize>(
     m.cholesky().map(|c| c.solve(&(tau - bias)))
 }
 
-fn run<const NV: usize>(model: &MultibodyModel, job: &Job, mode: &str, mm: bool) -> Res<()> {
+fn run<const NV: usize>(
+    model: &MultibodyModel,
+    job: &Job,
+    mode: &str,
+    mm: bool,
+    paired: Option<(&Pinocchio, usize)>,
+) -> Res<()> {
     let mb = model.with_dof::<NV>()?;
     if model.coordinate_names() != job.coords.as_slice() {
         return Err(format!(
@@ -265,153 +281,313 @@ fn run<const NV: usize>(model: &MultibodyModel, job: &Job, mode: &str, mm: bool)
             println!("{{\"nv\": {NV}, \"states\": [\n{}\n]}}", out.join(",\n"));
         }
         "time" => {
-            let [q, v, a, tau] = &job.states[job.timing_state];
-            let (q, v, a, tau) = (sv(q), sv(v), sv(a), sv(tau));
-            let z = SVector::<f64, NV>::zeros();
-            let (b, ms) = (job.batches, job.target_ms);
-            let mut rows: Vec<(&str, f64)> = vec![
-                (
-                    "crba",
-                    ns_per_call(
-                        || {
-                            black_box(mb.mass_matrix(black_box(&q)));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-                (
-                    "rnea",
-                    ns_per_call(
-                        || {
-                            black_box(mb.inverse_dynamics(
-                                black_box(&q),
-                                black_box(&v),
-                                black_box(&a),
-                                true,
-                            ));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-                (
-                    "nle",
-                    ns_per_call(
-                        || {
-                            black_box(mb.inverse_dynamics(
-                                black_box(&q),
-                                black_box(&v),
-                                black_box(&z),
-                                true,
-                            ));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-                (
-                    "gravity",
-                    ns_per_call(
-                        || {
-                            black_box(mb.gravity(black_box(&q)));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-                (
-                    "fk",
-                    ns_per_call(
-                        || {
-                            let r = mb.frame_placements(black_box(&q), &mut frames);
-                            black_box((r.is_ok(), &frames));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-                (
-                    "aba",
-                    ns_per_call(
-                        || {
-                            black_box(forward_dynamics(
-                                &mb,
-                                black_box(&q),
-                                black_box(&v),
-                                black_box(&tau),
-                            ));
-                        },
-                        b,
-                        ms,
-                    ),
-                ),
-            ];
-            if mm {
-                rows.push(("mm_lie", mm_lie_ns(b, ms)?));
-            }
+            let mut rows = TimeRows {
+                batches: job.batches,
+                target_ms: job.target_ms,
+                rows: Vec::new(),
+            };
+            algorithms(&mb, job, &mut frames, mm, &mut rows)?;
             let items: Vec<String> = rows
+                .rows
                 .iter()
                 .map(|(k, ns)| format!("\"{k}\": {ns:.3}"))
                 .collect();
             println!("{{\"nv\": {NV}, \"ns\": {{{}}}}}", items.join(", "));
         }
-        other => return Err(format!("unknown mode '{other}' (values|time)").into()),
+        "paired" => {
+            let (pin, pairs) =
+                paired.ok_or("paired: the library and the pair count are missing")?;
+            let mut rows = PairedRows {
+                pin,
+                pairs,
+                target_ms: job.target_ms,
+                rows: Vec::new(),
+            };
+            algorithms(&mb, job, &mut frames, mm, &mut rows)?;
+            let items: Vec<String> = rows
+                .rows
+                .iter()
+                .map(|(k, p, n, r)| {
+                    format!(
+                        "\"{k}\": {{\"pfaff_ns\": {p:.3}, \"pinocchio_ns\": {n:.3}, \"ratio\": {r:.4}}}"
+                    )
+                })
+                .collect();
+            println!(
+                "{{\"nv\": {NV}, \"pairs\": {pairs}, \"paired\": {{{}}}}}",
+                items.join(", ")
+            );
+        }
+        other => return Err(format!("unknown mode '{other}' (values|time|paired)").into()),
     }
     Ok(())
 }
 
-/// ns/call of the mobile manipulator's `L_f h, L_f²h, D` by the mechanical engine, at the
-/// state and outputs of `examples/bench_report.rs`.
-fn mm_lie_ns(batches: usize, target_ms: f64) -> Res<f64> {
-    let mm = mobile_manipulator()?;
-    let out = BaseAndJoints::default();
-    let q = SVector::<f64, 7>::from_column_slice(&[0.5, -0.3, 0.4, 0.2, -0.4, 0.3, 0.5]);
-    let v = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
-    let ones = SVector::<f64, 6>::from_element(1.0);
-    Ok(ns_per_call(
-        || {
+/// What is done with each timed call: timed alone (`time`) or in pairs of batches with
+/// Pinocchio's (`paired`). `pin` is the algorithm's number in `bench.cpp`'s `run_alg`.
+trait Visit {
+    fn visit<F: FnMut()>(&mut self, name: &'static str, pin: c_int, f: F) -> Res<()>;
+}
+
+/// The timed calls at the job's timing state, in the order of `bench.cpp`'s rows: CRBA,
+/// `rnea`, `nle`, gravity, `fk` (the allocation-free frame placements), `aba` (forward
+/// dynamics by Cholesky) and, with `mm`, the mobile manipulator's `L_f h, L_f²h, D` by the
+/// mechanical engine at the state and outputs of `examples/bench_report.rs` (set against
+/// `computeABADerivatives`).
+fn algorithms<const NV: usize, V: Visit>(
+    mb: &Multibody<'_, NV>,
+    job: &Job,
+    frames: &mut [FramePlacement<f64>],
+    mm: bool,
+    out: &mut V,
+) -> Res<()> {
+    let sv = |x: &[f64]| SVector::<f64, NV>::from_column_slice(x);
+    let [q, v, a, tau] = &job.states[job.timing_state];
+    let (q, v, a, tau) = (sv(q), sv(v), sv(a), sv(tau));
+    let z = SVector::<f64, NV>::zeros();
+    out.visit("crba", 0, || {
+        black_box(mb.mass_matrix(black_box(&q)));
+    })?;
+    out.visit("rnea", 1, || {
+        black_box(mb.inverse_dynamics(black_box(&q), black_box(&v), black_box(&a), true));
+    })?;
+    out.visit("nle", 2, || {
+        black_box(mb.inverse_dynamics(black_box(&q), black_box(&v), black_box(&z), true));
+    })?;
+    out.visit("gravity", 3, || {
+        black_box(mb.gravity(black_box(&q)));
+    })?;
+    out.visit("fk", 4, || {
+        let r = mb.frame_placements(black_box(&q), frames);
+        black_box((r.is_ok(), &*frames));
+    })?;
+    out.visit("aba", 5, || {
+        black_box(forward_dynamics(
+            mb,
+            black_box(&q),
+            black_box(&v),
+            black_box(&tau),
+        ));
+    })?;
+    if mm {
+        let mm = mobile_manipulator()?;
+        let out_map = BaseAndJoints::default();
+        let q = SVector::<f64, 7>::from_column_slice(&[0.5, -0.3, 0.4, 0.2, -0.4, 0.3, 0.5]);
+        let v = SVector::<f64, 6>::from_column_slice(&[0.15, 0.2, 0.1, -0.2, 0.15, 0.05]);
+        let ones = SVector::<f64, 6>::from_element(1.0);
+        out.visit("mm_lie", 6, || {
             black_box(lie_derivatives_mechanical::<f64, _, _, 7, 6, 6, 6>(
                 &mm,
                 black_box(&ones),
-                &out,
+                &out_map,
                 black_box(&q),
                 black_box(&v),
             ));
-        },
-        batches,
-        target_ms,
-    ))
+        })?;
+    }
+    Ok(())
+}
+
+/// `time`: ns/call of each, alone ([`ns_per_call`]).
+struct TimeRows {
+    batches: usize,
+    target_ms: f64,
+    rows: Vec<(&'static str, f64)>,
+}
+
+impl Visit for TimeRows {
+    fn visit<F: FnMut()>(&mut self, name: &'static str, _pin: c_int, f: F) -> Res<()> {
+        self.rows
+            .push((name, ns_per_call(f, self.batches, self.target_ms)));
+        Ok(())
+    }
+}
+
+/// `paired`: per algorithm, `pairs` pairs of batches (each ≈ `target_ms`), pfaff's and
+/// Pinocchio's alternating, the order flipped every pair; the medians of pfaff's and
+/// Pinocchio's ns/call and of the per-pair ratio.
+struct PairedRows<'p> {
+    pin: &'p Pinocchio,
+    pairs: usize,
+    target_ms: f64,
+    rows: Vec<(&'static str, f64, f64, f64)>,
+}
+
+impl Visit for PairedRows<'_> {
+    fn visit<F: FnMut()>(&mut self, name: &'static str, pin: c_int, mut f: F) -> Res<()> {
+        let ms = self.target_ms;
+        let n_pfaff = calibrate(|n| Ok(batch(&mut f, n)), ms)?;
+        let n_pin = calibrate(|n| self.pin.batch(pin, n), ms)?;
+        let (mut tp, mut tn, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        for k in 0..self.pairs {
+            let (x, y) = if k % 2 == 0 {
+                let x = batch(&mut f, n_pfaff);
+                (x, self.pin.batch(pin, n_pin)?)
+            } else {
+                let y = self.pin.batch(pin, n_pin)?;
+                (batch(&mut f, n_pfaff), y)
+            };
+            tp.push(x);
+            tn.push(y);
+            r.push(x / y);
+        }
+        self.rows
+            .push((name, median(&mut tp), median(&mut tn), median(&mut r)));
+        Ok(())
+    }
+}
+
+/// The iteration count that makes a batch ≈ `target_ms` (`ns_for(n)`: ns/call of a batch of
+/// `n`): quadruple from 1 until a batch takes a quarter of it, then scale (the method of
+/// [`ns_per_call`] and of `bench.cpp`).
+fn calibrate(mut ns_for: impl FnMut(u64) -> Res<f64>, target_ms: f64) -> Res<u64> {
+    let mut n = 1u64;
+    loop {
+        let ms = ns_for(n)? * n as f64 * 1e-6;
+        if ms >= target_ms / 4.0 || n >= 1 << 30 {
+            return Ok(((n as f64) * target_ms / ms.max(1e-6)).ceil().max(1.0) as u64);
+        }
+        n *= 4;
+    }
+}
+
+/// ns/call of a batch of `iters` calls of `f`.
+fn batch(f: &mut impl FnMut(), iters: u64) -> f64 {
+    let t = Instant::now();
+    for _ in 0..iters {
+        f();
+    }
+    t.elapsed().as_secs_f64() * 1e9 / iters as f64
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// `void* pfaff_pin_open(const char* job, char* err, int err_len)`.
+type OpenFn = unsafe extern "C" fn(*const c_char, *mut c_char, c_int) -> *mut c_void;
+/// `int pfaff_pin_run(void* handle, int alg, long iters)`.
+type RunFn = unsafe extern "C" fn(*mut c_void, c_int, c_long) -> c_int;
+/// `void pfaff_pin_close(void* handle)`.
+type CloseFn = unsafe extern "C" fn(*mut c_void);
+
+/// Pinocchio's side, from `bench.cpp` built as a shared library: the job's reduced model at
+/// its timing state.
+struct Pinocchio {
+    handle: *mut c_void,
+    run: RunFn,
+    close: CloseFn,
+}
+
+impl Pinocchio {
+    fn load(so: &str, job: &str) -> Res<Self> {
+        let c_so = CString::new(so).map_err(|_| format!("{so}: path contains NUL"))?;
+        let c_job = CString::new(job).map_err(|_| format!("{job}: path contains NUL"))?;
+        // SAFETY: dlopen/dlsym/dlerror are called as documented; the three symbols have the
+        // types `bench.cpp` declares (extern "C", written above as OpenFn, RunFn, CloseFn).
+        unsafe {
+            let lib = libc::dlopen(c_so.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
+            if lib.is_null() {
+                return Err(format!("dlopen {so}: {}", dl_error()).into());
+            }
+            let sym = |name: &str| -> Res<*mut c_void> {
+                let c = CString::new(name)?;
+                let p = libc::dlsym(lib, c.as_ptr());
+                if p.is_null() {
+                    Err(format!("{so}: no symbol {name}: {}", dl_error()).into())
+                } else {
+                    Ok(p)
+                }
+            };
+            let open: OpenFn = std::mem::transmute::<*mut c_void, OpenFn>(sym("pfaff_pin_open")?);
+            let run: RunFn = std::mem::transmute::<*mut c_void, RunFn>(sym("pfaff_pin_run")?);
+            let close: CloseFn =
+                std::mem::transmute::<*mut c_void, CloseFn>(sym("pfaff_pin_close")?);
+            let mut err = [0 as c_char; 512];
+            let handle = open(c_job.as_ptr(), err.as_mut_ptr(), err.len() as c_int);
+            if handle.is_null() {
+                let msg = CStr::from_ptr(err.as_ptr()).to_string_lossy();
+                return Err(format!("{so}: cannot load the job {job}: {msg}").into());
+            }
+            Ok(Self { handle, run, close })
+        }
+    }
+
+    /// ns/call of a batch of `iters` calls of algorithm `alg`, looped in C++.
+    fn batch(&self, alg: c_int, iters: u64) -> Res<f64> {
+        let n = c_long::try_from(iters)?;
+        let t = Instant::now();
+        // SAFETY: `handle` is the live handle from `pfaff_pin_open` (closed only on drop).
+        let rc = unsafe { (self.run)(self.handle, alg, n) };
+        let ns = t.elapsed().as_secs_f64() * 1e9 / iters as f64;
+        if rc != 0 {
+            return Err(format!("pfaff_pin_run: unknown algorithm {alg}").into());
+        }
+        Ok(ns)
+    }
+}
+
+impl Drop for Pinocchio {
+    fn drop(&mut self) {
+        // SAFETY: the handle came from `pfaff_pin_open` and is closed once.
+        unsafe { (self.close)(self.handle) }
+    }
+}
+
+fn dl_error() -> String {
+    // SAFETY: dlerror returns NULL or a NUL-terminated string owned by libc.
+    unsafe {
+        let e: *const c_char = libc::dlerror();
+        if e.is_null() {
+            "unknown error".into()
+        } else {
+            CStr::from_ptr(e).to_string_lossy().into_owned()
+        }
+    }
 }
 
 fn main() -> Res<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: pinocchio_peer describe-mm | (values|time) (mm|urdf) <job.txt>";
-    match args.as_slice() {
-        [d] if d == "describe-mm" => describe_mm(),
-        [mode, tree, job] => {
-            let job = read_job(job)?;
-            let (model, mm) = match tree.as_str() {
-                "mm" => (mobile_manipulator()?.tree_model().clone(), true),
-                "urdf" => (
-                    MultibodyModel::from_urdf_file(
-                        Path::new(&job.urdf),
-                        &MultibodyOptions {
-                            locked_joints: job.locked.clone(),
-                            ..MultibodyOptions::default()
-                        },
-                    )?,
-                    false,
-                ),
-                other => return Err(format!("unknown tree '{other}' (mm|urdf); {usage}").into()),
-            };
-            match model.nv() {
-                7 => run::<7>(&model, &job, mode, mm),
-                9 => run::<9>(&model, &job, mode, mm),
-                30 => run::<30>(&model, &job, mode, mm),
-                n => Err(format!("nv = {n}: this example is built for 7, 9 and 30").into()),
-            }
+    let usage = "usage: pinocchio_peer describe-mm | (values|time) (mm|urdf) <job.txt> \
+                 | paired (mm|urdf) <job.txt> <libpfaff_pin.so> <pairs>";
+    let (mode, tree, job_path, paired) = match args.as_slice() {
+        [d] if d == "describe-mm" => return describe_mm(),
+        [mode, tree, job] if mode != "paired" => (mode, tree, job, None),
+        [mode, tree, job, so, pairs] if mode == "paired" => {
+            let pairs = pairs
+                .parse::<usize>()
+                .ok()
+                .filter(|&p| p > 0)
+                .ok_or_else(|| format!("pairs must be a positive count, got '{pairs}'"))?;
+            (mode, tree, job, Some((so, pairs)))
         }
-        _ => Err(usage.into()),
+        _ => return Err(usage.into()),
+    };
+    let pin = match paired {
+        Some((so, pairs)) => Some((Pinocchio::load(so, job_path)?, pairs)),
+        None => None,
+    };
+    let paired = pin.as_ref().map(|(p, n)| (p, *n));
+    let job = read_job(job_path)?;
+    let (model, mm) = match tree.as_str() {
+        "mm" => (mobile_manipulator()?.tree_model().clone(), true),
+        "urdf" => (
+            MultibodyModel::from_urdf_file(
+                Path::new(&job.urdf),
+                &MultibodyOptions {
+                    locked_joints: job.locked.clone(),
+                    ..MultibodyOptions::default()
+                },
+            )?,
+            false,
+        ),
+        other => return Err(format!("unknown tree '{other}' (mm|urdf); {usage}").into()),
+    };
+    match model.nv() {
+        7 => run::<7>(&model, &job, mode, mm, paired),
+        9 => run::<9>(&model, &job, mode, mm, paired),
+        30 => run::<30>(&model, &job, mode, mm, paired),
+        n => Err(format!("nv = {n}: this example is built for 7, 9 and 30").into()),
     }
 }

@@ -26,12 +26,18 @@ Steps:
 4. Per tree: both binaries print values at the same seeded states (job file in .build/);
    every quantity must agree to max|pfaff - pinocchio| <= 1e-12 * max|pinocchio| (the
    quantity's scale at that state), else exit 1 without timing.
-5. Paired timing: --rounds rounds, alternating the two binaries (order flipped each round);
-   each run prints ns/call (median of batches); the ratio per algorithm is the median over
-   rounds of the per-round ratio pfaff / Pinocchio.
-6. Print `ratio_pfaff_over_pinocchio_<alg>[_<tree>]=<x.xx>` lines (no suffix for mm),
-   `ratio_pfaff_mm_lie_over_pinocchio_aba_derivatives=`, and write
-   .build/pinocchio_results.json.
+5. Paired timing in one process (the measurement): `pinocchio_peer paired` loads bench.cpp
+   built as a shared library (.build/pinocchio_cpp/<hash>/libpfaff_pin.so) and, per
+   algorithm, alternates --pairs pairs of batches of pfaff's calls and Pinocchio's (order
+   flipped every pair); the ratio is the median of the per-pair ratios pfaff / Pinocchio.
+   Both sides then share every moment of the machine's load, which separate processes do
+   not (a process's slow or fast mode moved one side's time by up to 1.6x on this host).
+6. Timing in separate processes, as before, kept beside it: --rounds rounds alternating the
+   two binaries (order flipped each round), each printing ns/call (median of batches); the
+   ratio is the median over rounds of the per-round ratio.
+7. Print `ratio_pfaff_over_pinocchio_<alg>[_<tree>]=<x.xx>` lines (no suffix for mm) and
+   `ratio_pfaff_mm_lie_over_pinocchio_aba_derivatives=` from step 5, the same keys prefixed
+   `separate_processes_` from step 6, and write .build/pinocchio_results.json.
 
 Exit status: 0 on success; 1 on a value mismatch or a failed build/run; 2 on bad usage.
 """
@@ -116,8 +122,9 @@ def cmeel_prefix() -> Path:
     return p
 
 
-def build_cpp() -> Path:
-    """Compile bench.cpp once per (source, flags, compiler); return the binary."""
+def build_cpp() -> tuple[Path, Path]:
+    """Compile bench.cpp once per (source, flags, compiler), as the timing binary and as the
+    shared library that `pinocchio_peer paired` loads; return both."""
     cxx = os.environ.get("CXX", "g++")
     if shutil.which(cxx) is None:
         die(f"no C++ compiler '{cxx}' on PATH (set CXX)")
@@ -129,20 +136,25 @@ def build_cpp() -> Path:
     key = hashlib.sha256("\0".join([SOURCE.read_text(), *CXXFLAGS, *inc, *lib, version])
                          .encode()).hexdigest()[:16]
     out_dir = BUILD / "pinocchio_cpp" / key
-    binary = out_dir / "bench"
-    if binary.exists():
-        return binary
     out_dir.mkdir(parents=True, exist_ok=True)
-    tmp = out_dir / "bench.tmp"
-    cmd = [cxx, *CXXFLAGS, *inc, str(SOURCE), "-o", str(tmp), *lib]
-    log(f"compiling {SOURCE.relative_to(REPO_ROOT)} (about 2-3 minutes): {' '.join(cmd)}")
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        (out_dir / "compile.log").write_text(p.stderr)
-        die(f"g++ failed (log: {out_dir / 'compile.log'}):\n{p.stderr[-3000:]}")
-    tmp.rename(binary)
-    (out_dir / "command.txt").write_text(" ".join(cmd) + "\n")
-    return binary
+    # The library: -fno-semantic-interposition so that calls inside it are direct, not through
+    # the PLT (what a -fPIC build of a file's own functions otherwise costs; see wmr_casadi.py).
+    outputs = [(out_dir / "bench", [], "command.txt"),
+               (out_dir / "libpfaff_pin.so", ["-shared", "-fPIC", "-fno-semantic-interposition"],
+                "command_so.txt")]
+    for path, extra, record in outputs:
+        if path.exists():
+            continue
+        tmp = path.with_suffix(".tmp")
+        cmd = [cxx, *CXXFLAGS, *extra, *inc, str(SOURCE), "-o", str(tmp), *lib]
+        log(f"compiling {SOURCE.relative_to(REPO_ROOT)} (about 2-3 minutes): {' '.join(cmd)}")
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            (out_dir / "compile.log").write_text(p.stderr)
+            die(f"g++ failed (log: {out_dir / 'compile.log'}):\n{p.stderr[-3000:]}")
+        tmp.rename(path)
+        (out_dir / record).write_text(" ".join(cmd) + "\n")
+    return outputs[0][0], outputs[1][0]
 
 
 def build_rust() -> Path:
@@ -458,20 +470,60 @@ def timing(tree: dict, job: Path, cpp: Path, rust: Path, rounds: int) -> dict:
     return res
 
 
+def paired(tree: dict, job: Path, so: Path, rust: Path, pairs: int) -> dict:
+    """Step 5: pfaff's and Pinocchio's batches interleaved in one process."""
+    got = run_json([rust, "paired", tree["rust_tree"], job, so, pairs])["paired"]
+    res = {"ratio": {a: got[a]["ratio"] for a in ALGS},
+           "pfaff_ns": {a: got[a]["pfaff_ns"] for a in got},
+           "pinocchio_ns": {a: got[a]["pinocchio_ns"] for a in got}, "pairs": pairs}
+    if "mm_lie" in got:
+        res["ratio_mm_lie_over_aba_derivatives"] = got["mm_lie"]["ratio"]
+        res["pinocchio_ns"]["aba_derivatives"] = res["pinocchio_ns"].pop("mm_lie")
+    log(f"{tree['name']} paired ({pairs} pairs): " + ", ".join(
+        f"{a} {res['pfaff_ns'][a]:.0f}/{res['pinocchio_ns'][a]:.0f}" for a in ALGS))
+    return res
+
+
+def ratio_lines(t: dict, suffix: str, prefix: str = "") -> list[str]:
+    lines = [f"{prefix}ratio_pfaff_over_pinocchio_{alg}{suffix}={t['ratio'][alg]:.2f}"
+             for alg in ALGS]
+    if "ratio_mm_lie_over_aba_derivatives" in t:
+        lines.append(f"{prefix}ratio_pfaff_mm_lie_over_pinocchio_aba_derivatives="
+                     f"{t['ratio_mm_lie_over_aba_derivatives']:.2f}")
+    return lines
+
+
+def print_table(title: str, trees, key: str, results: dict) -> None:
+    print(f"\n{title}")
+    print(f"{'tree':<8} {'algorithm':<16} {'pfaff ns':>10} {'Pinocchio ns':>13} {'ratio':>6}")
+    for tree, _ in trees:
+        t = results["trees"][tree["name"]][key]
+        for alg in ALGS:
+            print(f"{tree['name']:<8} {alg:<16} {t['pfaff_ns'][alg]:>10.1f} "
+                  f"{t['pinocchio_ns'][alg]:>13.1f} {t['ratio'][alg]:>6.2f}")
+        if "mm_lie" in t["pfaff_ns"]:
+            print(f"{tree['name']:<8} {'lie vs aba_der':<16} {t['pfaff_ns']['mm_lie']:>10.1f} "
+                  f"{t['pinocchio_ns']['aba_derivatives']:>13.1f} "
+                  f"{t['ratio_mm_lie_over_aba_derivatives']:>6.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7, help="paired timing rounds (default 7)")
+    ap.add_argument("--pairs", type=int, default=15,
+                    help="pairs of batches per algorithm in one process (default 15)")
+    ap.add_argument("--rounds", type=int, default=7,
+                    help="rounds of the separate-process timing (default 7)")
     ap.add_argument("--target-ms", type=float, default=20.0, help="ms per timing batch")
     ap.add_argument("--batches", type=int, default=5, help="batches per run (median)")
     ap.add_argument("--trees", default="mm,arm7,chain30", help="comma-separated subset")
     ap.add_argument("--values-only", action="store_true", help="compare values, no timing")
     ap.add_argument("--out", default=str(BUILD / "pinocchio_results.json"))
     a = ap.parse_args()
-    if a.rounds < 1 or a.batches < 1 or a.target_ms <= 0:
-        die("--rounds, --batches and --target-ms must be positive", 2)
+    if a.rounds < 1 or a.pairs < 1 or a.batches < 1 or a.target_ms <= 0:
+        die("--pairs, --rounds, --batches and --target-ms must be positive", 2)
     ensure_env()
     BUILD.mkdir(exist_ok=True)
-    cpp = build_cpp()
+    cpp, so = build_cpp()
     rust = build_rust()
     builders = {"mm": lambda: mm_tree(rust), "arm7": lambda: chain_tree("arm7"),
                 "chain30": lambda: chain_tree("chain30")}
@@ -483,7 +535,7 @@ def main() -> None:
     results = {"started_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
                "machine": {"platform": platform.platform(), "processor": platform.processor(),
                            "cpus": os.cpu_count()},
-               "tolerance": TOL, "rounds": a.rounds, "trees": {}}
+               "tolerance": TOL, "pairs": a.pairs, "rounds": a.rounds, "trees": {}}
     trees = []
     failed = False
     for name in names:
@@ -508,31 +560,23 @@ def main() -> None:
     if a.values_only:
         Path(a.out).write_text(json.dumps(results, indent=1) + "\n")
         return
-    lines = []
+    lines, separate = [], []
     for tree, job in trees:
+        suffix = "" if tree["name"] == "mm" else f"_{tree['name']}"
+        p = paired(tree, job, so, rust, a.pairs)
+        results["trees"][tree["name"]]["paired"] = p
+        lines += ratio_lines(p, suffix)
         t = timing(tree, job, cpp, rust, a.rounds)
         results["trees"][tree["name"]]["timing"] = t
-        suffix = "" if tree["name"] == "mm" else f"_{tree['name']}"
-        for alg in ALGS:
-            lines.append(f"ratio_pfaff_over_pinocchio_{alg}{suffix}={t['ratio'][alg]:.2f}")
-        if "ratio_mm_lie_over_aba_derivatives" in t:
-            lines.append("ratio_pfaff_mm_lie_over_pinocchio_aba_derivatives="
-                         f"{t['ratio_mm_lie_over_aba_derivatives']:.2f}")
+        separate += ratio_lines(t, suffix, "separate_processes_")
+    print_table(f"in one process, {a.pairs} interleaved pairs of batches (the measurement):",
+                trees, "paired", results)
+    print_table(f"separate processes, {a.rounds} alternating rounds:", trees, "timing", results)
     print()
-    print(f"{'tree':<8} {'algorithm':<16} {'pfaff ns':>10} {'Pinocchio ns':>13} {'ratio':>6}")
-    for tree, _ in trees:
-        t = results["trees"][tree["name"]]["timing"]
-        for alg in ALGS:
-            print(f"{tree['name']:<8} {alg:<16} {t['pfaff_ns'][alg]:>10.1f} "
-                  f"{t['pinocchio_ns'][alg]:>13.1f} {t['ratio'][alg]:>6.2f}")
-        if "mm_lie" in t["pfaff_ns"]:
-            print(f"{tree['name']:<8} {'lie vs aba_der':<16} {t['pfaff_ns']['mm_lie']:>10.1f} "
-                  f"{t['pinocchio_ns']['aba_derivatives']:>13.1f} "
-                  f"{t['ratio_mm_lie_over_aba_derivatives']:>6.2f}")
-    print()
-    for line in lines:
+    for line in lines + separate:
         print(line)
     results["ratio_lines"] = lines
+    results["separate_processes_ratio_lines"] = separate
     try:
         results["machine"]["loadavg_end"] = Path("/proc/loadavg").read_text().split()[:3]
     except OSError:

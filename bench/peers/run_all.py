@@ -238,7 +238,7 @@ def run_pinocchio_cpp(quick: bool) -> dict:
     out = HERE / ".build" / "pinocchio_results.json"
     cmd = [sys.executable, str(HERE / "pinocchio_cpp.py"), "--out", str(out)]
     if quick:
-        cmd += ["--rounds", "3"]
+        cmd += ["--rounds", "3", "--pairs", "7"]
     print("\nPinocchio (C++) vs pfaff, paired (pinocchio_cpp.py):", flush=True)
     p = subprocess.run(cmd, cwd=REPO_ROOT)
     if p.returncode != 0:

@@ -3,6 +3,10 @@
 //   bench <job.txt> values   # JSON: M, rnea, nle, g, frames, aba at every state of the job
 //   bench <job.txt> time     # JSON: ns/call of crba, rnea, nle, gravity, fk, aba, aba_derivatives
 //
+// Compiled with -shared -fPIC, the same file is also a library for timing in one process
+// with pfaff (examples/pinocchio_peer.rs `paired`): the extern "C" functions at the end load a
+// job's tree and run `iters` calls of one algorithm, the loops of `time` below.
+//
 // Built and driven by bench/peers/pinocchio_cpp.py (which writes the job and compares the
 // values with pfaff's examples/pinocchio_peer.rs, reading the same job). The job is
 // whitespace-separated tokens:
@@ -37,6 +41,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pin = pinocchio;
@@ -326,7 +331,94 @@ void timing(const pin::Model& model, const Job& job) {
   std::printf("}}\n");
 }
 
+// The timing state of a job, the reduced model and its workspace, for the extern "C" API.
+struct Handle {
+  pin::Model model;
+  pin::Data data;
+  Vec q, v, a, tau;
+  explicit Handle(pin::Model m) : model(std::move(m)), data(model) {}
+};
+
+// One algorithm `iters` times at the handle's state: the loop bodies of `timing` above, in
+// the order of its rows (0 crba, 1 rnea, 2 nle, 3 gravity, 4 fk, 5 aba, 6 aba_derivatives).
+bool run_alg(Handle& h, int alg, long iters) {
+  const pin::Model& model = h.model;
+  pin::Data& data = h.data;
+  switch (alg) {
+    case 0:
+      for (long i = 0; i < iters; ++i) {
+        pin::crba(model, data, h.q);
+        symmetrize(data.M);
+        escape(data);
+      }
+      return true;
+    case 1:
+      for (long i = 0; i < iters; ++i) {
+        pin::rnea(model, data, h.q, h.v, h.a);
+        escape(data);
+      }
+      return true;
+    case 2:
+      for (long i = 0; i < iters; ++i) {
+        pin::nonLinearEffects(model, data, h.q, h.v);
+        escape(data);
+      }
+      return true;
+    case 3:
+      for (long i = 0; i < iters; ++i) {
+        pin::computeGeneralizedGravity(model, data, h.q);
+        escape(data);
+      }
+      return true;
+    case 4:
+      for (long i = 0; i < iters; ++i) {
+        pin::framesForwardKinematics(model, data, h.q);
+        escape(data);
+      }
+      return true;
+    case 5:
+      for (long i = 0; i < iters; ++i) {
+        pin::aba(model, data, h.q, h.v, h.tau);
+        escape(data);
+      }
+      return true;
+    case 6:
+      for (long i = 0; i < iters; ++i) {
+        pin::computeABADerivatives(model, data, h.q, h.v, h.tau);
+        escape(data);
+      }
+      return true;
+    default:
+      return false;
+  }
+}
+
 }  // namespace
+
+// The job's reduced model at its timing state, or null with the reason in `err`.
+extern "C" void* pfaff_pin_open(const char* job_path, char* err, int err_len) {
+  try {
+    Job job = read_job(job_path);
+    auto* h = new Handle(load_model(job));
+    auto perm = permutation(h->model, job);
+    const State& st = job.states[job.timing_state];
+    h->q = to_pin(st.q, perm);
+    h->v = to_pin(st.v, perm);
+    h->a = to_pin(st.a, perm);
+    h->tau = to_pin(st.tau, perm);
+    return h;
+  } catch (const std::exception& e) {
+    if (err && err_len > 0) std::snprintf(err, static_cast<size_t>(err_len), "%s", e.what());
+    return nullptr;
+  }
+}
+
+// `iters` calls of algorithm `alg` (see run_alg); 0, or -1 for an unknown algorithm.
+extern "C" int pfaff_pin_run(void* handle, int alg, long iters) {
+  return run_alg(*static_cast<Handle*>(handle), alg, iters) ? 0 : -1;
+}
+
+extern "C" void pfaff_pin_close(void* handle) { delete static_cast<Handle*>(handle); }
 
 int main(int argc, char** argv) {
   if (argc != 3 || (std::string(argv[2]) != "values" && std::string(argv[2]) != "time")) {
