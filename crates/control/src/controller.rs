@@ -395,11 +395,14 @@ where
             &self.theta_hat,
             (&self.zeta, &self.zeta_dot),
             &r,
+            #[inline(always)]
             |d| invert_decoupling_hot(d, "D_hat", self.config.max_condition),
+            #[inline(always)]
             |ua_sat, js| {
                 self.regressor
                     .regressor_with_output_jacobian(xm, ua_sat, js)
             },
+            #[inline(always)]
             |w, eps, th| law.rate(w, eps, th),
         ) {
             Ok(eq) => eq,
