@@ -395,6 +395,10 @@ where
             &self.theta_hat,
             (&self.zeta, &self.zeta_dot),
             &r,
+            // The three kernels are forced inline. Left to itself, LLVM kept the inversion and
+            // the rate as calls on the step's critical path (arguments and results through
+            // memory, every live register spilled around them): the WMR step took ≈ 10 % longer
+            // (`examples/casadi_pair.rs`, 2026-12-24). Inlining changes no arithmetic.
             #[inline(always)]
             |d| invert_decoupling_hot(d, "D_hat", self.config.max_condition),
             #[inline(always)]
