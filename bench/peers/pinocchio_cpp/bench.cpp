@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -399,14 +400,14 @@ bool run_alg(Handle& h, int alg, long iters) {
 extern "C" void* pfaff_pin_open(const char* job_path, char* err, int err_len) {
   try {
     Job job = read_job(job_path);
-    auto* h = new Handle(load_model(job));
+    auto h = std::make_unique<Handle>(load_model(job));
     auto perm = permutation(h->model, job);
     const State& st = job.states[job.timing_state];
     h->q = to_pin(st.q, perm);
     h->v = to_pin(st.v, perm);
     h->a = to_pin(st.a, perm);
     h->tau = to_pin(st.tau, perm);
-    return h;
+    return h.release();
   } catch (const std::exception& e) {
     if (err && err_len > 0) std::snprintf(err, static_cast<size_t>(err_len), "%s", e.what());
     return nullptr;
