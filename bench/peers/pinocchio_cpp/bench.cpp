@@ -270,128 +270,92 @@ double ns_per_call(F f, double target_ms, int batches) {
   return t[t.size() / 2];
 }
 
-void timing(const pin::Model& model, const Job& job) {
-  pin::Data data(model);
-  auto perm = permutation(model, job);
-  const State& st = job.states[job.timing_state];
-  const Vec q = to_pin(st.q, perm), v = to_pin(st.v, perm), a = to_pin(st.a, perm),
-            tau = to_pin(st.tau, perm);
-  const double ms = job.target_ms;
-  const int b = job.batches;
-  struct Row {
-    const char* name;
-    double ns;
-  };
-  std::vector<Row> rows;
-  rows.push_back({"crba", ns_per_call(
-                              [&] {
-                                pin::crba(model, data, q);
-                                symmetrize(data.M);
-                                escape(data);
-                              },
-                              ms, b)});
-  rows.push_back({"rnea", ns_per_call(
-                              [&] {
-                                pin::rnea(model, data, q, v, a);
-                                escape(data);
-                              },
-                              ms, b)});
-  rows.push_back({"nle", ns_per_call(
-                             [&] {
-                               pin::nonLinearEffects(model, data, q, v);
-                               escape(data);
-                             },
-                             ms, b)});
-  rows.push_back({"gravity", ns_per_call(
-                                 [&] {
-                                   pin::computeGeneralizedGravity(model, data, q);
-                                   escape(data);
-                                 },
-                                 ms, b)});
-  rows.push_back({"fk", ns_per_call(
-                            [&] {
-                              pin::framesForwardKinematics(model, data, q);
-                              escape(data);
-                            },
-                            ms, b)});
-  rows.push_back({"aba", ns_per_call(
-                             [&] {
-                               pin::aba(model, data, q, v, tau);
-                               escape(data);
-                             },
-                             ms, b)});
-  rows.push_back({"aba_derivatives", ns_per_call(
-                                         [&] {
-                                           pin::computeABADerivatives(model, data, q, v, tau);
-                                           escape(data);
-                                         },
-                                         ms, b)});
-  std::printf("{\"nv\": %d, \"nframes_pinocchio\": %d, \"ns\": {", model.nv, model.nframes);
-  for (size_t i = 0; i < rows.size(); ++i)
-    std::printf("%s\"%s\": %.3f", i ? ", " : "", rows[i].name, rows[i].ns);
-  std::printf("}}\n");
-}
-
-// The timing state of a job, the reduced model and its workspace, for the extern "C" API.
+// The timing state of a job, the reduced model and its workspace (the binary's `time` mode and
+// the extern "C" API below).
 struct Handle {
   pin::Model model;
   pin::Data data;
   Vec q, v, a, tau;
-  explicit Handle(pin::Model m) : model(std::move(m)), data(model) {}
+  Handle(pin::Model m, const Job& job) : model(std::move(m)), data(model) {
+    auto perm = permutation(model, job);
+    const State& st = job.states[job.timing_state];
+    q = to_pin(st.q, perm);
+    v = to_pin(st.v, perm);
+    a = to_pin(st.a, perm);
+    tau = to_pin(st.tau, perm);
+  }
 };
 
-// One algorithm `iters` times at the handle's state: the loop bodies of `timing` above, in
-// the order of its rows (0 crba, 1 rnea, 2 nle, 3 gravity, 4 fk, 5 aba, 6 aba_derivatives).
-bool run_alg(Handle& h, int alg, long iters) {
+constexpr int N_ALGS = 7;
+const char* const ALG_NAMES[N_ALGS] = {"crba", "rnea",    "nle",           "gravity",
+                                       "fk",   "aba",     "aba_derivatives"};
+
+// Calls `use` with the body of one timed call of algorithm `alg` (0 crba, 1 rnea, 2 nle,
+// 3 gravity, 4 fk, 5 aba, 6 aba_derivatives) at the handle's state; false for another `alg`.
+// The one definition of what is timed, for `time` and for pfaff_pin_run.
+template <class F>
+bool with_alg(Handle& h, int alg, F&& use) {
   const pin::Model& model = h.model;
   pin::Data& data = h.data;
   switch (alg) {
     case 0:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::crba(model, data, h.q);
         symmetrize(data.M);
         escape(data);
-      }
+      });
       return true;
     case 1:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::rnea(model, data, h.q, h.v, h.a);
         escape(data);
-      }
+      });
       return true;
     case 2:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::nonLinearEffects(model, data, h.q, h.v);
         escape(data);
-      }
+      });
       return true;
     case 3:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::computeGeneralizedGravity(model, data, h.q);
         escape(data);
-      }
+      });
       return true;
     case 4:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::framesForwardKinematics(model, data, h.q);
         escape(data);
-      }
+      });
       return true;
     case 5:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::aba(model, data, h.q, h.v, h.tau);
         escape(data);
-      }
+      });
       return true;
     case 6:
-      for (long i = 0; i < iters; ++i) {
+      use([&] {
         pin::computeABADerivatives(model, data, h.q, h.v, h.tau);
         escape(data);
-      }
+      });
       return true;
     default:
       return false;
   }
+}
+
+void timing(pin::Model model, const Job& job) {
+  Handle h(std::move(model), job);
+  std::printf("{\"nv\": %d, \"nframes_pinocchio\": %d, \"ns\": {", h.model.nv, h.model.nframes);
+  for (int alg = 0; alg < N_ALGS; ++alg) {
+    with_alg(h, alg, [&](auto body) {
+      std::printf("%s\"%s\": %.3f", alg ? ", " : "", ALG_NAMES[alg],
+                  ns_per_call(body, job.target_ms, job.batches));
+    });
+  }
+  std::printf("}}\n");
 }
 
 }  // namespace
@@ -400,13 +364,7 @@ bool run_alg(Handle& h, int alg, long iters) {
 extern "C" void* pfaff_pin_open(const char* job_path, char* err, int err_len) {
   try {
     Job job = read_job(job_path);
-    auto h = std::make_unique<Handle>(load_model(job));
-    auto perm = permutation(h->model, job);
-    const State& st = job.states[job.timing_state];
-    h->q = to_pin(st.q, perm);
-    h->v = to_pin(st.v, perm);
-    h->a = to_pin(st.a, perm);
-    h->tau = to_pin(st.tau, perm);
+    auto h = std::make_unique<Handle>(load_model(job), job);
     return h.release();
   } catch (const std::exception& e) {
     if (err && err_len > 0) std::snprintf(err, static_cast<size_t>(err_len), "%s", e.what());
@@ -414,9 +372,12 @@ extern "C" void* pfaff_pin_open(const char* job_path, char* err, int err_len) {
   }
 }
 
-// `iters` calls of algorithm `alg` (see run_alg); 0, or -1 for an unknown algorithm.
+// `iters` calls of algorithm `alg` (see with_alg); 0, or -1 for an unknown algorithm.
 extern "C" int pfaff_pin_run(void* handle, int alg, long iters) {
-  return run_alg(*static_cast<Handle*>(handle), alg, iters) ? 0 : -1;
+  bool known = with_alg(*static_cast<Handle*>(handle), alg, [&](auto body) {
+    for (long i = 0; i < iters; ++i) body();
+  });
+  return known ? 0 : -1;
 }
 
 extern "C" void pfaff_pin_close(void* handle) { delete static_cast<Handle*>(handle); }
@@ -432,7 +393,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[2]) == "values")
       values(model, job);
     else
-      timing(model, job);
+      timing(std::move(model), job);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pinocchio bench: %s\n", e.what());
     return 1;
