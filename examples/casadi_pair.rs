@@ -23,8 +23,11 @@
 //! (medians over the pairs of the per-pair ratio); with `--json` the last line is one JSON
 //! object instead. Exit status 1 if the library cannot be loaded or the values differ.
 
-use std::ffi::{CStr, CString, c_char, c_int, c_longlong, c_void};
+use std::ffi::{c_int, c_longlong, c_void};
 use std::hint::black_box;
+
+#[path = "support/dl.rs"]
+mod dl;
 
 use pfaff::bench::{paired, wmr_timing_case};
 use pfaff::control::{AdaptationError, AdaptiveController, Lissajous, SparseAdRegressor};
@@ -60,24 +63,12 @@ type Outputs = ([f64; 2], [f64; 2], [[f64; 6]; 2], [f64; 6]);
 
 impl Casadi {
     fn load(path: &str) -> Result<Self, String> {
-        let c_path = CString::new(path).map_err(|_| format!("{path}: path contains NUL"))?;
-        // SAFETY: dlopen/dlsym/dlerror are called as documented; the symbols' types are the
-        // ones CasADi's code generator writes into wmr_casadi_gen.h (checked below by the
-        // function's declared numbers of inputs and outputs and its work sizes).
+        let lib = dl::Library::open(path)?;
+        let sym = |name: &str| lib.symbol(name);
+        // SAFETY: the symbols' types are the ones CasADi's code generator writes into
+        // wmr_casadi_gen.h (checked below by the function's declared numbers of inputs and
+        // outputs and its work sizes).
         unsafe {
-            let lib = libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            if lib.is_null() {
-                return Err(format!("dlopen {path}: {}", dl_error()));
-            }
-            let sym = |name: &str| -> Result<*mut c_void, String> {
-                let c = CString::new(name).expect("symbol names have no NUL");
-                let p = libc::dlsym(lib, c.as_ptr());
-                if p.is_null() {
-                    Err(format!("{path}: no symbol {name}: {}", dl_error()))
-                } else {
-                    Ok(p)
-                }
-            };
             let step: StepFn = std::mem::transmute::<*mut c_void, StepFn>(sym("wmr_step")?);
             let work: WorkFn = std::mem::transmute::<*mut c_void, WorkFn>(sym("wmr_step_work")?);
             let n_in: CountFn = std::mem::transmute::<*mut c_void, CountFn>(sym("wmr_step_n_in")?);
@@ -148,18 +139,6 @@ impl Casadi {
             w,
             std::array::from_fn(|i| out[16 + i]),
         )
-    }
-}
-
-fn dl_error() -> String {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string owned by libc.
-    unsafe {
-        let e: *const c_char = libc::dlerror();
-        if e.is_null() {
-            "unknown error".into()
-        } else {
-            CStr::from_ptr(e).to_string_lossy().into_owned()
-        }
     }
 }
 

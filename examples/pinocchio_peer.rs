@@ -38,6 +38,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use nalgebra::{SMatrix, SVector};
+#[path = "support/dl.rs"]
+mod dl;
+
 use pfaff::bench::ns_per_call;
 use pfaff::control::lie_derivatives_mechanical;
 use pfaff::robots::mobile_manipulator::{
@@ -482,24 +485,13 @@ struct Pinocchio {
 
 impl Pinocchio {
     fn load(so: &str, job: &str) -> Res<Self> {
-        let c_so = CString::new(so).map_err(|_| format!("{so}: path contains NUL"))?;
         let c_job = CString::new(job).map_err(|_| format!("{job}: path contains NUL"))?;
-        // SAFETY: dlopen/dlsym/dlerror are called as documented; the three symbols have the
-        // types `bench.cpp` declares (extern "C", written above as OpenFn, RunFn, CloseFn).
+        let lib = dl::Library::open(so)?;
+        let sym = |name: &str| lib.symbol(name);
+        // SAFETY: the three symbols have the types `bench.cpp` declares (extern "C", written
+        // above as OpenFn, RunFn, CloseFn); `open` gets NUL-terminated strings and the length of
+        // its error buffer.
         unsafe {
-            let lib = libc::dlopen(c_so.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            if lib.is_null() {
-                return Err(format!("dlopen {so}: {}", dl_error()).into());
-            }
-            let sym = |name: &str| -> Res<*mut c_void> {
-                let c = CString::new(name)?;
-                let p = libc::dlsym(lib, c.as_ptr());
-                if p.is_null() {
-                    Err(format!("{so}: no symbol {name}: {}", dl_error()).into())
-                } else {
-                    Ok(p)
-                }
-            };
             let open: OpenFn = std::mem::transmute::<*mut c_void, OpenFn>(sym("pfaff_pin_open")?);
             let run: RunFn = std::mem::transmute::<*mut c_void, RunFn>(sym("pfaff_pin_run")?);
             let close: CloseFn =
@@ -532,18 +524,6 @@ impl Drop for Pinocchio {
     fn drop(&mut self) {
         // SAFETY: the handle came from `pfaff_pin_open` and is closed once.
         unsafe { (self.close)(self.handle) }
-    }
-}
-
-fn dl_error() -> String {
-    // SAFETY: dlerror returns NULL or a NUL-terminated string owned by libc.
-    unsafe {
-        let e: *const c_char = libc::dlerror();
-        if e.is_null() {
-            "unknown error".into()
-        } else {
-            CStr::from_ptr(e).to_string_lossy().into_owned()
-        }
     }
 }
 
